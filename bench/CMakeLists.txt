@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(trailswarm_bench bench_stages.cpp)
+target_link_libraries(trailswarm_bench PRIVATE trailswarm_tools benchmark::benchmark)

@@ -1,0 +1,397 @@
+#include "core/config.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include <opencv2/core.hpp>
+
+namespace trailswarm {
+namespace {
+
+// A row of the table, with the two operations the public ParamInfo does not expose.
+struct Row {
+  ParamInfo info;
+  std::function<void(const cv::FileNode&, Config&)> read;  // type-checks, then stores
+  std::function<void(const Config&)> check;                // range check, throws
+};
+
+[[noreturn]] void fail(const std::string& key, const std::string& what) {
+  throw ConfigError("config key '" + key + "': " + what);
+}
+
+template <typename T>
+std::string format_number(T v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    char buf[32];
+    auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    std::string s(buf, end);
+    if (s.find_first_of(".en") == std::string::npos) s += ".0";
+    return s;
+  } else {
+    return std::to_string(v);
+  }
+}
+
+template <typename T>
+T read_number(const cv::FileNode& node, const std::string& key) {
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!node.isInt() && !node.isReal()) fail(key, "expected a number");
+    const double v = static_cast<double>(node);
+    if (!std::isfinite(v)) fail(key, "must be finite (got NaN or infinity)");
+    return static_cast<T>(v);
+  } else {
+    if (!node.isInt()) fail(key, "expected an integer");
+    return static_cast<T>(static_cast<int>(node));
+  }
+}
+
+template <typename T, typename Access>
+Row number(std::string key, Access access, T lo, T hi, const char* tag, const char* desc) {
+  const std::string range = "[" + format_number(lo) + ", " + format_number(hi) + "]";
+  return Row{
+      {key, std::is_floating_point_v<T> ? "float" : "int", range, tag, desc,
+       [access](const Config& c) { return format_number(access(const_cast<Config&>(c))); }},
+      [key, access](const cv::FileNode& n, Config& c) { access(c) = read_number<T>(n, key); },
+      [key, access, lo, hi, range](const Config& c) {
+        const T v = access(const_cast<Config&>(c));
+        if constexpr (std::is_floating_point_v<T>) {
+          if (!std::isfinite(v)) fail(key, "must be finite (got NaN or infinity)");
+        }
+        if (!(v >= lo && v <= hi)) fail(key, "value " + format_number(v) + " outside " + range);
+      }};
+}
+
+template <typename E, typename Access>
+Row enumeration(std::string key, Access access, std::vector<std::pair<E, std::string>> names,
+                const char* tag, const char* desc) {
+  std::string choices;
+  for (const auto& [value, name] : names) choices += (choices.empty() ? "" : " | ") + name;
+  return Row{{key, "enum", choices, tag, desc,
+              [access, names](const Config& c) {
+                for (const auto& [value, name] : names)
+                  if (value == access(const_cast<Config&>(c))) return name;
+                return std::string("?");
+              }},
+             [key, access, names, choices](const cv::FileNode& n, Config& c) {
+               if (!n.isString()) fail(key, "expected one of " + choices);
+               const std::string s = static_cast<std::string>(n);
+               for (const auto& [value, name] : names) {
+                 if (name == s) {
+                   access(c) = value;
+                   return;
+                 }
+               }
+               fail(key, "'" + s + "' is not one of " + choices);
+             },
+             [](const Config&) {}};
+}
+
+template <typename Access>
+Row boolean(std::string key, Access access, const char* tag, const char* desc) {
+  return Row{{key, "bool", "true | false", tag, desc,
+              [access](const Config& c) {
+                return std::string(access(const_cast<Config&>(c)) ? "true" : "false");
+              }},
+             [key, access](const cv::FileNode& n, Config& c) {
+               if (n.isInt() && (static_cast<int>(n) == 0 || static_cast<int>(n) == 1)) {
+                 access(c) = static_cast<int>(n) == 1;
+                 return;
+               }
+               const std::string s = n.isString() ? static_cast<std::string>(n) : "";
+               if (s != "true" && s != "false") fail(key, "expected true or false");
+               access(c) = s == "true";
+             },
+             [](const Config&) {}};
+}
+
+template <typename Access>
+Row int_list(std::string key, Access access, int lo, int hi, const char* tag, const char* desc) {
+  const std::string range = "1 to 8 integers in [" + std::to_string(lo) + ", " +
+                            std::to_string(hi) + "]";
+  return Row{{key, "int list", range, tag, desc,
+              [access](const Config& c) {
+                std::string s = "[";
+                for (int v : access(const_cast<Config&>(c)))
+                  s += (s.size() > 1 ? ", " : " ") + std::to_string(v);
+                return s + " ]";
+              }},
+             [key, access, range](const cv::FileNode& n, Config& c) {
+               if (!n.isSeq()) fail(key, "expected a list of " + range);
+               std::vector<int> values;
+               for (const auto& item : n) values.push_back(read_number<int>(item, key));
+               access(c) = values;
+             },
+             [key, access, lo, hi, range](const Config& c) {
+               const auto& values = access(const_cast<Config&>(c));
+               if (values.empty() || values.size() > 8) fail(key, "expected " + range);
+               for (int v : values)
+                 if (v < lo || v > hi) fail(key, "value " + std::to_string(v) + " outside " + range);
+             }};
+}
+
+#define TS_FIELD(expr) [](Config& c) -> auto& { return c.expr; }
+
+const std::vector<Row>& rows() {
+  static const std::vector<Row> table = [] {
+    constexpr const char* kPaper = "paper";
+    constexpr const char* kProposed = "proposed";
+    constexpr const char* kEngine = "engine";
+    std::vector<Row> t;
+    t.push_back(enumeration<Model>("model", TS_FIELD(model),
+                                   {{Model::kAdaptive, "adaptive"}, {Model::kBase, "base"}}, kPaper,
+                                   "adaptive (ECAL 2011) or base (non-adaptive, IROS 2010) model"));
+    t.push_back(number<int>("seed", TS_FIELD(seed), 0, 2147483647, kEngine,
+                            "seed of the per-p-ant random streams"));
+    // frame
+    t.push_back(number<int>("frame.processing_width", TS_FIELD(frame.processing_width), 32, 8192,
+                            kPaper, "width W0 the input is resized to before processing"));
+    t.push_back(number<int>("frame.processing_height", TS_FIELD(frame.processing_height), 32, 8192,
+                            kPaper, "height H0 the input is resized to before processing"));
+    t.push_back(number<int>("frame.map_width", TS_FIELD(frame.map_width), 16, 4096, kProposed,
+                            "width w of the conspicuity, pheromone, saliency and field maps"));
+    t.push_back(number<int>("frame.map_height", TS_FIELD(frame.map_height), 12, 4096, kProposed,
+                            "height h of the conspicuity, pheromone, saliency and field maps"));
+    // conspicuity
+    t.push_back(int_list("conspicuity.centre_levels", TS_FIELD(conspicuity.centre_levels), 0, 8,
+                         kProposed, "pyramid levels c used as centres (Itti et al. 1998)"));
+    t.push_back(int_list("conspicuity.surround_deltas", TS_FIELD(conspicuity.surround_deltas), 1, 6,
+                         kProposed, "surround offsets delta; surround level s = c + delta"));
+    t.push_back(enumeration<Normalisation>(
+        "conspicuity.normalisation", TS_FIELD(conspicuity.normalisation),
+        {{Normalisation::kItti, "itti"}, {Normalisation::kMinMax, "minmax"}}, kProposed,
+        "N(.): Itti's (1 - mean local maximum)^2 weighting, or plain min-max"));
+    t.push_back(number<float>("conspicuity.local_max_threshold",
+                              TS_FIELD(conspicuity.local_max_threshold), 0.0f, 1.0f, kProposed,
+                              "local maxima below this (after scaling to [0,1]) are ignored by N(.)"));
+    // swarm
+    t.push_back(number<int>("swarm.rounds", TS_FIELD(swarm.rounds), 1, 100000, kProposed,
+                            "n: rounds per frame, each creating one p-ant per feature"));
+    t.push_back(number<int>("swarm.iterations", TS_FIELD(swarm.iterations), 1, 100000, kProposed,
+                            "eta: iterations (steps) per p-ant"));
+    t.push_back(number<int>("swarm.batch_size", TS_FIELD(swarm.batch_size), 1, 64, kEngine,
+                            "p-ants walked together; 1 reproduces the sequential order exactly"));
+    t.push_back(number<float>("swarm.lambda", TS_FIELD(swarm.lambda), 0.0f, 1.0f, kProposed,
+                              "pheromone maps start each frame at lambda times the warped field"));
+    t.push_back(number<float>("swarm.rho0", TS_FIELD(swarm.rho0), 0.0f, 1.0f, kProposed,
+                              "creation weight of pheromone vs conspicuity at the first creation"));
+    t.push_back(number<float>("swarm.rho_final", TS_FIELD(swarm.rho_final), 0.0f, 1.0f, kProposed,
+                              "rho reached at the last creation (grows linearly)"));
+    t.push_back(number<float>("swarm.window_width", TS_FIELD(swarm.window_width), 0.0f, 1.0f,
+                              kProposed, "creation window width delta_w as a fraction of w"));
+    t.push_back(number<float>("swarm.window_height", TS_FIELD(swarm.window_height), 0.0f, 1.0f,
+                              kProposed, "creation window height delta_h as a fraction of h"));
+    t.push_back(number<float>("swarm.creation_rows", TS_FIELD(swarm.creation_rows), 0.0f, 1.0f,
+                              kPaper, "p-ants start within this fraction of h from the bottom"));
+    t.push_back(number<int>("swarm.max_rejections", TS_FIELD(swarm.max_rejections), 1, 1000000,
+                            kProposed, "rejected creation draws before the last candidate is taken"));
+    t.push_back(number<int>("swarm.field_step", TS_FIELD(swarm.field_step), 1, 16, kProposed,
+                            "receptive-field step scale, pixels per step"));
+    t.push_back(number<float>("swarm.alpha_greedy", TS_FIELD(swarm.alpha_greedy), 0.0f, 100.0f,
+                              kProposed, "weight of the greedy behaviour"));
+    t.push_back(number<float>("swarm.alpha_track", TS_FIELD(swarm.alpha_track), 0.0f, 100.0f,
+                              kProposed, "weight of the track behaviour"));
+    t.push_back(number<float>("swarm.alpha_centre", TS_FIELD(swarm.alpha_centre), 0.0f, 100.0f,
+                              kProposed, "weight of the centre behaviour"));
+    t.push_back(number<float>("swarm.alpha_ahead", TS_FIELD(swarm.alpha_ahead), 0.0f, 100.0f,
+                              kProposed, "weight of the ahead behaviour"));
+    t.push_back(number<float>("swarm.alpha_commit", TS_FIELD(swarm.alpha_commit), 0.0f, 100.0f,
+                              kProposed, "weight of the commit behaviour"));
+    t.push_back(number<float>("swarm.gamma0", TS_FIELD(swarm.gamma0), 0.0f, 100.0f, kProposed,
+                              "initial weight gamma of the random fluctuation"));
+    t.push_back(number<float>("swarm.gamma_decay", TS_FIELD(swarm.gamma_decay), 0.0f, 1.0f,
+                              kProposed, "gamma is multiplied by this after every iteration"));
+    t.push_back(number<float>("swarm.centre_threshold", TS_FIELD(swarm.centre_threshold), 0.0f,
+                              10.0f, kProposed,
+                              "centre: boundary where C drops below this times the path mean"));
+    t.push_back(number<int>("swarm.centre_max_scan", TS_FIELD(swarm.centre_max_scan), 1, 1000,
+                            kProposed, "centre: longest boundary scan, pixels"));
+    t.push_back(number<float>("swarm.epsilon0", TS_FIELD(swarm.epsilon0), 0.0f, 1.0f, kPaper,
+                              "base pheromone deposit per visited pixel"));
+    t.push_back(number<float>("swarm.beta", TS_FIELD(swarm.beta), 0.0f, 1.0f, kPaper,
+                              "adaptive deposit weight of p(T|V) (ignored by the base model)"));
+    t.push_back(number<float>("swarm.upsilon", TS_FIELD(swarm.upsilon), 0.0f, 1.0f, kProposed,
+                              "fraction of the deposit also laid on the other feature's map"));
+    // bootstrap
+    t.push_back(number<float>("bootstrap.band_initial", TS_FIELD(bootstrap.band_initial), 0.0f,
+                              1.0f, kPaper, "creation band width at the first frame, fraction of w"));
+    t.push_back(number<float>("bootstrap.band_growth", TS_FIELD(bootstrap.band_growth), 0.0f, 1.0f,
+                              kPaper, "creation band growth per frame, fraction of w"));
+    // motion
+    t.push_back(boolean("motion.enabled", TS_FIELD(motion.enabled), kEngine,
+                        "estimate inter-frame motion; false uses the identity"));
+    t.push_back(number<float>("motion.scale", TS_FIELD(motion.scale), 0.1f, 1.0f, kProposed,
+                              "motion is estimated on the grey frame scaled by this"));
+    t.push_back(number<int>("motion.max_corners", TS_FIELD(motion.max_corners), 8, 10000,
+                            kProposed, "corners tracked by pyramidal Lucas-Kanade"));
+    t.push_back(number<float>("motion.corner_quality", TS_FIELD(motion.corner_quality), 1e-4f,
+                              1.0f, kProposed, "minimum corner quality (Shi-Tomasi), relative"));
+    t.push_back(number<float>("motion.corner_min_distance", TS_FIELD(motion.corner_min_distance),
+                              1.0f, 100.0f, kProposed, "minimum distance between corners, pixels"));
+    t.push_back(number<int>("motion.min_inliers", TS_FIELD(motion.min_inliers), 4, 10000,
+                            kProposed, "fewer RANSAC inliers than this is a motion failure"));
+    t.push_back(number<float>("motion.ransac_threshold", TS_FIELD(motion.ransac_threshold), 0.1f,
+                              50.0f, kProposed, "RANSAC reprojection threshold, pixels"));
+    // field
+    t.push_back(number<float>("field.sigma_excitation", TS_FIELD(field.sigma_excitation), 1e-3f,
+                              1.0f, kProposed, "excitation Gaussian sigma, fraction of w"));
+    t.push_back(number<float>("field.gain_excitation", TS_FIELD(field.gain_excitation), 0.0f,
+                              100.0f, kProposed, "excitation gain k_e"));
+    t.push_back(number<float>("field.sigma_inhibition", TS_FIELD(field.sigma_inhibition), 1e-3f,
+                              1.0f, kProposed, "inhibition Gaussian sigma, fraction of w"));
+    t.push_back(number<float>("field.gain_inhibition", TS_FIELD(field.gain_inhibition), 0.0f,
+                              100.0f, kProposed, "inhibition gain k_i"));
+    t.push_back(number<float>("field.coupling", TS_FIELD(field.coupling), 0.0f, 100.0f, kProposed,
+                              "k: overall gain of the lateral interaction"));
+    t.push_back(number<float>("field.input_gain", TS_FIELD(field.input_gain), 0.0f, 100.0f,
+                              kProposed, "g: gain of the saliency input"));
+    t.push_back(number<float>("field.resting_level", TS_FIELD(field.resting_level), -10.0f, 10.0f,
+                              kProposed, "h_rest: resting potential"));
+    t.push_back(number<float>("field.dt_over_tau", TS_FIELD(field.dt_over_tau), 1e-4f, 1.0f,
+                              kProposed, "Euler step dt / tau"));
+    t.push_back(number<int>("field.steps", TS_FIELD(field.steps), 1, 1000, kProposed,
+                            "Euler steps K per frame"));
+    // appearance
+    t.push_back(number<float>("appearance.kappa", TS_FIELD(appearance.kappa), 0.0f, 1.0f, kPaper,
+                              "reference histogram rate Theta = kappa * max(F)"));
+    t.push_back(enumeration<ReferenceUpdate>(
+        "appearance.update", TS_FIELD(appearance.update),
+        {{ReferenceUpdate::kText, "text"}, {ReferenceUpdate::kPrinted, "printed"}}, kProposed,
+        "text: h_ref <- (1-Theta) h_ref + Theta h; printed: Eq. 5 as printed"));
+    t.push_back(number<float>("appearance.gate_width", TS_FIELD(appearance.gate_width), 0.0f, 1.0f,
+                              kPaper, "learn only when the blob centroid is within this * w of centre"));
+    // output
+    t.push_back(number<float>("output.threshold", TS_FIELD(output.threshold), 0.0f, 1.0f, kPaper,
+                              "trail blob: field activity above this"));
+    t.push_back(enumeration<BlobThreshold>(
+        "output.threshold_mode", TS_FIELD(output.threshold_mode),
+        {{BlobThreshold::kAbsolute, "absolute"}, {BlobThreshold::kRelative, "relative"}}, kPaper,
+        "absolute: F > threshold; relative: F > threshold * max(F) (Fig. 4 caption)"));
+    return t;
+  }();
+  return table;
+}
+
+#undef TS_FIELD
+
+const Row* find_row(const std::string& key) {
+  for (const auto& row : rows())
+    if (row.info.key == key) return &row;
+  return nullptr;
+}
+
+std::string known_sections() {
+  std::set<std::string> sections;
+  for (const auto& row : rows()) sections.insert(row.info.key.substr(0, row.info.key.find('.')));
+  std::string s;
+  for (const auto& name : sections) s += (s.empty() ? "" : ", ") + name;
+  return s;
+}
+
+void read_node(const cv::FileNode& node, const std::string& key, Config& config) {
+  if (const Row* row = find_row(key)) {
+    row->read(node, config);
+    return;
+  }
+  if (node.isMap()) {
+    bool section = false;
+    for (const auto& row : rows()) section |= row.info.key.rfind(key + ".", 0) == 0;
+    if (section) {
+      for (const auto& child : node) read_node(child, key + "." + child.name(), config);
+      return;
+    }
+  }
+  fail(key, "unknown key (sections: " + known_sections() + ")");
+}
+
+}  // namespace
+
+const std::vector<ParamInfo>& parameter_table() {
+  static const std::vector<ParamInfo> infos = [] {
+    std::vector<ParamInfo> v;
+    for (const auto& row : rows()) v.push_back(row.info);
+    return v;
+  }();
+  return infos;
+}
+
+void Config::validate() const {
+  for (const auto& row : rows()) row.check(*this);
+  if (frame.map_width > frame.processing_width || frame.map_height > frame.processing_height)
+    throw ConfigError("config keys 'frame.map_width'/'frame.map_height': the map (" +
+                      std::to_string(frame.map_width) + "x" + std::to_string(frame.map_height) +
+                      ") must not be larger than the processing frame (" +
+                      std::to_string(frame.processing_width) + "x" +
+                      std::to_string(frame.processing_height) + ")");
+  int deepest = 0;
+  for (int c : conspicuity.centre_levels)
+    for (int d : conspicuity.surround_deltas) deepest = std::max(deepest, c + d);
+  const int smallest = std::min(frame.processing_width, frame.processing_height);
+  if ((smallest >> deepest) < 1)
+    throw ConfigError("config keys 'conspicuity.centre_levels'/'conspicuity.surround_deltas': "
+                      "deepest surround level " + std::to_string(deepest) +
+                      " is smaller than one pixel for a " + std::to_string(smallest) +
+                      "-pixel processing frame");
+}
+
+Config Config::parse(const std::string& text, const std::string& format) {
+  Config config;
+  try {
+    const int fmt = format == "json" ? cv::FileStorage::FORMAT_JSON : cv::FileStorage::FORMAT_YAML;
+    std::string body = text;
+    if (fmt == cv::FileStorage::FORMAT_YAML && body.rfind("%YAML", 0) != 0)
+      body = "%YAML:1.0\n---\n" + body;
+    cv::FileStorage fs(body, cv::FileStorage::READ | cv::FileStorage::MEMORY | fmt);
+    if (!fs.isOpened()) throw ConfigError("config: could not parse the " + format + " text");
+    for (const auto& node : fs.root()) read_node(node, node.name(), config);
+  } catch (const cv::Exception& e) {
+    throw ConfigError("config: malformed " + format + ": " + e.err);
+  }
+  config.validate();
+  return config;
+}
+
+Config Config::load(const std::string& path) {
+  std::string format;
+  const auto dot = path.find_last_of('.');
+  const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
+  if (ext == "yaml" || ext == "yml") format = "yaml";
+  else if (ext == "json") format = "json";
+  else throw ConfigError("config file '" + path + "': expected a .yaml, .yml or .json file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError("config file '" + path + "': cannot be opened");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  try {
+    return parse(buffer.str(), format);
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+}
+
+std::string Config::dump() const {
+  std::ostringstream out;
+  out << "%YAML:1.0\n---\n"
+         "# trailswarm configuration. Every key is optional; absent keys keep these defaults.\n"
+         "# Tags: [paper] fixed by Santana et al. (ECAL 2011); [proposed] unpublished default;\n"
+         "# [engine] implementation choice. Ranges are inclusive.\n";
+  std::string section;
+  for (const auto& info : parameter_table()) {
+    const auto dot = info.key.find('.');
+    const std::string sec = dot == std::string::npos ? "" : info.key.substr(0, dot);
+    const std::string name = dot == std::string::npos ? info.key : info.key.substr(dot + 1);
+    if (sec != section) {
+      out << "\n" << sec << ":\n";
+      section = sec;
+    }
+    const std::string indent = sec.empty() ? "" : "  ";
+    out << indent << "# [" << info.tag << "] " << info.description << "; " << info.range << "\n"
+        << indent << name << ": " << info.get(*this) << "\n";
+  }
+  return out.str();
+}
+
+}  // namespace trailswarm

@@ -1,0 +1,139 @@
+// The engine's configuration: every parameter of docs/../spec with its name, default, range and a
+// one-line description. The table in config.cpp is the single source of truth: loading, dumping,
+// validation and the documentation all walk it.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace trailswarm {
+
+// Thrown for any invalid configuration; the message names the key and the allowed range.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Model { kAdaptive, kBase };
+enum class Normalisation { kItti, kMinMax };
+enum class ReferenceUpdate { kText, kPrinted };
+enum class BlobThreshold { kAbsolute, kRelative };
+
+struct FrameConfig {
+  int processing_width = 640;
+  int processing_height = 480;
+  int map_width = 160;
+  int map_height = 120;
+};
+
+struct ConspicuityConfig {
+  std::vector<int> centre_levels = {2, 3};
+  std::vector<int> surround_deltas = {2, 3};
+  Normalisation normalisation = Normalisation::kItti;
+  float local_max_threshold = 0.1f;
+};
+
+struct SwarmConfig {
+  int rounds = 100;           // n
+  int iterations = 120;       // eta
+  int batch_size = 1;
+  float lambda = 0.1f;
+  float rho0 = 0.1f;
+  float rho_final = 0.9f;
+  float window_width = 0.1f;   // delta_w / w
+  float window_height = 0.05f; // delta_h / h
+  float creation_rows = 0.1f;  // z in [0, creation_rows * h]
+  int max_rejections = 1000;
+  int field_step = 1;          // receptive-field pixels per step
+  float alpha_greedy = 1.0f;
+  float alpha_track = 0.5f;
+  float alpha_centre = 1.0f;
+  float alpha_ahead = 0.5f;
+  float alpha_commit = 0.5f;
+  float gamma0 = 0.5f;
+  float gamma_decay = 0.98f;
+  float centre_threshold = 0.5f;
+  int centre_max_scan = 20;
+  float epsilon0 = 0.008f;
+  float beta = 0.01f;
+  float upsilon = 0.2f;
+};
+
+struct BootstrapConfig {
+  float band_initial = 0.10f;
+  float band_growth = 0.005f;
+};
+
+struct MotionConfig {
+  bool enabled = true;
+  float scale = 0.5f;
+  int max_corners = 300;
+  float corner_quality = 0.01f;
+  float corner_min_distance = 8.0f;
+  int min_inliers = 20;
+  float ransac_threshold = 3.0f;
+};
+
+struct FieldConfig {
+  float sigma_excitation = 0.025f;
+  float gain_excitation = 1.2f;
+  float sigma_inhibition = 0.06f;
+  float gain_inhibition = 1.5f;
+  float coupling = 1.0f;
+  float input_gain = 1.0f;
+  float resting_level = 0.0f;
+  float dt_over_tau = 0.15f;
+  int steps = 4;
+};
+
+struct AppearanceConfig {
+  float kappa = 0.001f;
+  ReferenceUpdate update = ReferenceUpdate::kText;
+  float gate_width = 0.1f;
+};
+
+struct OutputConfig {
+  float threshold = 0.85f;
+  BlobThreshold threshold_mode = BlobThreshold::kAbsolute;
+};
+
+struct Config {
+  Model model = Model::kAdaptive;
+  int seed = 1;
+  FrameConfig frame;
+  ConspicuityConfig conspicuity;
+  SwarmConfig swarm;
+  BootstrapConfig bootstrap;
+  MotionConfig motion;
+  FieldConfig field;
+  AppearanceConfig appearance;
+  OutputConfig output;
+
+  bool adaptive() const { return model == Model::kAdaptive; }
+
+  // Throws ConfigError if any value is out of range or the combination is inconsistent.
+  void validate() const;
+
+  // Reads YAML or JSON (by extension, as cv::FileStorage does). Keys absent from the file keep
+  // their defaults; unknown keys, wrong types, NaN/inf and out-of-range values throw ConfigError.
+  static Config load(const std::string& path);
+  static Config parse(const std::string& text, const std::string& format = "yaml");
+  // YAML with every parameter, its range and description as comments.
+  std::string dump() const;
+};
+
+// One row of the parameter table: used by load/dump/validate and by docs generation.
+struct ParamInfo {
+  std::string key;          // "swarm.rounds"
+  std::string type;         // "int", "float", "bool", "enum", "int list"
+  std::string range;        // human-readable allowed range
+  std::string tag;          // "paper" or "proposed" or "engine"
+  std::string description;  // one line
+  std::function<std::string(const Config&)> get;  // value as YAML text
+};
+const std::vector<ParamInfo>& parameter_table();
+
+}  // namespace trailswarm

@@ -1,0 +1,40 @@
+// Planar float maps and the light views the kernels take. Storage is a cv::Mat (CV_32FC1,
+// continuous) owned by a stage; kernels see only (pointer, size, stride) so they stay free of
+// OpenCV and of ownership.
+#pragma once
+
+#include <cassert>
+#include <cstddef>
+
+#include <opencv2/core.hpp>
+
+namespace trailswarm {
+
+template <typename T>
+struct PlaneView {
+  T* data = nullptr;
+  int width = 0;
+  int height = 0;
+  std::ptrdiff_t stride = 0;  // elements between rows
+
+  T* row(int y) const { return data + y * stride; }
+  T& at(int x, int y) const {
+    assert(x >= 0 && x < width && y >= 0 && y < height);
+    return data[y * stride + x];
+  }
+  bool contains(int x, int y) const { return x >= 0 && x < width && y >= 0 && y < height; }
+};
+
+using MapView = PlaneView<const float>;
+using MapSpan = PlaneView<float>;
+
+inline MapView view(const cv::Mat& m) {
+  assert(m.type() == CV_32FC1);
+  return {m.ptr<float>(), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step1())};
+}
+inline MapSpan span(cv::Mat& m) {
+  assert(m.type() == CV_32FC1);
+  return {m.ptr<float>(), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step1())};
+}
+
+}  // namespace trailswarm

@@ -1,0 +1,52 @@
+// What one processed frame yields (spec section 7).
+#pragma once
+
+#include <array>
+
+#include <opencv2/core.hpp>
+
+namespace trailswarm {
+
+// Wall time of each stage of one frame, milliseconds. Stages A-C may overlap in time.
+struct StageTimes {
+  double conspicuity = 0;  // A: resize + C^I, C^C
+  double appearance = 0;   // B: back-projection B_t through h_ref
+  double motion = 0;       // C: homography + warp of the field
+  double swarm = 0;        // D: p-ants -> P^I, P^C, S
+  double field = 0;        // E: dynamic neural field
+  double output = 0;       // F: blob extraction
+  double learning = 0;     // G: appearance model update
+  double total = 0;        // the whole process() call
+};
+
+struct FrameResult {
+  int frame_index = 0;  // 0-based since construction or reset()
+  bool found = false;   // a blob of F above the threshold exists
+  cv::Mat mask_map;     // CV_8U, map size, 255 inside the blob
+  cv::Mat mask_input;   // CV_8U, input size, 255 inside the blob
+  cv::Point2d centroid_map{-1, -1};    // map pixels (x = column, y = row)
+  cv::Point2d centroid_input{-1, -1};  // input-frame pixels
+  // Principal axis of the blob in input-frame pixels, degrees in (-90, 90]: 0 = straight up the
+  // image, positive when its far (upper) end leans to the right.
+  double orientation_deg = 0;
+  int area_map_px = 0;     // blob pixels at map size
+  double area_input_px = 0;  // blob area scaled to input-frame pixels
+  float max_activation = 0;  // max of F
+  cv::Matx33d homography = cv::Matx33d::eye();  // H_{t-1 -> t} in map coordinates
+  bool motion_ok = true;     // false: estimation failed and the identity was used
+  bool learned = false;      // the learning gate opened and h_ref was updated
+  StageTimes times;
+};
+
+// Read-only views of the last frame's maps (all CV_32F at map size, values in [0,1]).
+struct DebugMaps {
+  cv::Mat conspicuity_intensity;  // C^I
+  cv::Mat conspicuity_colour;     // C^C
+  cv::Mat backprojection;         // B
+  cv::Mat pheromone_intensity;    // P^I
+  cv::Mat pheromone_colour;       // P^C
+  cv::Mat saliency;               // S
+  cv::Mat field;                  // F
+};
+
+}  // namespace trailswarm

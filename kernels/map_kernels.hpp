@@ -1,0 +1,46 @@
+// Stateless element-wise kernels over planar float maps. Plain loops the compiler vectorises;
+// each has one obvious scalar meaning so SIMD versions can be checked bit-exactly against it.
+#pragma once
+
+#include <cstdint>
+
+#include "core/map.hpp"
+
+namespace trailswarm::kernels {
+
+// Largest r+g+b over n 8-bit BGR pixels (for Itti's colour floor, 0.1 * max I).
+int max_channel_sum(const std::uint8_t* bgr, int n);
+
+// Itti's intensity and opponent channels from one 8-bit BGR row of n pixels:
+// I = (r+g+b)/3; where I > colour_floor, r,g,b are divided by I (else 0);
+// RG = R - G and BY = B - Y with R,G,B,Y clamped at 0 (Itti et al. 1998).
+void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity,
+                   float* rg, float* by);
+
+// out = |centre + sign * surround| (sign -1 for intensity, +1 for the opponent pairs, since
+// (R-G)(c) - (G-R)(s) = RG(c) + RG(s)).
+void centre_surround(const float* centre, const float* surround, float sign, float* out, int n);
+
+// Scales the map to [0,1] in place; a constant map becomes all zeros.
+void minmax_normalise(MapSpan map);
+
+// Itti's N(.) weight (1 - m)^2, m = mean of the local maxima (8-neighbourhood, value above
+// threshold) other than the global maximum. The map must already be scaled to [0,1].
+float itti_weight(MapView map, float threshold);
+
+// dst += weight * src
+void accumulate_scaled(MapView src, float weight, MapSpan dst);
+
+// out = clamp(x, 0, 1)
+void clamp01(MapView in, MapSpan out);
+
+// out = a * x (used for P <- lambda F)
+void scale(MapView in, float a, MapSpan out);
+
+// out = 0.5 a + 0.5 b
+void average(MapView a, MapView b, MapSpan out);
+
+// out[i] = table[index[i]]
+void lookup(const std::uint8_t* index, const float* table, float* out, int n);
+
+}  // namespace trailswarm::kernels

@@ -1,0 +1,72 @@
+// The p-ant's sensory geometry (spec 4.4, paper Fig. 2) and the creation windows (Eqs. 1-2).
+// Shared by the production swarm and the plain reference so both read the same pixels in the
+// same order; the arithmetic of each is spelled out in its own file.
+#pragma once
+
+#include <array>
+
+#include "core/map.hpp"
+
+namespace trailswarm::kernels {
+
+inline constexpr int kActions = 5;  // 1 = left, 2 = up-left, 3 = up, 4 = up-right, 5 = right
+
+struct Offset {
+  int dx, dy;
+};
+
+// Pixels 1..12 of the receptive fields at unit step: 1-5 the neighbours not behind the p-ant,
+// 6-10 two steps away in the same directions, 11-12 three steps left and right.
+inline constexpr std::array<Offset, 12> kFieldPixel = {{{-1, 0}, {-1, -1}, {0, -1}, {1, -1},
+                                                        {1, 0}, {-2, 0}, {-2, -2}, {0, -2},
+                                                        {2, -2}, {2, 0}, {-3, 0}, {3, 0}}};
+
+// Pixel indices (0-based) of R1..R5 = {1,6,11}, {2,7}, {3,8}, {4,9}, {5,10,12}; -1 pads.
+inline constexpr std::array<std::array<int, 3>, kActions> kFieldMembers = {
+    {{0, 5, 10}, {1, 6, -1}, {2, 7, -1}, {3, 8, -1}, {4, 9, 11}}};
+
+// Where each action moves the p-ant (one pixel), and its lateral displacement.
+inline constexpr std::array<Offset, kActions> kMove = {{{-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0}}};
+
+// Mean of the field's in-map pixels, summed in member order; 0 when all lie outside.
+inline float field_mean(MapView map, int x, int y, int step, int action) {
+  float sum = 0;
+  int count = 0;
+  for (int member : kFieldMembers[action]) {
+    if (member < 0) break;
+    const int px = x + step * kFieldPixel[member].dx, py = y + step * kFieldPixel[member].dy;
+    if (map.contains(px, py)) {
+      sum += map.at(px, py);
+      ++count;
+    }
+  }
+  return count ? sum / static_cast<float>(count) : 0.0f;
+}
+
+// Creation window of Eqs. 1-2 centred on column k: columns [k - half_width, k + half_width],
+// rows [r - height, r], clipped to the map.
+struct Window {
+  int x0, x1, y0, y1;  // inclusive
+};
+inline Window creation_window(MapView map, int k, int r, int half_width, int height) {
+  return {std::max(0, k - half_width), std::min(map.width - 1, k + half_width),
+          std::max(0, r - height), std::min(map.height - 1, r)};
+}
+
+// v_k: mean over the window, summed row by row, left to right.
+inline float window_mean(MapView map, Window w) {
+  float sum = 0;
+  for (int y = w.y0; y <= w.y1; ++y)
+    for (int x = w.x0; x <= w.x1; ++x) sum += map.at(x, y);
+  return sum / static_cast<float>((w.x1 - w.x0 + 1) * (w.y1 - w.y0 + 1));
+}
+
+// u_k: max over the window.
+inline float window_max(MapView map, Window w) {
+  float best = 0;
+  for (int y = w.y0; y <= w.y1; ++y)
+    for (int x = w.x0; x <= w.x1; ++x) best = std::max(best, map.at(x, y));
+  return best;
+}
+
+}  // namespace trailswarm::kernels

@@ -1,0 +1,51 @@
+// Stages B and G: the trail's appearance model (paper section 4, spec section 6). A Hue x
+// Saturation histogram h_ref learned online from the region of highest field activity, and its
+// back-projection B_t, which raises the pheromone p-ants deposit on trail-coloured pixels.
+#pragma once
+
+#include <array>
+
+#include <opencv2/core.hpp>
+
+#include "core/config.hpp"
+
+namespace trailswarm {
+
+class AppearanceModel {
+ public:
+  static constexpr int kHueBins = 12, kSaturationBins = 8;  // [paper 4.1]; Value is ignored
+  static constexpr int kBins = kHueBins * kSaturationBins;
+  using Histogram = std::array<float, kBins>;
+
+  explicit AppearanceModel(const Config& config);
+
+  void reset();
+  bool empty() const { return reference_max_ <= 0; }
+  const Histogram& reference() const { return reference_; }
+
+  // Stage B. bgr: CV_8UC3 at map size; out: CV_32F at map size, each pixel's bin of h_ref
+  // scaled so the largest bin is 1. All zero while h_ref is empty.
+  void backproject(const cv::Mat& bgr, cv::Mat& out);
+
+  // Stage G, h_ref update (Eq. 5 as the text intends, or as printed): h is the normalised
+  // histogram of the processing-frame pixels under the blob mask (map size, scaled up).
+  // Call only when the learning gate is open.
+  void learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map, float max_field);
+
+  // The histogram bin (0..kBins-1) of each pixel of a BGR image.
+  static void bin_indices(const cv::Mat& bgr, cv::Mat& hsv_scratch, cv::Mat& bins);
+
+ private:
+  float kappa_;
+  ReferenceUpdate update_;
+  Histogram reference_{};
+  float reference_max_ = 0;
+  std::array<float, 256> lookup_{};  // reference / max, indexed by bin
+  cv::Mat hsv_, bins_, mask_up_, map_hsv_, map_bins_;
+};
+
+// The learning gate (paper 4.2): a blob exists and its centroid column lies within
+// gate_width * w of the map's centre column.
+bool learning_gate(bool found, double centroid_x, int map_width, float gate_width);
+
+}  // namespace trailswarm

@@ -1,0 +1,86 @@
+#include "pipeline/blob.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace trailswarm {
+
+BlobExtractor::BlobExtractor(int map_width, int map_height) {
+  label_.resize(static_cast<std::size_t>(map_width) * map_height);
+  stack_.reserve(label_.size());
+}
+
+Blob BlobExtractor::extract(const cv::Mat& field, float threshold, cv::Mat& mask) {
+  const int w = field.cols, h = field.rows;
+  std::fill(label_.begin(), label_.end(), 0);
+  mask.create(field.size(), CV_8U);
+  mask.setTo(0);
+  auto above = [&](int x, int y) { return field.at<float>(y, x) > threshold; };
+
+  int best_label = 0, best_area = 0, next_label = 0;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      if (label_[y * w + x] || !above(x, y)) continue;
+      const int id = ++next_label;
+      int area = 0;
+      stack_.clear();
+      stack_.push_back(y * w + x);
+      label_[y * w + x] = id;
+      while (!stack_.empty()) {
+        const int p = stack_.back();
+        stack_.pop_back();
+        ++area;
+        const int px = p % w, py = p / w;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = px + dx, ny = py + dy;
+            if (nx < 0 || nx >= w || ny < 0 || ny >= h || label_[ny * w + nx] || !above(nx, ny))
+              continue;
+            label_[ny * w + nx] = id;
+            stack_.push_back(ny * w + nx);
+          }
+      }
+      if (area > best_area) {
+        best_area = area;
+        best_label = id;
+      }
+    }
+  }
+
+  Blob blob;
+  if (!best_label) return blob;
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (label_[y * w + x] == best_label) {
+        mask.at<std::uint8_t>(y, x) = 255;
+        sx += x;
+        sy += y;
+        sxx += static_cast<double>(x) * x;
+        syy += static_cast<double>(y) * y;
+        sxy += static_cast<double>(x) * y;
+      }
+  blob.found = true;
+  blob.area = best_area;
+  blob.cx = sx / best_area;
+  blob.cy = sy / best_area;
+  blob.mu20 = sxx / best_area - blob.cx * blob.cx;
+  blob.mu02 = syy / best_area - blob.cy * blob.cy;
+  blob.mu11 = sxy / best_area - blob.cx * blob.cy;
+  return blob;
+}
+
+double blob_orientation_deg(const Blob& blob, double sx, double sy) {
+  const double mu20 = sx * sx * blob.mu20, mu02 = sy * sy * blob.mu02, mu11 = sx * sy * blob.mu11;
+  const double theta = 0.5 * std::atan2(2 * mu11, mu20 - mu02);  // major axis from +x, y down
+  double dx = std::cos(theta), dy = std::sin(theta);
+  if (dy > 0 || (dy == 0 && dx < 0)) {  // point the axis up the image
+    dx = -dx;
+    dy = -dy;
+  }
+  double degrees = std::atan2(dx, -dy) * 180.0 / std::numbers::pi;
+  if (degrees <= -90) degrees += 180;
+  return degrees;
+}
+
+}  // namespace trailswarm

@@ -1,0 +1,34 @@
+// Stage F: the trail blob, the biggest 8-connected component of F above the threshold
+// (paper section 5, spec section 7), with its moments.
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace trailswarm {
+
+struct Blob {
+  bool found = false;
+  int area = 0;              // pixels
+  double cx = -1, cy = -1;   // centroid, map pixels
+  double mu20 = 0, mu02 = 0, mu11 = 0;  // central second moments (per pixel)
+};
+
+class BlobExtractor {
+ public:
+  BlobExtractor(int map_width, int map_height);
+  // field: CV_32F. Pixels strictly above threshold form components. mask: CV_8U, 255 on the
+  // biggest component (ties: the first in raster order).
+  Blob extract(const cv::Mat& field, float threshold, cv::Mat& mask);
+
+ private:
+  std::vector<int> label_;  // 0 = background or unvisited, k > 0 component id
+  std::vector<int> stack_;
+};
+
+// Principal-axis angle in degrees, (-90, 90]: 0 = straight up the image, positive when the upper
+// end leans right. sx, sy scale map pixels to the target frame (non-uniform scaling changes it).
+double blob_orientation_deg(const Blob& blob, double sx, double sy);
+
+}  // namespace trailswarm

@@ -1,0 +1,32 @@
+// Stage A: the conspicuity maps C^I (intensity) and C^C (colour), Itti, Koch & Niebur (1998)
+// restricted to those two features (spec section 3).
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/config.hpp"
+
+namespace trailswarm {
+
+class ConspicuityStage {
+ public:
+  explicit ConspicuityStage(const Config& config);
+
+  // bgr: CV_8UC3 at processing size. intensity, colour: CV_32F at map size, in [0,1].
+  void compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& colour);
+
+ private:
+  // Adds sum over (c,s) of N(|centre(c) + sign * surround(s)|) to out (map size).
+  void centre_surround_sum(const std::vector<cv::Mat>& pyramid, float sign, cv::Mat& out);
+
+  ConspicuityConfig params_;
+  cv::Size map_size_;
+  int levels_;  // pyramid levels 0..levels_-1
+  std::vector<cv::Mat> intensity_, red_green_, blue_yellow_;  // Gaussian pyramids
+  std::vector<cv::Mat> upsampled_, difference_;               // per centre level scratch
+  cv::Mat at_map_size_;
+};
+
+}  // namespace trailswarm

@@ -1,0 +1,157 @@
+#include "pipeline/detector.hpp"
+
+#include <chrono>
+
+#include <opencv2/imgproc.hpp>
+#include <tbb/parallel_invoke.h>
+
+#include "core/map.hpp"
+#include "kernels/map_kernels.hpp"
+
+namespace trailswarm {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double elapsed_ms(Clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
+}
+
+const Config& validated(const Config& config) {
+  config.validate();
+  return config;
+}
+
+void resize_to(const cv::Mat& in, cv::Mat& out, cv::Size size) {
+  if (in.size() == size) {
+    in.copyTo(out);
+    return;
+  }
+  const bool shrinking = in.cols > size.width || in.rows > size.height;
+  cv::resize(in, out, size, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+}
+
+}  // namespace
+
+Detector::Detector(const Config& config)
+    : config_(validated(config)),
+      processing_size_(config.frame.processing_width, config.frame.processing_height),
+      map_size_(config.frame.map_width, config.frame.map_height),
+      conspicuity_(config),
+      appearance_(config),
+      motion_(config),
+      swarm_(config, map_size_.width, map_size_.height),
+      field_(config, map_size_.width, map_size_.height),
+      blobs_(map_size_.width, map_size_.height) {
+  for (cv::Mat* m : {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_,
+                     &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_,
+                     &field_activation_})
+    m->create(map_size_, CV_32F);
+  reset();
+}
+
+void Detector::reset() {
+  frame_index_ = 0;
+  field_.reset();
+  appearance_.reset();
+  motion_.reset();
+  for (cv::Mat* m : {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_,
+                     &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_,
+                     &field_activation_})
+    m->setTo(0);
+  result_ = FrameResult{};
+}
+
+const FrameResult& Detector::process(const cv::Mat& bgr) {
+  if (bgr.empty()) throw InputError("process(): empty frame");
+  if (bgr.type() != CV_8UC3)
+    throw InputError("process(): expected an 8-bit 3-channel BGR frame (CV_8UC3), got " +
+                     cv::typeToString(bgr.type()));
+  const auto start = Clock::now();
+  FrameResult& r = result_;
+  r.frame_index = frame_index_;
+  resize_to(bgr, processing_, processing_size_);
+
+  // Stages A, B and C read only this frame (and h_ref of the previous one): run them together.
+  MotionEstimate motion;
+  tbb::parallel_invoke(
+      [&] {  // A: conspicuity maps
+        const auto t = Clock::now();
+        conspicuity_.compute(processing_, conspicuity_intensity_, conspicuity_colour_);
+        r.times.conspicuity = elapsed_ms(t);
+      },
+      [&] {  // B: back-projection through h_ref (one frame old, spec 8.3)
+        const auto t = Clock::now();
+        cv::resize(processing_, map_bgr_, map_size_, 0, 0, cv::INTER_AREA);
+        appearance_.backproject(map_bgr_, backprojection_);
+        r.times.appearance = elapsed_ms(t);
+      },
+      [&] {  // C: motion estimate H_{t-1 -> t}
+        const auto t = Clock::now();
+        motion = motion_.estimate(processing_);
+        r.times.motion = elapsed_ms(t);
+      });
+
+  // C (cont.): motion-compensate the field, F~ = f(warp(U)).
+  auto t = Clock::now();
+  r.homography = to_map_coordinates(motion.homography, processing_size_, map_size_);
+  r.motion_ok = motion.ok;
+  field_.warp(r.homography);
+  field_.activation(warped_field_);
+  r.times.motion += elapsed_ms(t);
+
+  // D: the swarm. P^I = P^C = lambda F~, then 2n p-ants; S = (P^I + P^C) / 2.
+  t = Clock::now();
+  for (cv::Mat& p : pheromone_) kernels::scale(view(warped_field_), config_.swarm.lambda, span(p));
+  const SwarmFrame swarm_frame{{view(conspicuity_intensity_), view(conspicuity_colour_)},
+                               view(backprojection_),
+                               static_cast<std::uint32_t>(frame_index_)};
+  swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
+  kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
+  r.times.swarm = elapsed_ms(t);
+
+  // E: the dynamic neural field integrates S.
+  t = Clock::now();
+  field_.update(saliency_);
+  field_.activation(field_activation_);
+  r.times.field = elapsed_ms(t);
+
+  // F: the biggest blob of F above the threshold.
+  t = Clock::now();
+  double max_field = 0;
+  cv::minMaxLoc(field_activation_, nullptr, &max_field);
+  r.max_activation = static_cast<float>(max_field);
+  const float threshold = config_.output.threshold_mode == BlobThreshold::kAbsolute
+                              ? config_.output.threshold
+                              : config_.output.threshold * r.max_activation;
+  const Blob blob = blobs_.extract(field_activation_, threshold, r.mask_map);
+  const double sx = static_cast<double>(bgr.cols) / map_size_.width;
+  const double sy = static_cast<double>(bgr.rows) / map_size_.height;
+  r.found = blob.found;
+  r.area_map_px = blob.area;
+  r.area_input_px = blob.area * sx * sy;
+  r.centroid_map = {blob.cx, blob.cy};
+  r.centroid_input = blob.found ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
+                                : cv::Point2d(-1, -1);
+  r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
+  cv::resize(r.mask_map, r.mask_input, bgr.size(), 0, 0, cv::INTER_NEAREST);
+  r.times.output = elapsed_ms(t);
+
+  // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
+  t = Clock::now();
+  r.learned = config_.adaptive() &&
+              learning_gate(blob.found, blob.cx, map_size_.width, config_.appearance.gate_width);
+  if (r.learned) appearance_.learn(processing_, r.mask_map, r.max_activation);
+  r.times.learning = elapsed_ms(t);
+
+  ++frame_index_;
+  r.times.total = elapsed_ms(start);
+  return r;
+}
+
+DebugMaps Detector::debug_maps() const {
+  return {conspicuity_intensity_, conspicuity_colour_, backprojection_, pheromone_[0],
+          pheromone_[1],          saliency_,           field_activation_};
+}
+
+}  // namespace trailswarm

@@ -1,0 +1,67 @@
+// The trail detector: one object per camera stream. Its process() is the whole frame's data
+// flow (spec section 1), stage by stage, in detector.cpp.
+//
+//   trailswarm::Detector detector(trailswarm::Config{});
+//   const trailswarm::FrameResult& r = detector.process(bgr);
+//   if (r.found) steer_towards(r.centroid_input, r.orientation_deg);
+#pragma once
+
+#include <array>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+
+#include "core/config.hpp"
+#include "core/types.hpp"
+#include "pipeline/appearance.hpp"
+#include "pipeline/blob.hpp"
+#include "pipeline/conspicuity.hpp"
+#include "pipeline/field.hpp"
+#include "pipeline/motion.hpp"
+#include "pipeline/swarm.hpp"
+
+namespace trailswarm {
+
+// Thrown by process() for a frame it cannot take (empty, not 8-bit BGR).
+class InputError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class Detector {
+ public:
+  // Throws ConfigError if the config is invalid.
+  explicit Detector(const Config& config);
+
+  // Processes one CV_8UC3 BGR frame of any size; frames of a sequence may differ in size.
+  // The result stays valid until the next process() or reset().
+  const FrameResult& process(const cv::Mat& bgr);
+
+  // Forgets the sequence: field, appearance model, motion history and frame counter.
+  void reset();
+
+  const Config& config() const { return config_; }
+  // The maps of the last processed frame (views into the detector's buffers).
+  DebugMaps debug_maps() const;
+  const AppearanceModel& appearance() const { return appearance_; }
+
+ private:
+  Config config_;
+  cv::Size processing_size_, map_size_;
+  ConspicuityStage conspicuity_;
+  AppearanceModel appearance_;
+  MotionEstimator motion_;
+  Swarm swarm_;
+  NeuralField field_;
+  BlobExtractor blobs_;
+  int frame_index_ = 0;
+
+  // per-frame buffers, allocated once
+  cv::Mat processing_, map_bgr_;
+  cv::Mat conspicuity_intensity_, conspicuity_colour_, backprojection_;
+  std::array<cv::Mat, 2> pheromone_;
+  cv::Mat warped_field_, saliency_, field_activation_;
+  FrameResult result_;
+};
+
+}  // namespace trailswarm

@@ -1,0 +1,33 @@
+// Stage E: the motion-compensated dynamic neural field (Amari 1977; spec section 5).
+// tau dU/dt = -U + k (w * f(U)) + g S + h_rest, w a difference of Gaussians, f = clamp to [0,1].
+#pragma once
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/config.hpp"
+
+namespace trailswarm {
+
+class NeuralField {
+ public:
+  NeuralField(const Config& config, int map_width, int map_height);
+
+  void reset();
+  // U <- U warped by h (previous -> current frame, map pixels); cells from outside become 0.
+  // The identity is an exact copy.
+  void warp(const cv::Matx33d& h);
+  // K Euler steps driven by the saliency map s (CV_32F, map size).
+  void update(const cv::Mat& s);
+  // F = f(U), CV_32F map size.
+  void activation(cv::Mat& f) const;
+  const cv::Mat& potential() const { return u_; }
+
+ private:
+  FieldConfig params_;
+  std::vector<float> excitation_taps_, inhibition_taps_;
+  cv::Mat u_, warped_, f_, excitation_, inhibition_, scratch_;
+};
+
+}  // namespace trailswarm
