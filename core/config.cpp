@@ -164,6 +164,10 @@ const std::vector<Row>& rows() {
         "conspicuity.normalisation", TS_FIELD(conspicuity.normalisation),
         {{Normalisation::kItti, "itti"}, {Normalisation::kMinMax, "minmax"}}, kProposed,
         "N(.): Itti's (1 - mean local maximum)^2 weighting, or plain min-max"));
+    t.push_back(enumeration<Opponency>(
+        "conspicuity.opponency", TS_FIELD(conspicuity.opponency),
+        {{Opponency::kItti, "itti"}, {Opponency::kContrast, "contrast"}}, kProposed,
+        "itti: |RG(c) + RG(s)| as Itti et al.; contrast: |RG(c) - RG(s)|, a true centre-surround"));
     t.push_back(number<float>("conspicuity.local_max_threshold",
                               TS_FIELD(conspicuity.local_max_threshold), 0.0f, 1.0f, kProposed,
                               "local maxima below this (after scaling to [0,1]) are ignored by N(.)"));

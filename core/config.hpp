@@ -19,6 +19,7 @@ class ConfigError : public std::runtime_error {
 
 enum class Model { kAdaptive, kBase };
 enum class Normalisation { kItti, kMinMax };
+enum class Opponency { kItti, kContrast };
 enum class ReferenceUpdate { kText, kPrinted };
 enum class BlobThreshold { kAbsolute, kRelative };
 
@@ -33,12 +34,13 @@ struct ConspicuityConfig {
   std::vector<int> centre_levels = {2, 3};
   std::vector<int> surround_deltas = {2, 3};
   Normalisation normalisation = Normalisation::kItti;
+  Opponency opponency = Opponency::kItti;
   float local_max_threshold = 0.1f;
 };
 
 struct SwarmConfig {
   int rounds = 100;           // n
-  int iterations = 120;       // eta
+  int iterations = 40;        // eta; the spec proposes 120, see docs/architecture.md
   int batch_size = 1;
   float lambda = 0.1f;
   float rho0 = 0.1f;
@@ -83,8 +85,8 @@ struct FieldConfig {
   float sigma_inhibition = 0.06f;
   float gain_inhibition = 1.5f;
   float coupling = 1.0f;
-  float input_gain = 1.0f;
-  float resting_level = 0.0f;
+  float input_gain = 5.0f;
+  float resting_level = -0.2f;
   float dt_over_tau = 0.15f;
   int steps = 4;
 };

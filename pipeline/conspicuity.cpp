@@ -54,9 +54,12 @@ void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& 
   intensity.setTo(0);
   colour.setTo(0);
   // I(c,s) = |I(c) - I(s)|; RG(c,s) = |(R-G)(c) - (G-R)(s)| = |RG(c) + RG(s)|, same for BY.
+  // Itti's opponent form responds to strongly coloured regions rather than colour contrast;
+  // the contrast variant uses |RG(c) - RG(s)|.
+  const float opponent_sign = params_.opponency == Opponency::kItti ? +1.0f : -1.0f;
   centre_surround_sum(intensity_, -1.0f, intensity);
-  centre_surround_sum(red_green_, +1.0f, colour);
-  centre_surround_sum(blue_yellow_, +1.0f, colour);
+  centre_surround_sum(red_green_, opponent_sign, colour);
+  centre_surround_sum(blue_yellow_, opponent_sign, colour);
   kernels::minmax_normalise(span(intensity));
   kernels::minmax_normalise(span(colour));
 }

@@ -11,9 +11,9 @@
 namespace trailswarm::demo {
 
 struct DemoOptions {
-  int frames = 240;            // sequence length
-  cv::Size size{640, 480};     // output frame size
-  std::uint32_t seed = 7;      // everything is deterministic from this
+  int frames = 240;         // sequence length
+  cv::Size size{640, 480};  // output frame size
+  std::uint32_t seed = 7;   // everything is deterministic from this
 };
 
 struct DemoFrame {
@@ -27,8 +27,8 @@ struct DemoFrame {
 class DemoSequence {
  public:
   explicit DemoSequence(const DemoOptions& options = {});
-  int size() const;                      // number of frames
-  DemoFrame frame(int index) const;      // 0 <= index < size(); throws std::out_of_range otherwise
+  int size() const;                  // number of frames
+  DemoFrame frame(int index) const;  // 0 <= index < size(); throws std::out_of_range otherwise
   const DemoOptions& options() const;
 
  private:

@@ -26,7 +26,7 @@ commands:
   demo    --out <dir> [--frames N] [--config F] [--seed N] [--threads N] [--no-video] [--force]
           Generates the embedded procedural trail sequence, runs on it as `run` does and
           prints the success rate against its ground truth (after a 20-frame warm-up).
-  config  --dump [--config F]
+  config  --dump [--config F] [--seed N]
           Prints the configuration (defaults, or F merged over them) as commented YAML.
 
 examples:
@@ -159,7 +159,7 @@ int command_demo(int argc, char** argv) {
 }
 
 int command_config(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, {"--config"}, {"--dump"});
+  const Arguments args = parse(argc, argv, {"--config", "--seed"}, {"--dump"});
   if (!args.has("--dump")) throw UsageError("config: nothing to do (did you mean --dump?)");
   std::cout << load_config(args).dump();
   return 0;

@@ -1,0 +1,210 @@
+// The trailswarm command line: outputs, exit codes and messages.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "core/config.hpp"
+#include "tests/test_data.hpp"
+
+namespace trailswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+CliResult cli(const std::string& args) {
+  const std::string command = std::string(TRAILSWARM_CLI) + " " + args + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return {-1, "popen failed"};
+  std::string output;
+  std::array<char, 4096> buffer;
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("trailswarm_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+std::vector<std::string> lines(const std::string& file) {
+  std::ifstream in(file);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+void write_text(const std::string& file, const std::string& text) { std::ofstream(file) << text; }
+
+TEST_F(CliTest, DemoWritesCsvVideoAndReportsSuccess) {
+  const CliResult r = cli("demo --frames 60 --out " + path("demo"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("demo: success"), std::string::npos) << r.output;
+  const auto rows = lines(path("demo/frames.csv"));
+  ASSERT_EQ(rows.size(), 61u);
+  EXPECT_EQ(rows[0].rfind("frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,ms_total", 0), 0u);
+  cv::VideoCapture video(path("demo/overlay.mp4"));
+  ASSERT_TRUE(video.isOpened());
+  cv::Mat frame;
+  ASSERT_TRUE(video.read(frame));
+  EXPECT_EQ(frame.size(), cv::Size(640, 480));
+  EXPECT_FALSE(fs::exists(path("demo/frames.partial.csv")));
+}
+
+TEST_F(CliTest, RunOnImageFolderAndOnVideoFile) {
+  // An image folder, written here so the test needs no external data; name order matters.
+  fs::create_directories(path("frames"));
+  const CliResult demo = cli("demo --frames 8 --out " + path("demo"));
+  ASSERT_EQ(demo.exit_code, 0) << demo.output;
+  cv::VideoCapture video(path("demo/overlay.mp4"));
+  cv::Mat frame;
+  for (int i = 0; video.read(frame); ++i) cv::imwrite(path("frames/f" + std::to_string(100 + i) + ".png"), frame);
+  const CliResult folder = cli("run --input " + path("frames") + " --out " + path("folder") + " --no-video");
+  ASSERT_EQ(folder.exit_code, 0) << folder.output;
+  EXPECT_EQ(lines(path("folder/frames.csv")).size(), 9u);
+  EXPECT_FALSE(fs::exists(path("folder/overlay.mp4")));
+
+  const CliResult from_video = cli("run --input " + path("demo/overlay.mp4") + " --out " + path("video") +
+                                   " --max-frames 5 --threads 1");
+  ASSERT_EQ(from_video.exit_code, 0) << from_video.output;
+  EXPECT_EQ(lines(path("video/frames.csv")).size(), 6u);
+  EXPECT_TRUE(fs::exists(path("video/overlay.mp4")));
+}
+
+TEST_F(CliTest, RunOnOrfdSequence) {
+  TRAILSWARM_REQUIRE_DATA("orfd_sequence");
+  const CliResult r = cli("run --input " + (testing_data::data_dir() / "orfd_sequence").string() +
+                          " --out " + path("orfd"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto rows = lines(path("orfd/frames.csv"));
+  ASSERT_EQ(rows.size(), 7u);
+  // cx, cy are in input pixels (1280x720): any found blob lies inside the frame
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    std::stringstream row(rows[i]);
+    std::string frame, found, cx, cy;
+    std::getline(row, frame, ',');
+    std::getline(row, found, ',');
+    std::getline(row, cx, ',');
+    std::getline(row, cy, ',');
+    if (found == "1") {
+      EXPECT_GE(std::stod(cx), 0);
+      EXPECT_LT(std::stod(cx), 1280);
+      EXPECT_LT(std::stod(cy), 720);
+    }
+  }
+}
+
+TEST_F(CliTest, SameSeedSameCsvAcrossRunsAndThreadCounts) {
+  ASSERT_EQ(cli("demo --frames 30 --no-video --threads 1 --out " + path("a")).exit_code, 0);
+  ASSERT_EQ(cli("demo --frames 30 --no-video --threads 2 --out " + path("b")).exit_code, 0);
+  const auto a = lines(path("a/frames.csv")), b = lines(path("b/frames.csv"));
+  ASSERT_EQ(a.size(), b.size());
+  auto deterministic = [](const std::string& row) {
+    std::size_t at = 0;
+    for (int comma = 0; comma < 9; ++comma) at = row.find(',', at) + 1;
+    return row.substr(0, at);
+  };
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(deterministic(a[i]), deterministic(b[i])) << i;
+}
+
+TEST_F(CliTest, ConfigDumpIsValidAndComplete) {
+  const CliResult r = cli("config --dump");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  write_text(path("dumped.yaml"), r.output);
+  EXPECT_EQ(Config::load(path("dumped.yaml")).dump(), Config{}.dump());
+  for (const ParamInfo& p : parameter_table()) {
+    const std::string name = p.key.substr(p.key.find('.') + 1);
+    EXPECT_NE(r.output.find(name + ":"), std::string::npos) << p.key;
+  }
+}
+
+TEST_F(CliTest, ConfigFileAndSeedAreApplied) {
+  write_text(path("c.yaml"), "swarm:\n  rounds: 7\n");
+  const CliResult r = cli("config --dump --seed 42 --config " + path("c.yaml"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("rounds: 7"), std::string::npos);
+  EXPECT_NE(r.output.find("seed: 42"), std::string::npos);
+}
+
+TEST_F(CliTest, BadInputsFailWithClearMessages) {
+  write_text(path("notes.mp4"), "this is text, not a video");
+  std::ofstream(path("empty.mp4")).close();
+  fs::create_directories(path("no_images"));
+  write_text(path("no_images/readme.txt"), "x");
+  fs::create_directories(path("grey"));
+  cv::imwrite(path("grey/a.png"), cv::Mat(40, 50, CV_8UC1, cv::Scalar(80)));
+  fs::create_directories(path("deep"));
+  cv::imwrite(path("deep/a.png"), cv::Mat(40, 50, CV_16UC3, cv::Scalar(900, 900, 900)));
+  fs::create_directories(path("corrupt"));
+  write_text(path("corrupt/a.png"), "not a png");
+  write_text(path("bad.yaml"), "swarm:\n  rounds: -3\n");
+  write_text(path("typo.yaml"), "swarm:\n  roundz: 3\n");
+
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"run --input " + path("missing") + " --out " + path("o"), "does not exist"},
+      {"run --input " + path("notes.mp4") + " --out " + path("o"), "cannot be opened as a video"},
+      {"run --input " + path("empty.mp4") + " --out " + path("o"), "empty (0 bytes)"},
+      {"run --input " + path("no_images") + " --out " + path("o"), "holds no images"},
+      {"run --input " + path("grey") + " --out " + path("o"), "1-channel"},
+      {"run --input " + path("deep") + " --out " + path("o"), "16-bit"},
+      {"run --input " + path("corrupt") + " --out " + path("o"), "cannot be decoded"},
+      {"run --input camera:x --out " + path("o"), "camera:N"},
+      {"demo --out " + path("o") + " --config " + path("bad.yaml"), "swarm.rounds"},
+      {"demo --out " + path("o") + " --config " + path("typo.yaml"), "swarm.roundz"},
+      {"demo --out " + path("o") + " --config " + path("nope.yaml"), "cannot be opened"},
+      {"demo --out " + path("o") + " --threads 0", "--threads"},
+      {"demo --out " + path("o") + " --frames ten", "--frames"},
+      {"run --out " + path("o"), "--input"},
+      {"demo --out " + path("o") + " --bogus", "unknown option"},
+      {"fly", "unknown command"},
+  };
+  for (const auto& c : cases) {
+    const CliResult r = cli(c.args);
+    EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_FALSE(fs::exists(path("o/frames.csv"))) << c.args;
+    EXPECT_FALSE(fs::exists(path("o/frames.partial.csv"))) << c.args;
+  }
+}
+
+TEST_F(CliTest, ExistingResultsAreNotOverwrittenWithoutForce) {
+  ASSERT_EQ(cli("demo --frames 3 --no-video --out " + path("o")).exit_code, 0);
+  write_text(path("o/frames.csv"), "precious");
+  const CliResult refused = cli("demo --frames 3 --no-video --out " + path("o"));
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.output.find("--force"), std::string::npos) << refused.output;
+  EXPECT_EQ(lines(path("o/frames.csv")), std::vector<std::string>{"precious"});
+  ASSERT_EQ(cli("demo --frames 3 --no-video --force --out " + path("o")).exit_code, 0);
+  EXPECT_EQ(lines(path("o/frames.csv")).size(), 4u);
+}
+
+TEST_F(CliTest, HelpListsTheCommands) {
+  const CliResult r = cli("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* word : {"run", "demo", "config", "--input", "--max-frames"})
+    EXPECT_NE(r.output.find(word), std::string::npos) << word;
+}
+
+}  // namespace
+}  // namespace trailswarm

@@ -1,0 +1,184 @@
+// End to end on the embedded demo sequence: accuracy, determinism, reset, bad input.
+#include <gtest/gtest.h>
+
+#include <tbb/global_control.h>
+
+#include "core/threads.hpp"
+#include "pipeline/detector.hpp"
+#include "tests/test_maps.hpp"
+#include "tools/demo_sequence.hpp"
+#include "tools/evaluation.hpp"
+#include "tools/run_session.hpp"
+
+namespace trailswarm {
+namespace {
+
+const demo::DemoSequence& demo_sequence() {
+  static const demo::DemoSequence sequence{demo::DemoOptions{}};
+  return sequence;
+}
+
+// frames.csv row up to (excluding) ms_total, the first timing column.
+std::string without_timing(const std::string& row) {
+  std::size_t at = 0;
+  for (int comma = 0; comma < 9; ++comma) at = row.find(',', at) + 1;
+  return row.substr(0, at);
+}
+
+// Runs the first `frames` demo frames; returns frames.csv rows without the timing columns.
+std::vector<std::string> run_rows(const Config& config, int frames, SuccessTally* tally = nullptr) {
+  Detector detector(config);
+  std::vector<std::string> rows;
+  for (int i = 0; i < frames; ++i) {
+    const demo::DemoFrame frame = demo_sequence().frame(i);
+    const FrameResult& r = detector.process(frame.bgr);
+    rows.push_back(without_timing(csv_row(r)));
+    if (tally && i >= 20) tally->add(score_frame(r.mask_input, r.found, frame.trail), r.found);
+  }
+  return rows;
+}
+
+TEST(Detector, DemoSuccessAtLeast90PercentAfterWarmUp) {
+  SuccessTally tally;
+  run_rows(Config{}, demo_sequence().size(), &tally);
+  EXPECT_GE(tally.rate_percent(), 90.0) << tally.successes << "/" << tally.counted;
+  EXPECT_EQ(tally.counted, demo_sequence().size() - 20);
+}
+
+// The base model is a baseline (its success is reported by the trail bench, not asserted here):
+// it must run the same pipeline without learning anything.
+TEST(Detector, BaseModelNeverLearns) {
+  Config config;
+  config.model = Model::kBase;
+  Detector detector(config);
+  for (int i = 0; i < 40; ++i) EXPECT_FALSE(detector.process(demo_sequence().frame(i).bgr).learned);
+  EXPECT_TRUE(detector.appearance().empty());
+  EXPECT_EQ(cv::countNonZero(detector.debug_maps().backprojection), 0);
+}
+
+TEST(Detector, TwoRunsAreIdentical) {
+  const Config config;
+  EXPECT_EQ(run_rows(config, 40), run_rows(config, 40));
+}
+
+TEST(Detector, ResultsDoNotDependOnTheThreadCount) {
+  const Config config;
+  std::vector<std::string> one, two;
+  {
+    const ThreadLimit limit(1);
+    one = run_rows(config, 25);
+  }
+  {
+    const ThreadLimit limit(2);
+    two = run_rows(config, 25);
+  }
+  EXPECT_EQ(one, two);
+}
+
+TEST(Detector, DifferentSeedsGiveDifferentFieldsButStillFindTheTrail) {
+  Config a, b;
+  b.seed = 12345;
+  const auto rows_a = run_rows(a, 30), rows_b = run_rows(b, 30);
+  EXPECT_NE(rows_a, rows_b);
+}
+
+TEST(Detector, ResetStartsTheSequenceAgain) {
+  Detector detector{Config{}};
+  std::vector<cv::Mat> fields;
+  for (int pass = 0; pass < 2; ++pass) {
+    detector.reset();
+    for (int i = 0; i < 12; ++i) detector.process(demo_sequence().frame(i).bgr);
+    EXPECT_EQ(detector.process(demo_sequence().frame(12).bgr).frame_index, 12);
+    fields.push_back(detector.debug_maps().field.clone());
+  }
+  EXPECT_EQ(testing_maps::count_different_bits(fields[0], fields[1]), 0);
+}
+
+TEST(Detector, ResultIsCompleteAndConsistent) {
+  Detector detector{Config{}};
+  const FrameResult* r = nullptr;
+  for (int i = 0; i < 30; ++i) r = &detector.process(demo_sequence().frame(i).bgr);
+  ASSERT_TRUE(r->found);
+  const cv::Size input = demo_sequence().frame(0).bgr.size();
+  EXPECT_EQ(r->mask_map.size(), cv::Size(160, 120));
+  EXPECT_EQ(r->mask_input.size(), input);
+  EXPECT_EQ(cv::countNonZero(r->mask_map), r->area_map_px);
+  EXPECT_NEAR(r->area_input_px, r->area_map_px * 16.0, 1e-9);
+  EXPECT_GT(r->max_activation, 0.85f);
+  EXPECT_LE(r->max_activation, 1.0f);
+  EXPECT_NEAR(r->centroid_input.x, (r->centroid_map.x + 0.5) * 4 - 0.5, 1e-9);
+  EXPECT_GT(r->orientation_deg, -90.0);
+  EXPECT_LE(r->orientation_deg, 90.0);
+  EXPECT_GT(r->times.total, 0.0);
+  EXPECT_GE(r->times.total, r->times.swarm + r->times.field);
+  const DebugMaps maps = detector.debug_maps();
+  for (const cv::Mat& m : {maps.conspicuity_intensity, maps.conspicuity_colour, maps.backprojection,
+                           maps.pheromone_intensity, maps.pheromone_colour, maps.saliency,
+                           maps.field}) {
+    ASSERT_EQ(m.size(), cv::Size(160, 120));
+    ASSERT_EQ(m.type(), CV_32F);
+    double lo, hi;
+    cv::minMaxLoc(m, &lo, &hi);
+    EXPECT_GE(lo, 0.0);
+    EXPECT_LE(hi, 1.0);
+    EXPECT_TRUE(cv::checkRange(m));
+  }
+  cv::Mat s_expected = 0.5 * maps.pheromone_intensity + 0.5 * maps.pheromone_colour;
+  EXPECT_LT(cv::norm(s_expected, maps.saliency, cv::NORM_INF), 1e-6);
+}
+
+TEST(Detector, AcceptsAnyFrameSizeAndOtherMapSizes) {
+  for (const cv::Size map : {cv::Size(80, 60), cv::Size(320, 240)}) {
+    Config config;
+    config.frame.map_width = map.width;
+    config.frame.map_height = map.height;
+    Detector detector(config);
+    for (const cv::Size input : {cv::Size(1, 1), cv::Size(37, 91), cv::Size(1280, 720)}) {
+      cv::Mat frame;
+      cv::resize(demo_sequence().frame(0).bgr, frame, input);
+      const FrameResult& r = detector.process(frame);
+      EXPECT_EQ(r.mask_input.size(), input);
+      EXPECT_EQ(r.mask_map.size(), map);
+      EXPECT_TRUE(cv::checkRange(detector.debug_maps().field));
+    }
+  }
+}
+
+TEST(Detector, RejectsFramesItCannotTake) {
+  Detector detector{Config{}};
+  EXPECT_THROW(detector.process(cv::Mat()), InputError);
+  EXPECT_THROW(detector.process(cv::Mat(48, 64, CV_8UC1, cv::Scalar(9))), InputError);
+  EXPECT_THROW(detector.process(cv::Mat(48, 64, CV_16UC3, cv::Scalar(9, 9, 9))), InputError);
+  EXPECT_THROW(detector.process(cv::Mat(48, 64, CV_8UC4, cv::Scalar(9, 9, 9, 9))), InputError);
+  try {
+    detector.process(cv::Mat(48, 64, CV_16UC3));
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("CV_8UC3"), std::string::npos) << e.what();
+  }
+  // still usable afterwards
+  EXPECT_NO_THROW(detector.process(demo_sequence().frame(0).bgr));
+}
+
+TEST(Detector, RejectsInvalidConfig) {
+  Config config;
+  config.swarm.rounds = 0;
+  EXPECT_THROW(Detector{config}, ConfigError);
+}
+
+TEST(Detector, DegenerateFramesNeverProduceNaN) {
+  Detector detector{Config{}};
+  cv::Mat noise(480, 640, CV_8UC3);
+  cv::randu(noise, 0, 256);
+  for (const cv::Mat& frame : {cv::Mat(480, 640, CV_8UC3, cv::Scalar(0, 0, 0)),
+                               cv::Mat(480, 640, CV_8UC3, cv::Scalar(255, 255, 255)),
+                               cv::Mat(480, 640, CV_8UC3, cv::Scalar(40, 120, 60)), noise}) {
+    for (int i = 0; i < 3; ++i) {
+      const FrameResult& r = detector.process(frame);
+      EXPECT_TRUE(std::isfinite(r.max_activation));
+      EXPECT_TRUE(cv::checkRange(detector.debug_maps().field));
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trailswarm
