@@ -39,7 +39,8 @@ void BM_Swarm(benchmark::State& state) {
   Detector& d = warmed_detector();
   const DebugMaps maps = d.debug_maps();
   const SwarmFrame frame{{view(maps.conspicuity_intensity), view(maps.conspicuity_colour)},
-                         view(maps.backprojection), 40};
+                         view(maps.backprojection),
+                         40};
   cv::Mat start = maps.field * config.swarm.lambda;
   std::array<cv::Mat, 2> p = {start.clone(), start.clone()};
   Swarm swarm(config, start.cols, start.rows);

@@ -110,8 +110,8 @@ Row boolean(std::string key, Access access, const char* tag, const char* desc) {
 
 template <typename Access>
 Row int_list(std::string key, Access access, int lo, int hi, const char* tag, const char* desc) {
-  const std::string range = "1 to 8 integers in [" + std::to_string(lo) + ", " +
-                            std::to_string(hi) + "]";
+  const std::string range =
+      "1 to 8 integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   return Row{{key, "int list", range, tag, desc,
               [access](const Config& c) {
                 std::string s = "[";
@@ -129,11 +129,15 @@ Row int_list(std::string key, Access access, int lo, int hi, const char* tag, co
                const auto& values = access(const_cast<Config&>(c));
                if (values.empty() || values.size() > 8) fail(key, "expected " + range);
                for (int v : values)
-                 if (v < lo || v > hi) fail(key, "value " + std::to_string(v) + " outside " + range);
+                 if (v < lo || v > hi)
+                   fail(key, "value " + std::to_string(v) + " outside " + range);
              }};
 }
 
-#define TS_FIELD(expr) [](Config& c) -> auto& { return c.expr; }
+#define TS_FIELD(expr)      \
+  [](Config & c) -> auto& { \
+    return c.expr;          \
+  }
 
 const std::vector<Row>& rows() {
   static const std::vector<Row> table = [] {
@@ -168,9 +172,9 @@ const std::vector<Row>& rows() {
         "conspicuity.opponency", TS_FIELD(conspicuity.opponency),
         {{Opponency::kItti, "itti"}, {Opponency::kContrast, "contrast"}}, kProposed,
         "itti: |RG(c) + RG(s)| as Itti et al.; contrast: |RG(c) - RG(s)|, a true centre-surround"));
-    t.push_back(number<float>("conspicuity.local_max_threshold",
-                              TS_FIELD(conspicuity.local_max_threshold), 0.0f, 1.0f, kProposed,
-                              "local maxima below this (after scaling to [0,1]) are ignored by N(.)"));
+    t.push_back(number<float>(
+        "conspicuity.local_max_threshold", TS_FIELD(conspicuity.local_max_threshold), 0.0f, 1.0f,
+        kProposed, "local maxima below this (after scaling to [0,1]) are ignored by N(.)"));
     // swarm
     t.push_back(number<int>("swarm.rounds", TS_FIELD(swarm.rounds), 1, 100000, kProposed,
                             "n: rounds per frame, each creating one p-ant per feature"));
@@ -191,7 +195,8 @@ const std::vector<Row>& rows() {
     t.push_back(number<float>("swarm.creation_rows", TS_FIELD(swarm.creation_rows), 0.0f, 1.0f,
                               kPaper, "p-ants start within this fraction of h from the bottom"));
     t.push_back(number<int>("swarm.max_rejections", TS_FIELD(swarm.max_rejections), 1, 1000000,
-                            kProposed, "rejected creation draws before the last candidate is taken"));
+                            kProposed,
+                            "rejected creation draws before the last candidate is taken"));
     t.push_back(number<int>("swarm.field_step", TS_FIELD(swarm.field_step), 1, 16, kProposed,
                             "receptive-field step scale, pixels per step"));
     t.push_back(number<float>("swarm.alpha_greedy", TS_FIELD(swarm.alpha_greedy), 0.0f, 100.0f,
@@ -221,7 +226,8 @@ const std::vector<Row>& rows() {
                               "fraction of the deposit also laid on the other feature's map"));
     // bootstrap
     t.push_back(number<float>("bootstrap.band_initial", TS_FIELD(bootstrap.band_initial), 0.0f,
-                              1.0f, kPaper, "creation band width at the first frame, fraction of w"));
+                              1.0f, kPaper,
+                              "creation band width at the first frame, fraction of w"));
     t.push_back(number<float>("bootstrap.band_growth", TS_FIELD(bootstrap.band_growth), 0.0f, 1.0f,
                               kPaper, "creation band growth per frame, fraction of w"));
     // motion
@@ -229,14 +235,14 @@ const std::vector<Row>& rows() {
                         "estimate inter-frame motion; false uses the identity"));
     t.push_back(number<float>("motion.scale", TS_FIELD(motion.scale), 0.1f, 1.0f, kProposed,
                               "motion is estimated on the grey frame scaled by this"));
-    t.push_back(number<int>("motion.max_corners", TS_FIELD(motion.max_corners), 8, 10000,
-                            kProposed, "corners tracked by pyramidal Lucas-Kanade"));
-    t.push_back(number<float>("motion.corner_quality", TS_FIELD(motion.corner_quality), 1e-4f,
-                              1.0f, kProposed, "minimum corner quality (Shi-Tomasi), relative"));
+    t.push_back(number<int>("motion.max_corners", TS_FIELD(motion.max_corners), 8, 10000, kProposed,
+                            "corners tracked by pyramidal Lucas-Kanade"));
+    t.push_back(number<float>("motion.corner_quality", TS_FIELD(motion.corner_quality), 1e-4f, 1.0f,
+                              kProposed, "minimum corner quality (Shi-Tomasi), relative"));
     t.push_back(number<float>("motion.corner_min_distance", TS_FIELD(motion.corner_min_distance),
                               1.0f, 100.0f, kProposed, "minimum distance between corners, pixels"));
-    t.push_back(number<int>("motion.min_inliers", TS_FIELD(motion.min_inliers), 4, 10000,
-                            kProposed, "fewer RANSAC inliers than this is a motion failure"));
+    t.push_back(number<int>("motion.min_inliers", TS_FIELD(motion.min_inliers), 4, 10000, kProposed,
+                            "fewer RANSAC inliers than this is a motion failure"));
     t.push_back(number<float>("motion.ransac_threshold", TS_FIELD(motion.ransac_threshold), 0.1f,
                               50.0f, kProposed, "RANSAC reprojection threshold, pixels"));
     // field
@@ -266,7 +272,8 @@ const std::vector<Row>& rows() {
         {{ReferenceUpdate::kText, "text"}, {ReferenceUpdate::kPrinted, "printed"}}, kProposed,
         "text: h_ref <- (1-Theta) h_ref + Theta h; printed: Eq. 5 as printed"));
     t.push_back(number<float>("appearance.gate_width", TS_FIELD(appearance.gate_width), 0.0f, 1.0f,
-                              kPaper, "learn only when the blob centroid is within this * w of centre"));
+                              kPaper,
+                              "learn only when the blob centroid is within this * w of centre"));
     // output
     t.push_back(number<float>("output.threshold", TS_FIELD(output.threshold), 0.0f, 1.0f, kPaper,
                               "trail blob: field activity above this"));
@@ -335,10 +342,11 @@ void Config::validate() const {
     for (int d : conspicuity.surround_deltas) deepest = std::max(deepest, c + d);
   const int smallest = std::min(frame.processing_width, frame.processing_height);
   if ((smallest >> deepest) < 1)
-    throw ConfigError("config keys 'conspicuity.centre_levels'/'conspicuity.surround_deltas': "
-                      "deepest surround level " + std::to_string(deepest) +
-                      " is smaller than one pixel for a " + std::to_string(smallest) +
-                      "-pixel processing frame");
+    throw ConfigError(
+        "config keys 'conspicuity.centre_levels'/'conspicuity.surround_deltas': "
+        "deepest surround level " +
+        std::to_string(deepest) + " is smaller than one pixel for a " + std::to_string(smallest) +
+        "-pixel processing frame");
 }
 
 Config Config::parse(const std::string& text, const std::string& format) {
@@ -362,9 +370,12 @@ Config Config::load(const std::string& path) {
   std::string format;
   const auto dot = path.find_last_of('.');
   const std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
-  if (ext == "yaml" || ext == "yml") format = "yaml";
-  else if (ext == "json") format = "json";
-  else throw ConfigError("config file '" + path + "': expected a .yaml, .yml or .json file");
+  if (ext == "yaml" || ext == "yml")
+    format = "yaml";
+  else if (ext == "json")
+    format = "json";
+  else
+    throw ConfigError("config file '" + path + "': expected a .yaml, .yml or .json file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("config file '" + path + "': cannot be opened");
   std::stringstream buffer;

@@ -39,17 +39,17 @@ struct ConspicuityConfig {
 };
 
 struct SwarmConfig {
-  int rounds = 100;           // n
-  int iterations = 40;        // eta; the spec proposes 120, see docs/architecture.md
+  int rounds = 100;     // n
+  int iterations = 40;  // eta; the spec proposes 120, see docs/architecture.md
   int batch_size = 1;
   float lambda = 0.1f;
   float rho0 = 0.1f;
   float rho_final = 0.9f;
-  float window_width = 0.1f;   // delta_w / w
-  float window_height = 0.05f; // delta_h / h
-  float creation_rows = 0.1f;  // z in [0, creation_rows * h]
+  float window_width = 0.1f;    // delta_w / w
+  float window_height = 0.05f;  // delta_h / h
+  float creation_rows = 0.1f;   // z in [0, creation_rows * h]
   int max_rejections = 1000;
-  int field_step = 1;          // receptive-field pixels per step
+  int field_step = 1;  // receptive-field pixels per step
   float alpha_greedy = 1.0f;
   float alpha_track = 0.5f;
   float alpha_centre = 1.0f;
@@ -129,11 +129,11 @@ struct Config {
 
 // One row of the parameter table: used by load/dump/validate and by docs generation.
 struct ParamInfo {
-  std::string key;          // "swarm.rounds"
-  std::string type;         // "int", "float", "bool", "enum", "int list"
-  std::string range;        // human-readable allowed range
-  std::string tag;          // "paper" or "proposed" or "engine"
-  std::string description;  // one line
+  std::string key;                                // "swarm.rounds"
+  std::string type;                               // "int", "float", "bool", "enum", "int list"
+  std::string range;                              // human-readable allowed range
+  std::string tag;                                // "paper" or "proposed" or "engine"
+  std::string description;                        // one line
   std::function<std::string(const Config&)> get;  // value as YAML text
 };
 const std::vector<ParamInfo>& parameter_table();

@@ -11,8 +11,7 @@ struct ThreadLimit::Control {
 };
 
 ThreadLimit::ThreadLimit(int threads) {
-  if (threads > 0)
-    control_ = std::make_unique<Control>(static_cast<std::size_t>(threads));
+  if (threads > 0) control_ = std::make_unique<Control>(static_cast<std::size_t>(threads));
 }
 
 ThreadLimit::~ThreadLimit() = default;

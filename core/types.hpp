@@ -20,21 +20,21 @@ struct StageTimes {
 };
 
 struct FrameResult {
-  int frame_index = 0;  // 0-based since construction or reset()
-  bool found = false;   // a blob of F above the threshold exists
-  cv::Mat mask_map;     // CV_8U, map size, 255 inside the blob
-  cv::Mat mask_input;   // CV_8U, input size, 255 inside the blob
+  int frame_index = 0;                 // 0-based since construction or reset()
+  bool found = false;                  // a blob of F above the threshold exists
+  cv::Mat mask_map;                    // CV_8U, map size, 255 inside the blob
+  cv::Mat mask_input;                  // CV_8U, input size, 255 inside the blob
   cv::Point2d centroid_map{-1, -1};    // map pixels (x = column, y = row)
   cv::Point2d centroid_input{-1, -1};  // input-frame pixels
   // Principal axis of the blob in input-frame pixels, degrees in (-90, 90]: 0 = straight up the
   // image, positive when its far (upper) end leans to the right.
   double orientation_deg = 0;
-  int area_map_px = 0;     // blob pixels at map size
-  double area_input_px = 0;  // blob area scaled to input-frame pixels
-  float max_activation = 0;  // max of F
+  int area_map_px = 0;                          // blob pixels at map size
+  double area_input_px = 0;                     // blob area scaled to input-frame pixels
+  float max_activation = 0;                     // max of F
   cv::Matx33d homography = cv::Matx33d::eye();  // H_{t-1 -> t} in map coordinates
-  bool motion_ok = true;     // false: estimation failed and the identity was used
-  bool learned = false;      // the learning gate opened and h_ref was updated
+  bool motion_ok = true;  // false: estimation failed and the identity was used
+  bool learned = false;   // the learning gate opened and h_ref was updated
   StageTimes times;
 };
 

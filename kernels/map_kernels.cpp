@@ -11,11 +11,12 @@ int max_channel_sum(const std::uint8_t* bgr, int n) {
   return best;
 }
 
-void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity,
-                   float* rg, float* by) {
+void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,
+                   float* by) {
   constexpr float kInv255 = 1.0f / 255.0f;
   for (int i = 0; i < n; ++i) {
-    const float b = bgr[3 * i] * kInv255, g = bgr[3 * i + 1] * kInv255, r = bgr[3 * i + 2] * kInv255;
+    const float b = bgr[3 * i] * kInv255, g = bgr[3 * i + 1] * kInv255,
+                r = bgr[3 * i + 2] * kInv255;
     const float I = (r + g + b) / 3.0f;
     intensity[i] = I;
     if (I > colour_floor) {
@@ -46,11 +47,13 @@ void minmax_normalise(MapSpan map) {
       hi = std::max(hi, row[x]);
     }
   }
+  // Maps are O(1); a smaller spread is rounding noise (pyrDown of a constant is not exactly
+  // constant), which must not be blown up to a full-range map.
+  constexpr float kNoiseRange = 1e-5f;
   const float range = hi - lo;
-  const float inv = range > 0 ? 1.0f / range : 0.0f;
   for (int y = 0; y < map.height; ++y) {
     float* row = map.row(y);
-    for (int x = 0; x < map.width; ++x) row[x] = (row[x] - lo) * inv;
+    for (int x = 0; x < map.width; ++x) row[x] = range > kNoiseRange ? (row[x] - lo) / range : 0.0f;
   }
 }
 
@@ -63,13 +66,19 @@ float itti_weight(MapView map, float threshold) {
     for (int x = 0; x < map.width; ++x) {
       const float v = map.at(x, y);
       if (v <= threshold) continue;
+      // A plateau counts once: strictly above the neighbours before it in raster order, at
+      // least equal to those after it.
       bool is_max = true;
       for (int dy = -1; dy <= 1 && is_max; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          if ((dx || dy) && map.contains(x + dx, y + dy) && map.at(x + dx, y + dy) > v) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if ((!dx && !dy) || !map.contains(x + dx, y + dy)) continue;
+          const float n = map.at(x + dx, y + dy);
+          const bool before = dy < 0 || (dy == 0 && dx < 0);
+          if (before ? n >= v : n > v) {
             is_max = false;
             break;
           }
+        }
       if (!is_max) continue;
       sum += v;
       ++count;

@@ -14,18 +14,19 @@ int max_channel_sum(const std::uint8_t* bgr, int n);
 // Itti's intensity and opponent channels from one 8-bit BGR row of n pixels:
 // I = (r+g+b)/3; where I > colour_floor, r,g,b are divided by I (else 0);
 // RG = R - G and BY = B - Y with R,G,B,Y clamped at 0 (Itti et al. 1998).
-void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity,
-                   float* rg, float* by);
+void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,
+                   float* by);
 
 // out = |centre + sign * surround| (sign -1 for intensity, +1 for the opponent pairs, since
 // (R-G)(c) - (G-R)(s) = RG(c) + RG(s)).
 void centre_surround(const float* centre, const float* surround, float sign, float* out, int n);
 
-// Scales the map to [0,1] in place; a constant map becomes all zeros.
+// Scales the map to [0,1] in place; a constant map (spread under 1e-5) becomes all zeros.
 void minmax_normalise(MapSpan map);
 
 // Itti's N(.) weight (1 - m)^2, m = mean of the local maxima (8-neighbourhood, value above
-// threshold) other than the global maximum. The map must already be scaled to [0,1].
+// threshold, a plateau counted once) other than the global maximum. The map must already be scaled
+// to [0,1].
 float itti_weight(MapView map, float threshold);
 
 // dst += weight * src

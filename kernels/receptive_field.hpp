@@ -17,16 +17,26 @@ struct Offset {
 
 // Pixels 1..12 of the receptive fields at unit step: 1-5 the neighbours not behind the p-ant,
 // 6-10 two steps away in the same directions, 11-12 three steps left and right.
-inline constexpr std::array<Offset, 12> kFieldPixel = {{{-1, 0}, {-1, -1}, {0, -1}, {1, -1},
-                                                        {1, 0}, {-2, 0}, {-2, -2}, {0, -2},
-                                                        {2, -2}, {2, 0}, {-3, 0}, {3, 0}}};
+inline constexpr std::array<Offset, 12> kFieldPixel = {{{-1, 0},
+                                                        {-1, -1},
+                                                        {0, -1},
+                                                        {1, -1},
+                                                        {1, 0},
+                                                        {-2, 0},
+                                                        {-2, -2},
+                                                        {0, -2},
+                                                        {2, -2},
+                                                        {2, 0},
+                                                        {-3, 0},
+                                                        {3, 0}}};
 
 // Pixel indices (0-based) of R1..R5 = {1,6,11}, {2,7}, {3,8}, {4,9}, {5,10,12}; -1 pads.
 inline constexpr std::array<std::array<int, 3>, kActions> kFieldMembers = {
     {{0, 5, 10}, {1, 6, -1}, {2, 7, -1}, {3, 8, -1}, {4, 9, 11}}};
 
 // Where each action moves the p-ant (one pixel), and its lateral displacement.
-inline constexpr std::array<Offset, kActions> kMove = {{{-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0}}};
+inline constexpr std::array<Offset, kActions> kMove = {
+    {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0}}};
 
 // Mean of the field's in-map pixels, summed in member order; 0 when all lie outside.
 inline float field_mean(MapView map, int x, int y, int step, int action) {

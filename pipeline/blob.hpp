@@ -10,8 +10,8 @@ namespace trailswarm {
 
 struct Blob {
   bool found = false;
-  int area = 0;              // pixels
-  double cx = -1, cy = -1;   // centroid, map pixels
+  int area = 0;                         // pixels
+  double cx = -1, cy = -1;              // centroid, map pixels
   double mu20 = 0, mu02 = 0, mu11 = 0;  // central second moments (per pixel)
 };
 

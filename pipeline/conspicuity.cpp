@@ -10,8 +10,7 @@
 namespace trailswarm {
 
 ConspicuityStage::ConspicuityStage(const Config& config)
-    : params_(config.conspicuity),
-      map_size_(config.frame.map_width, config.frame.map_height) {
+    : params_(config.conspicuity), map_size_(config.frame.map_width, config.frame.map_height) {
   int deepest = 0;
   for (int c : params_.centre_levels)
     for (int d : params_.surround_deltas) deepest = std::max(deepest, c + d);
@@ -78,8 +77,7 @@ void ConspicuityStage::centre_surround_sum(const std::vector<cv::Mat>& pyramid, 
       const float weight = params_.normalisation == Normalisation::kItti
                                ? kernels::itti_weight(view(diff), params_.local_max_threshold)
                                : 1.0f;
-      const int interpolation =
-          diff.cols > map_size_.width ? cv::INTER_AREA : cv::INTER_LINEAR;
+      const int interpolation = diff.cols > map_size_.width ? cv::INTER_AREA : cv::INTER_LINEAR;
       cv::resize(diff, at_map_size_, map_size_, 0, 0, interpolation);
       kernels::accumulate_scaled(view(at_map_size_), weight, span(out));
     }

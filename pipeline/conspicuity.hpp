@@ -23,7 +23,7 @@ class ConspicuityStage {
 
   ConspicuityConfig params_;
   cv::Size map_size_;
-  int levels_;  // pyramid levels 0..levels_-1
+  int levels_;                                                // pyramid levels 0..levels_-1
   std::vector<cv::Mat> intensity_, red_green_, blue_yellow_;  // Gaussian pyramids
   std::vector<cv::Mat> upsampled_, difference_;               // per centre level scratch
   cv::Mat at_map_size_;

@@ -2,8 +2,8 @@
 
 #include <chrono>
 
-#include <opencv2/imgproc.hpp>
 #include <tbb/parallel_invoke.h>
+#include <opencv2/imgproc.hpp>
 
 #include "core/map.hpp"
 #include "kernels/map_kernels.hpp"
@@ -43,9 +43,9 @@ Detector::Detector(const Config& config)
       swarm_(config, map_size_.width, map_size_.height),
       field_(config, map_size_.width, map_size_.height),
       blobs_(map_size_.width, map_size_.height) {
-  for (cv::Mat* m : {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_,
-                     &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_,
-                     &field_activation_})
+  for (cv::Mat* m :
+       {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_, &pheromone_[0],
+        &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
     m->create(map_size_, CV_32F);
   reset();
 }
@@ -55,9 +55,9 @@ void Detector::reset() {
   field_.reset();
   appearance_.reset();
   motion_.reset();
-  for (cv::Mat* m : {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_,
-                     &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_,
-                     &field_activation_})
+  for (cv::Mat* m :
+       {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_, &pheromone_[0],
+        &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
     m->setTo(0);
   result_ = FrameResult{};
 }
@@ -131,8 +131,9 @@ const FrameResult& Detector::process(const cv::Mat& bgr) {
   r.area_map_px = blob.area;
   r.area_input_px = blob.area * sx * sy;
   r.centroid_map = {blob.cx, blob.cy};
-  r.centroid_input = blob.found ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
-                                : cv::Point2d(-1, -1);
+  r.centroid_input = blob.found
+                         ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
+                         : cv::Point2d(-1, -1);
   r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
   cv::resize(r.mask_map, r.mask_input, bgr.size(), 0, 0, cv::INTER_NEAREST);
   r.times.output = elapsed_ms(t);
@@ -150,7 +151,7 @@ const FrameResult& Detector::process(const cv::Mat& bgr) {
 }
 
 DebugMaps Detector::debug_maps() const {
-  return {conspicuity_intensity_, conspicuity_colour_, backprojection_, pheromone_[0],
+  return {conspicuity_intensity_, conspicuity_colour_, backprojection_,  pheromone_[0],
           pheromone_[1],          saliency_,           field_activation_};
 }
 

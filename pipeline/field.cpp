@@ -17,7 +17,9 @@ NeuralField::NeuralField(const Config& config, int map_width, int map_height)
   reset();
 }
 
-void NeuralField::reset() { u_.setTo(0); }
+void NeuralField::reset() {
+  u_.setTo(0);
+}
 
 void NeuralField::warp(const cv::Matx33d& h) {
   if (h == cv::Matx33d::eye()) return;

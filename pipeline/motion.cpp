@@ -29,13 +29,16 @@ bool plausible(const cv::Matx33d& h, cv::Size size) {
 
 MotionEstimator::MotionEstimator(const Config& config) : params_(config.motion) {
   const cv::Size processing(config.frame.processing_width, config.frame.processing_height);
-  grey_size_ = cv::Size(std::max(16, static_cast<int>(std::lround(processing.width * params_.scale))),
-                        std::max(16, static_cast<int>(std::lround(processing.height * params_.scale))));
+  grey_size_ =
+      cv::Size(std::max(16, static_cast<int>(std::lround(processing.width * params_.scale))),
+               std::max(16, static_cast<int>(std::lround(processing.height * params_.scale))));
   to_processing_ = {static_cast<double>(processing.width) / grey_size_.width,
                     static_cast<double>(processing.height) / grey_size_.height};
 }
 
-void MotionEstimator::reset() { has_previous_ = false; }
+void MotionEstimator::reset() {
+  has_previous_ = false;
+}
 
 MotionEstimate MotionEstimator::estimate(const cv::Mat& bgr) {
   MotionEstimate result;

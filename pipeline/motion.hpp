@@ -12,7 +12,7 @@ namespace trailswarm {
 
 struct MotionEstimate {
   cv::Matx33d homography = cv::Matx33d::eye();  // previous -> current, processing pixels
-  bool ok = true;    // false: estimation failed and the identity is reported
+  bool ok = true;  // false: estimation failed and the identity is reported
   int inliers = 0;
 };
 

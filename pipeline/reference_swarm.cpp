@@ -13,11 +13,13 @@ struct Pixel {
 };
 
 // Receptive-field pixels 1..12 at unit step (spec 4.4) and the fields R1..R5.
-const Pixel kOffsets[12] = {{-1, 0}, {-1, -1}, {0, -1}, {1, -1}, {1, 0},  {-2, 0},
-                            {-2, -2}, {0, -2}, {2, -2}, {2, 0}, {-3, 0}, {3, 0}};
+const Pixel kOffsets[12] = {{-1, 0},  {-1, -1}, {0, -1}, {1, -1}, {1, 0},  {-2, 0},
+                            {-2, -2}, {0, -2},  {2, -2}, {2, 0},  {-3, 0}, {3, 0}};
 const std::vector<std::vector<int>> kFields = {{1, 6, 11}, {2, 7}, {3, 8}, {4, 9}, {5, 10, 12}};
 
-bool inside(MapView map, Pixel p) { return p.x >= 0 && p.x < map.width && p.y >= 0 && p.y < map.height; }
+bool inside(MapView map, Pixel p) {
+  return p.x >= 0 && p.x < map.width && p.y >= 0 && p.y < map.height;
+}
 
 // C^m(R_a) or P^m(R_a): mean over the field's pixels inside the map, 0 if none is.
 float field_mean(MapView map, Pixel at, int step, int action /* 1..5 */) {
@@ -36,7 +38,8 @@ float field_mean(MapView map, Pixel at, int step, int action /* 1..5 */) {
 
 }  // namespace
 
-void reference_swarm(const Config& config, const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
+void reference_swarm(const Config& config, const SwarmFrame& frame,
+                     std::array<MapSpan, 2> pheromone) {
   const int w = frame.conspicuity[0].width, h = frame.conspicuity[0].height;
   const SwarmPlan plan(config, w, h);
   const SwarmPlan::Band band = plan.band(w, frame.frame_index);
@@ -56,8 +59,10 @@ void reference_swarm(const Config& config, const SwarmFrame& frame, std::array<M
       for (int attempt = 1;; ++attempt) {
         const float z1 = rng.uniform();
         const float z2 = rng.uniform();
-        k = band.first + std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
-        const int x0 = std::max(0, k - plan.window_half_width), x1 = std::min(w - 1, k + plan.window_half_width);
+        k = band.first +
+            std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
+        const int x0 = std::max(0, k - plan.window_half_width),
+                  x1 = std::min(w - 1, k + plan.window_half_width);
         const int y0 = std::max(0, r - plan.window_height), y1 = std::min(h - 1, r);
         float sum = 0, u = 0;
         for (int y = y0; y <= y1; ++y) {

@@ -9,6 +9,7 @@ namespace trailswarm {
 
 // Runs the 2n p-ants of one frame in the order of spec 4.2. The pheromone maps must hold
 // lambda * F~ on entry.
-void reference_swarm(const Config& config, const SwarmFrame& frame, std::array<MapSpan, 2> pheromone);
+void reference_swarm(const Config& config, const SwarmFrame& frame,
+                     std::array<MapSpan, 2> pheromone);
 
 }  // namespace trailswarm

@@ -46,8 +46,7 @@ SwarmPlan::Band SwarmPlan::band(int map_width, std::uint32_t frame_index) const 
   const double fraction =
       std::min(1.0, static_cast<double>(band_initial) +
                         static_cast<double>(band_growth) * static_cast<double>(frame_index));
-  const int width =
-      std::clamp(static_cast<int>(std::lround(fraction * map_width)), 1, map_width);
+  const int width = std::clamp(static_cast<int>(std::lround(fraction * map_width)), 1, map_width);
   return {(map_width - width) / 2, width};
 }
 
@@ -106,11 +105,11 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     for (int attempt = 1;; ++attempt) {
       const float z1 = rng.uniform();
       const float z2 = rng.uniform();
-      column = band.first + std::min(static_cast<int>(z2 * static_cast<float>(band.width)),
-                                     band.width - 1);
+      column = band.first +
+               std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
       const float u = kernels::window_max(
-          p, kernels::creation_window(p, column, row, plan_.window_half_width,
-                                      plan_.window_height));
+          p,
+          kernels::creation_window(p, column, row, plan_.window_half_width, plan_.window_height));
       if (z1 < rho * u + (1 - rho) * v[column] || attempt >= plan_.max_rejections) break;
     }
     x_[lane] = column;
@@ -155,10 +154,10 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
         const int dx = kMove[a].dx;
         const float greedy = c_field[a];
         const float track = 1.0f - std::fabs(c_field[a] - c_mean);
-        const float centre = std::clamp(
-            1.0f - static_cast<float>(std::abs((to_left + dx) - (to_right - dx))) /
-                       static_cast<float>(to_left + to_right + 1),
-            0.0f, 1.0f);
+        const float centre =
+            std::clamp(1.0f - static_cast<float>(std::abs((to_left + dx) - (to_right - dx))) /
+                                  static_cast<float>(to_left + to_right + 1),
+                       0.0f, 1.0f);
         const float commit = 1.0f - static_cast<float>(std::abs(a - prev)) / 4.0f;
         const float utility = plan_.alpha_greedy * greedy + plan_.alpha_track * track +
                               plan_.alpha_centre * centre + plan_.alpha_ahead * kAhead[a] +

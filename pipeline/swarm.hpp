@@ -23,15 +23,15 @@ struct SwarmPlan {
   SwarmPlan(const Config& config, int map_width, int map_height);
 
   int rounds, iterations, batch_size;
-  int creation_rows;        // z in [0, creation_rows]
-  int window_half_width;    // delta_w / 2
-  int window_height;        // delta_h
+  int creation_rows;      // z in [0, creation_rows]
+  int window_half_width;  // delta_w / 2
+  int window_height;      // delta_h
   int max_rejections, field_step, centre_max_scan;
-  float rho0, rho_step;     // rho of creation c = rho0 + c * rho_step
+  float rho0, rho_step;  // rho of creation c = rho0 + c * rho_step
   float alpha_greedy, alpha_track, alpha_centre, alpha_ahead, alpha_commit;
   float gamma0, gamma_decay, centre_threshold;
   float epsilon0, beta, upsilon;
-  bool bootstrap;           // adaptive model: creation restricted to a growing central band
+  bool bootstrap;  // adaptive model: creation restricted to a growing central band
   float band_initial, band_growth;
   std::uint64_t seed;
 
@@ -59,7 +59,7 @@ class Swarm {
 
   SwarmPlan plan_;
   int width_, height_;
-  std::vector<float> creation_mean_[2];  // v_k for every creation row and column, per feature
+  std::vector<float> creation_mean_[2];     // v_k for every creation row and column, per feature
   std::vector<std::uint32_t> visit_stamp_;  // per pixel: last p-ant that visited it
   std::uint32_t stamp_ = 0;
   // SoA lane storage (batch_size lanes)

@@ -3,7 +3,18 @@ include(GoogleTest)
 
 # One executable per area keeps failures easy to place; all share the test helpers.
 set(TRAILSWARM_TESTS
-  test_swarm)
+  test_swarm
+  test_receptive_field
+  test_config
+  test_rng
+  test_conspicuity
+  test_field
+  test_motion
+  test_appearance
+  test_blob
+  test_detector
+  test_cli
+  test_real_data)
 
 foreach(name IN LISTS TRAILSWARM_TESTS)
   add_executable(${name} ${name}.cpp)
@@ -11,5 +22,6 @@ foreach(name IN LISTS TRAILSWARM_TESTS)
   target_compile_definitions(${name} PRIVATE
     TRAILSWARM_DATA_DIR="${TRAILSWARM_DATA_DIR}"
     TRAILSWARM_CLI="$<TARGET_FILE:trailswarm_cli>")
+  add_dependencies(${name} trailswarm_cli)  # the CLI tests run the built tool
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()

@@ -28,7 +28,8 @@ CliResult cli(const std::string& args) {
   if (!pipe) return {-1, "popen failed"};
   std::string output;
   std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) output.append(buffer.data(), n);
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
+    output.append(buffer.data(), n);
   const int status = pclose(pipe);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
 }
@@ -37,7 +38,8 @@ class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("trailswarm_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("trailswarm_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -53,7 +55,9 @@ std::vector<std::string> lines(const std::string& file) {
   return out;
 }
 
-void write_text(const std::string& file, const std::string& text) { std::ofstream(file) << text; }
+void write_text(const std::string& file, const std::string& text) {
+  std::ofstream(file) << text;
+}
 
 TEST_F(CliTest, DemoWritesCsvVideoAndReportsSuccess) {
   const CliResult r = cli("demo --frames 60 --out " + path("demo"));
@@ -61,7 +65,10 @@ TEST_F(CliTest, DemoWritesCsvVideoAndReportsSuccess) {
   EXPECT_NE(r.output.find("demo: success"), std::string::npos) << r.output;
   const auto rows = lines(path("demo/frames.csv"));
   ASSERT_EQ(rows.size(), 61u);
-  EXPECT_EQ(rows[0].rfind("frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,ms_total", 0), 0u);
+  EXPECT_EQ(
+      rows[0].rfind(
+          "frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,ms_total", 0),
+      0u);
   cv::VideoCapture video(path("demo/overlay.mp4"));
   ASSERT_TRUE(video.isOpened());
   cv::Mat frame;
@@ -77,14 +84,16 @@ TEST_F(CliTest, RunOnImageFolderAndOnVideoFile) {
   ASSERT_EQ(demo.exit_code, 0) << demo.output;
   cv::VideoCapture video(path("demo/overlay.mp4"));
   cv::Mat frame;
-  for (int i = 0; video.read(frame); ++i) cv::imwrite(path("frames/f" + std::to_string(100 + i) + ".png"), frame);
-  const CliResult folder = cli("run --input " + path("frames") + " --out " + path("folder") + " --no-video");
+  for (int i = 0; video.read(frame); ++i)
+    cv::imwrite(path("frames/f" + std::to_string(100 + i) + ".png"), frame);
+  const CliResult folder =
+      cli("run --input " + path("frames") + " --out " + path("folder") + " --no-video");
   ASSERT_EQ(folder.exit_code, 0) << folder.output;
   EXPECT_EQ(lines(path("folder/frames.csv")).size(), 9u);
   EXPECT_FALSE(fs::exists(path("folder/overlay.mp4")));
 
-  const CliResult from_video = cli("run --input " + path("demo/overlay.mp4") + " --out " + path("video") +
-                                   " --max-frames 5 --threads 1");
+  const CliResult from_video = cli("run --input " + path("demo/overlay.mp4") + " --out " +
+                                   path("video") + " --max-frames 5 --threads 1");
   ASSERT_EQ(from_video.exit_code, 0) << from_video.output;
   EXPECT_EQ(lines(path("video/frames.csv")).size(), 6u);
   EXPECT_TRUE(fs::exists(path("video/overlay.mp4")));
@@ -123,7 +132,8 @@ TEST_F(CliTest, SameSeedSameCsvAcrossRunsAndThreadCounts) {
     for (int comma = 0; comma < 9; ++comma) at = row.find(',', at) + 1;
     return row.substr(0, at);
   };
-  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(deterministic(a[i]), deterministic(b[i])) << i;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    EXPECT_EQ(deterministic(a[i]), deterministic(b[i])) << i;
 }
 
 TEST_F(CliTest, ConfigDumpIsValidAndComplete) {

@@ -26,10 +26,10 @@ inline cv::Mat ycor_trail_mask(const cv::Mat& labels_bgr) {
 
 }  // namespace trailswarm::testing_data
 
-#define TRAILSWARM_REQUIRE_DATA(subdir)                                                  \
-  do {                                                                                   \
-    if (!std::filesystem::exists(::trailswarm::testing_data::data_dir() / (subdir)))     \
-      GTEST_SKIP() << "real data not found at "                                          \
-                   << (::trailswarm::testing_data::data_dir() / (subdir)).string()       \
-                   << " (set TRAILSWARM_DATA_DIR)";                                      \
+#define TRAILSWARM_REQUIRE_DATA(subdir)                                              \
+  do {                                                                               \
+    if (!std::filesystem::exists(::trailswarm::testing_data::data_dir() / (subdir))) \
+      GTEST_SKIP() << "real data not found at "                                      \
+                   << (::trailswarm::testing_data::data_dir() / (subdir)).string()   \
+                   << " (set TRAILSWARM_DATA_DIR)";                                  \
   } while (0)

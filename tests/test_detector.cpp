@@ -112,9 +112,9 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   EXPECT_GT(r->times.total, 0.0);
   EXPECT_GE(r->times.total, r->times.swarm + r->times.field);
   const DebugMaps maps = detector.debug_maps();
-  for (const cv::Mat& m : {maps.conspicuity_intensity, maps.conspicuity_colour, maps.backprojection,
-                           maps.pheromone_intensity, maps.pheromone_colour, maps.saliency,
-                           maps.field}) {
+  for (const cv::Mat& m :
+       {maps.conspicuity_intensity, maps.conspicuity_colour, maps.backprojection,
+        maps.pheromone_intensity, maps.pheromone_colour, maps.saliency, maps.field}) {
     ASSERT_EQ(m.size(), cv::Size(160, 120));
     ASSERT_EQ(m.type(), CV_32F);
     double lo, hi;

@@ -1,6 +1,8 @@
 // Synthetic maps shared by the tests.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <cstring>
 
 #include <opencv2/core.hpp>
@@ -30,6 +32,23 @@ inline cv::Mat trail_like(int w, int h, std::uint32_t seed, double centre_fracti
   }
   cv::min(m, 1.0, m);
   return m;
+}
+
+// A smooth, textured 8-bit BGR image: blurred colour noise under random coloured discs, blurred
+// again so that gradients (corners, pyramid levels) are well defined. Deterministic.
+inline cv::Mat textured_bgr(int w, int h, std::uint32_t seed, int discs = 250) {
+  cv::Mat image(h, w, CV_8UC3);
+  cv::RNG rng(seed);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(image, image, cv::Size(), 2.0);
+  for (int i = 0; i < discs; ++i) {
+    const cv::Point centre(rng.uniform(0, w), rng.uniform(0, h));
+    const int radius = rng.uniform(3, 1 + std::max(4, w / 25));
+    const cv::Scalar colour(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
+    cv::circle(image, centre, radius, colour, cv::FILLED, cv::LINE_AA);
+  }
+  cv::GaussianBlur(image, image, cv::Size(), 1.5);
+  return image;
 }
 
 inline int count_different_bits(const cv::Mat& a, const cv::Mat& b) {

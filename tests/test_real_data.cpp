@@ -26,7 +26,8 @@ std::vector<fs::path> ycor_dozen() {
   std::sort(all.begin(), all.end());
   std::vector<fs::path> chosen;
   for (std::size_t i = 0; i < all.size() && chosen.size() < 12; i += 80) {
-    const cv::Mat trail = testing_data::ycor_trail_mask(cv::imread((all[i] / "labels.png").string()));
+    const cv::Mat trail =
+        testing_data::ycor_trail_mask(cv::imread((all[i] / "labels.png").string()));
     if (cv::countNonZero(trail) >= 0.01 * trail.total()) chosen.push_back(all[i]);
   }
   return chosen;
@@ -39,7 +40,8 @@ TEST(RealData, YcorStaticStillsBlobInsideTrailOnAClearMajorityOfFrames) {
   SuccessTally tally;
   for (const fs::path& still : stills) {
     const cv::Mat image = cv::imread((still / "rgb.jpg").string());
-    const cv::Mat trail = testing_data::ycor_trail_mask(cv::imread((still / "labels.png").string()));
+    const cv::Mat trail =
+        testing_data::ycor_trail_mask(cv::imread((still / "labels.png").string()));
     ASSERT_FALSE(image.empty()) << still;
     Detector detector{Config{}};
     SuccessTally per_still;

@@ -45,7 +45,8 @@ TEST(Swarm, BatchOneIsBitIdenticalToReference) {
       for (int m = 0; m < 2; ++m) {
         EXPECT_EQ(testing_maps::count_different_bits(production[m], reference[m]), 0)
             << "feature " << m << " frame " << frame;
-        EXPECT_GT(cv::norm(production[m], c.start[m], cv::NORM_L1), 1.0) << "swarm deposited nothing";
+        EXPECT_GT(cv::norm(production[m], c.start[m], cv::NORM_L1), 1.0)
+            << "swarm deposited nothing";
       }
     }
   }
@@ -98,8 +99,8 @@ TEST(SwarmPlan, RhoGrowsLinearlyFromRho0ToFinal) {
 TEST(SwarmPlan, BootstrapBandGrowsHalfAPercentPerFrameUntilFullWidth) {
   Config config;
   const SwarmPlan plan(config, 200, 120);
-  EXPECT_EQ(plan.band(200, 0).width, 20);  // 10% of w
-  EXPECT_EQ(plan.band(200, 0).first, 90);  // centred
+  EXPECT_EQ(plan.band(200, 0).width, 20);   // 10% of w
+  EXPECT_EQ(plan.band(200, 0).first, 90);   // centred
   EXPECT_EQ(plan.band(200, 10).width, 30);  // +0.5% of w per frame
   EXPECT_EQ(plan.band(200, 180).width, 200);
   EXPECT_EQ(plan.band(200, 1000).width, 200);

@@ -9,9 +9,9 @@
 namespace trailswarm {
 
 struct FrameScore {
-  bool counted = false;         // the ground truth holds at least min_trail_fraction trail
-  bool success = false;         // counted, a blob exists, and all of it is trail
-  double inside_fraction = 0;   // share of blob pixels on the trail (0 without a blob)
+  bool counted = false;        // the ground truth holds at least min_trail_fraction trail
+  bool success = false;        // counted, a blob exists, and all of it is trail
+  double inside_fraction = 0;  // share of blob pixels on the trail (0 without a blob)
 };
 
 // blob: CV_8U mask at ground-truth size (the result's mask_input); trail: CV_8U, non-zero = trail.

@@ -14,9 +14,10 @@ namespace {
 
 bool is_image_file(const fs::path& p) {
   std::string ext = p.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-  static const std::vector<std::string> kImages = {".png", ".jpg", ".jpeg", ".bmp", ".tif",
-                                                   ".tiff", ".webp", ".ppm", ".pgm"};
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  static const std::vector<std::string> kImages = {".png",  ".jpg",  ".jpeg", ".bmp", ".tif",
+                                                   ".tiff", ".webp", ".ppm",  ".pgm"};
   return std::find(kImages.begin(), kImages.end(), ext) != kImages.end();
 }
 
@@ -31,7 +32,8 @@ class FolderSource final : public FrameSource {
   bool next(cv::Mat& bgr) override {
     if (index_ >= files_.size()) return false;
     const fs::path& file = files_[index_++];
-    if (fs::file_size(file) == 0) throw SourceError("image '" + file.string() + "' is empty (0 bytes)");
+    if (fs::file_size(file) == 0)
+      throw SourceError("image '" + file.string() + "' is empty (0 bytes)");
     bgr = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
     if (bgr.empty()) throw SourceError("image '" + file.string() + "' cannot be decoded");
     check_colour_frame(bgr, "image '" + file.string() + "'");
@@ -94,7 +96,8 @@ std::unique_ptr<FrameSource> FrameSource::open(const std::string& input) {
   std::error_code error;
   if (!fs::exists(path, error)) throw SourceError("input '" + input + "' does not exist");
   if (fs::is_directory(path, error)) return std::make_unique<FolderSource>(path);
-  if (fs::file_size(path, error) == 0) throw SourceError("input '" + input + "' is empty (0 bytes)");
+  if (fs::file_size(path, error) == 0)
+    throw SourceError("input '" + input + "' is empty (0 bytes)");
   cv::VideoCapture capture(input, cv::CAP_FFMPEG);
   if (!capture.isOpened())
     throw SourceError("input '" + input + "' cannot be opened as a video (or image folder)");

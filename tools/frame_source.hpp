@@ -22,7 +22,7 @@ class FrameSource {
   // that cannot be read or is not 8-bit colour.
   virtual bool next(cv::Mat& bgr) = 0;
   virtual std::string name() const = 0;
-  virtual double fps() const { return 0; }       // 0 if unknown
+  virtual double fps() const { return 0; }        // 0 if unknown
   virtual int frame_count() const { return -1; }  // -1 if unknown
 
   // "camera:N", a folder of images, or a video file.

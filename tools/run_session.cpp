@@ -51,8 +51,8 @@ std::string csv_row(const FrameResult& r) {
                 "%d,%d,%.3f,%.3f,%.3f,%.1f,%.6f,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f",
                 r.frame_index, r.found ? 1 : 0, r.centroid_input.x, r.centroid_input.y,
                 r.orientation_deg, r.area_input_px, r.max_activation, r.motion_ok ? 1 : 0,
-                r.learned ? 1 : 0, t.total, t.conspicuity, t.appearance, t.motion, t.swarm,
-                t.field, t.output, t.learning);
+                r.learned ? 1 : 0, t.total, t.conspicuity, t.appearance, t.motion, t.swarm, t.field,
+                t.output, t.learning);
   return line;
 }
 
@@ -61,7 +61,8 @@ RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions
   prepare_output(options);
   const fs::path csv_path = options.out_dir / "frames.csv";
   const fs::path video_path = options.out_dir / "overlay.mp4";
-  PartialFiles partial{{options.out_dir / "frames.partial.csv", options.out_dir / "overlay.partial.mp4"}};
+  PartialFiles partial{
+      {options.out_dir / "frames.partial.csv", options.out_dir / "overlay.partial.mp4"}};
 
   std::ofstream csv(partial.paths[0]);
   if (!csv) throw OutputError("cannot write '" + partial.paths[0].string() + "'");
@@ -73,11 +74,13 @@ RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions
   RunSummary summary;
   const int total = options.max_frames >= 0 && source.frame_count() >= 0
                         ? std::min(options.max_frames, source.frame_count())
-                        : options.max_frames >= 0 ? options.max_frames : source.frame_count();
+                    : options.max_frames >= 0 ? options.max_frames
+                                              : source.frame_count();
   while ((options.max_frames < 0 || summary.frames < options.max_frames) && source.next(frame)) {
     const auto start = std::chrono::steady_clock::now();
     const FrameResult& result = detector.process(frame);
-    summary.seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     csv << csv_row(result) << "\n";
     if (options.write_video) {
       draw_overlay(frame, result, overlay);

@@ -21,10 +21,10 @@ class OutputError : public std::runtime_error {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  int max_frames = -1;       // -1: the whole input
-  bool write_video = true;   // overlay.mp4
-  bool force = false;        // overwrite existing results in out_dir
-  bool progress = true;      // progress lines on stderr
+  int max_frames = -1;      // -1: the whole input
+  bool write_video = true;  // overlay.mp4
+  bool force = false;       // overwrite existing results in out_dir
+  bool progress = true;     // progress lines on stderr
 };
 
 struct RunSummary {

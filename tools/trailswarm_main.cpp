@@ -120,8 +120,9 @@ RunOptions run_options(const Arguments& args) {
 }
 
 int command_run(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, {"--input", "--out", "--config", "--seed", "--threads", "--max-frames"},
-                               {"--no-video", "--force"});
+  const Arguments args =
+      parse(argc, argv, {"--input", "--out", "--config", "--seed", "--threads", "--max-frames"},
+            {"--no-video", "--force"});
   const std::string input = args.require("--input");
   const RunOptions options = run_options(args);
   const Config config = load_config(args);

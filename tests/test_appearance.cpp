@@ -1,0 +1,195 @@
+// Stages B and G: the Hue x Saturation reference histogram, its back-projection and the
+// learning gate (spec section 6).
+#include <gtest/gtest.h>
+
+#include <numeric>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/appearance.hpp"
+
+namespace trailswarm {
+namespace {
+
+constexpr int kSatBins = AppearanceModel::kSaturationBins;
+
+int bin_of(cv::Vec3b bgr) {
+  const cv::Mat pixel(1, 1, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2]));
+  cv::Mat hsv, bins;
+  AppearanceModel::bin_indices(pixel, hsv, bins);
+  EXPECT_EQ(bins.type(), CV_8U);
+  return bins.at<std::uint8_t>(0, 0);
+}
+
+TEST(AppearanceBins, HandMadePixels) {
+  // bin = hue_bin * 8 + saturation_bin; 8-bit HSV: H in [0,180), S in [0,255].
+  EXPECT_EQ(bin_of({0, 0, 255}), 0 * kSatBins + 7);      // red: H 0, S 255
+  EXPECT_EQ(bin_of({0, 255, 0}), 4 * kSatBins + 7);      // green: H 60 -> 60*12/180 = 4
+  EXPECT_EQ(bin_of({255, 0, 0}), 8 * kSatBins + 7);      // blue: H 120 -> 8
+  EXPECT_EQ(bin_of({0, 255, 255}), 2 * kSatBins + 7);    // yellow: H 30 -> 2
+  EXPECT_EQ(bin_of({255, 0, 255}), 10 * kSatBins + 7);   // magenta: H 150 -> 10
+  EXPECT_EQ(bin_of({128, 128, 255}), 0 * kSatBins + 3);  // pale red: S 127 -> 127*8/256 = 3
+  EXPECT_EQ(bin_of({128, 128, 128}), 0);                 // grey: S 0
+  EXPECT_EQ(bin_of({255, 255, 255}), 0);                 // white
+  EXPECT_EQ(bin_of({0, 0, 0}), 0);                       // black
+}
+
+TEST(AppearanceBins, EveryPixelGetsAValidBin) {
+  cv::Mat image(64, 64, CV_8UC3);
+  cv::RNG rng(3);
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  cv::Mat hsv, bins;
+  AppearanceModel::bin_indices(image, hsv, bins);
+  ASSERT_EQ(bins.size(), image.size());
+  double lo, hi;
+  cv::minMaxLoc(bins, &lo, &hi);
+  EXPECT_GE(lo, 0);
+  EXPECT_LT(hi, AppearanceModel::kBins);
+}
+
+const cv::Scalar kRed(0, 0, 255), kBlue(255, 0, 0), kGreen(0, 255, 0);
+
+// A 64x48 processing frame: left half red, right half blue. The map is 16x12 (factor 4).
+cv::Mat two_colour_frame(cv::Scalar left, cv::Scalar right) {
+  cv::Mat frame(48, 64, CV_8UC3, right);
+  frame(cv::Rect(0, 0, 32, 48)).setTo(left);
+  return frame;
+}
+
+cv::Mat map_mask(cv::Rect r) {
+  cv::Mat mask = cv::Mat::zeros(12, 16, CV_8U);
+  mask(r).setTo(255);
+  return mask;
+}
+
+float sum(const AppearanceModel::Histogram& h) {
+  return std::accumulate(h.begin(), h.end(), 0.0f);
+}
+
+TEST(AppearanceModel, EmptyModelBackprojectsZeros) {
+  AppearanceModel model{Config{}};
+  EXPECT_TRUE(model.empty());
+  cv::Mat out;
+  model.backproject(two_colour_frame(kRed, kBlue), out);
+  ASSERT_EQ(out.type(), CV_32F);
+  ASSERT_EQ(out.size(), cv::Size(64, 48));
+  EXPECT_EQ(cv::countNonZero(out), 0);
+}
+
+TEST(AppearanceModel, LearnedColourBackprojectsToOneOthersToZero) {
+  AppearanceModel model{Config{}};
+  // Mask on map columns 1..5 -> processing columns 4..23, all red.
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(1, 2, 5, 8)), 1.0f);
+  EXPECT_FALSE(model.empty());
+  cv::Mat probe(12, 16, CV_8UC3, kBlue);
+  probe(cv::Rect(0, 0, 4, 12)).setTo(kRed);
+  probe(cv::Rect(12, 0, 4, 12)).setTo(kGreen);
+  cv::Mat out;
+  model.backproject(probe, out);
+  ASSERT_EQ(out.size(), probe.size());
+  for (int y = 0; y < 12; ++y) {
+    for (int x = 0; x < 16; ++x) {
+      const float expected = x < 4 ? 1.0f : 0.0f;
+      EXPECT_EQ(out.at<float>(y, x), expected) << "x " << x << " y " << y;
+    }
+  }
+}
+
+TEST(AppearanceModel, MaskIsScaledUpToTheProcessingFrame) {
+  // The mask covers map columns 6..9 -> processing columns 24..39: half red, half blue.
+  AppearanceModel model{Config{}};
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(6, 0, 4, 12)), 1.0f);
+  const auto& h = model.reference();
+  // Tolerances are relative 1e-4: the update computes Theta as 1 - (1 - Theta) in float.
+  EXPECT_NEAR(h[7], 0.5 * 0.001, 0.5e-7);                 // red
+  EXPECT_NEAR(h[8 * kSatBins + 7], 0.5 * 0.001, 0.5e-7);  // blue
+  EXPECT_NEAR(sum(h), 0.001, 1e-7);
+}
+
+TEST(AppearanceModel, EmptyMaskLeavesTheModelUntouched) {
+  AppearanceModel model{Config{}};
+  model.learn(two_colour_frame(kRed, kBlue), cv::Mat::zeros(12, 16, CV_8U), 1.0f);
+  EXPECT_TRUE(model.empty());
+  EXPECT_EQ(sum(model.reference()), 0.0f);
+}
+
+TEST(AppearanceModel, TextUpdateFromZeroSumsToTheta) {
+  Config config;  // kappa 0.001, text update
+  AppearanceModel model(config);
+  const float max_field = 0.9f;
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(0, 0, 8, 12)), max_field);
+  const float theta = config.appearance.kappa * max_field;
+  EXPECT_NEAR(sum(model.reference()), theta, 1e-4 * theta);
+  EXPECT_NEAR(model.reference()[7], theta, 1e-4 * theta);
+}
+
+TEST(AppearanceModel, TextUpdateIsAMovingAverage) {
+  // h_ref <- (1 - Theta) h_ref + Theta h with Theta = 0.5 * 0.8 = 0.4:
+  // after red then blue, h_ref = 0.6 * 0.4 red + 0.4 blue = 0.24 red + 0.4 blue.
+  Config config;
+  config.appearance.kappa = 0.5f;
+  AppearanceModel model(config);
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(0, 0, 8, 12)), 0.8f);
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(8, 0, 8, 12)), 0.8f);
+  EXPECT_NEAR(model.reference()[7], 0.24f, 1e-6);
+  EXPECT_NEAR(model.reference()[8 * kSatBins + 7], 0.4f, 1e-6);
+  EXPECT_NEAR(sum(model.reference()), 0.64f, 1e-6);
+  cv::Mat out;
+  model.backproject(two_colour_frame(kRed, kBlue)(cv::Rect(0, 0, 64, 12)).clone(), out);
+  EXPECT_NEAR(out.at<float>(0, 0), 0.6f, 1e-6);  // red: 0.24 / 0.4
+  EXPECT_FLOAT_EQ(out.at<float>(0, 63), 1.0f);   // blue: the largest bin
+}
+
+TEST(AppearanceModel, PrintedUpdateWeightsTheOldModelByTheta) {
+  // h_ref <- Theta h_ref + (1 - Theta) h, Theta = 0.4: first red -> 0.6 red (sums to 1-Theta);
+  // then blue -> 0.4 * 0.6 red + 0.6 blue = 0.24 red + 0.6 blue.
+  Config config;
+  config.appearance.kappa = 0.5f;
+  config.appearance.update = ReferenceUpdate::kPrinted;
+  AppearanceModel model(config);
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(0, 0, 8, 12)), 0.8f);
+  EXPECT_NEAR(sum(model.reference()), 0.6f, 1e-6);
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(8, 0, 8, 12)), 0.8f);
+  EXPECT_NEAR(model.reference()[7], 0.24f, 1e-6);
+  EXPECT_NEAR(model.reference()[8 * kSatBins + 7], 0.6f, 1e-6);
+  cv::Mat out;
+  model.backproject(two_colour_frame(kRed, kBlue)(cv::Rect(0, 0, 64, 12)).clone(), out);
+  EXPECT_NEAR(out.at<float>(0, 0), 0.4f, 1e-6);  // 0.24 / 0.6
+}
+
+TEST(AppearanceModel, PrintedUpdateWithDefaultKappaSumsToOneMinusTheta) {
+  Config config;
+  config.appearance.update = ReferenceUpdate::kPrinted;
+  AppearanceModel model(config);
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(0, 0, 8, 12)), 1.0f);
+  EXPECT_NEAR(sum(model.reference()), 1.0f - 0.001f, 1e-6);
+}
+
+TEST(AppearanceModel, ResetEmptiesTheModel) {
+  AppearanceModel model{Config{}};
+  model.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(0, 0, 8, 12)), 1.0f);
+  ASSERT_FALSE(model.empty());
+  model.reset();
+  EXPECT_TRUE(model.empty());
+  EXPECT_EQ(sum(model.reference()), 0.0f);
+  cv::Mat out;
+  model.backproject(two_colour_frame(kRed, kBlue), out);
+  EXPECT_EQ(cv::countNonZero(out), 0);
+}
+
+TEST(LearningGate, OpensOnlyNearTheCentreColumnWhenABlobExists) {
+  // w = 160: centre column 79.5, gate +-16 px.
+  EXPECT_TRUE(learning_gate(true, 79.5, 160, 0.1f));
+  EXPECT_TRUE(learning_gate(true, 63.5, 160, 0.1f));
+  EXPECT_TRUE(learning_gate(true, 95.5, 160, 0.1f));
+  EXPECT_FALSE(learning_gate(true, 63.4, 160, 0.1f));
+  EXPECT_FALSE(learning_gate(true, 95.6, 160, 0.1f));
+  EXPECT_FALSE(learning_gate(true, 10.0, 160, 0.1f));
+  EXPECT_FALSE(learning_gate(false, 79.5, 160, 0.1f));
+  // w = 80: centre 39.5, gate +-8 px.
+  EXPECT_TRUE(learning_gate(true, 47.0, 80, 0.1f));
+  EXPECT_FALSE(learning_gate(true, 48.0, 80, 0.1f));
+}
+
+}  // namespace
+}  // namespace trailswarm

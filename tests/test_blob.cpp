@@ -1,0 +1,158 @@
+// Stage F: the biggest 8-connected component above the threshold, its moments and orientation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <initializer_list>
+#include <utility>
+
+#include <opencv2/core.hpp>
+
+#include "pipeline/blob.hpp"
+
+namespace trailswarm {
+namespace {
+
+constexpr int kW = 40, kH = 30;
+
+cv::Mat field_with(std::initializer_list<std::pair<int, int>> pixels, float value = 0.9f) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  for (auto [x, y] : pixels) f.at<float>(y, x) = value;
+  return f;
+}
+
+TEST(BlobExtractor, DiagonalNeighboursAreConnected) {
+  // A: 4 pixels touching only diagonally; B: a 3-pixel horizontal run. With 4-connectivity A
+  // would be four 1-pixel components and B would win.
+  const cv::Mat f = field_with({{2, 2}, {3, 3}, {4, 4}, {5, 5}, {20, 10}, {21, 10}, {22, 10}});
+  BlobExtractor extractor(kW, kH);
+  cv::Mat mask;
+  const Blob blob = extractor.extract(f, 0.85f, mask);
+  ASSERT_TRUE(blob.found);
+  EXPECT_EQ(blob.area, 4);
+  EXPECT_DOUBLE_EQ(blob.cx, 3.5);
+  EXPECT_DOUBLE_EQ(blob.cy, 3.5);
+  ASSERT_EQ(mask.type(), CV_8U);
+  ASSERT_EQ(mask.size(), f.size());
+  EXPECT_EQ(cv::countNonZero(mask), 4);
+  for (int i = 2; i <= 5; ++i) EXPECT_EQ(mask.at<std::uint8_t>(i, i), 255);
+  EXPECT_EQ(mask.at<std::uint8_t>(10, 21), 0);
+}
+
+TEST(BlobExtractor, PicksTheBiggestComponent) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  f(cv::Rect(1, 1, 3, 3)).setTo(0.95f);   // 9 px, first in raster order
+  f(cv::Rect(20, 15, 5, 4)).setTo(0.9f);  // 20 px
+  f(cv::Rect(30, 2, 2, 2)).setTo(1.0f);   // 4 px, highest values
+  BlobExtractor extractor(kW, kH);
+  cv::Mat mask;
+  const Blob blob = extractor.extract(f, 0.85f, mask);
+  ASSERT_TRUE(blob.found);
+  EXPECT_EQ(blob.area, 20);
+  EXPECT_DOUBLE_EQ(blob.cx, 22.0);
+  EXPECT_DOUBLE_EQ(blob.cy, 16.5);
+  EXPECT_EQ(cv::countNonZero(mask), 20);
+  EXPECT_EQ(cv::countNonZero(mask(cv::Rect(20, 15, 5, 4))), 20);
+}
+
+TEST(BlobExtractor, TiesGoToTheFirstComponentInRasterOrder) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  f(cv::Rect(30, 3, 2, 2)).setTo(0.9f);  // starts on row 3
+  f(cv::Rect(5, 10, 2, 2)).setTo(0.9f);  // starts on row 10
+  BlobExtractor extractor(kW, kH);
+  cv::Mat mask;
+  const Blob blob = extractor.extract(f, 0.85f, mask);
+  ASSERT_TRUE(blob.found);
+  EXPECT_DOUBLE_EQ(blob.cx, 30.5);
+  EXPECT_DOUBLE_EQ(blob.cy, 3.5);
+}
+
+TEST(BlobExtractor, ThresholdIsStrict) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  f(cv::Rect(0, 0, 10, 10)).setTo(0.85f);  // exactly at the threshold: not above
+  f(cv::Rect(20, 20, 2, 1)).setTo(std::nextafter(0.85f, 1.0f));
+  BlobExtractor extractor(kW, kH);
+  cv::Mat mask;
+  const Blob blob = extractor.extract(f, 0.85f, mask);
+  ASSERT_TRUE(blob.found);
+  EXPECT_EQ(blob.area, 2);
+  EXPECT_DOUBLE_EQ(blob.cx, 20.5);
+  EXPECT_DOUBLE_EQ(blob.cy, 20.0);
+}
+
+TEST(BlobExtractor, NoComponentGivesNotFoundAndAnEmptyMask) {
+  BlobExtractor extractor(kW, kH);
+  cv::Mat mask;
+  // A first call leaves a blob in the mask; the second must clear it.
+  ASSERT_TRUE(extractor.extract(field_with({{3, 3}}), 0.85f, mask).found);
+  const cv::Mat f = field_with({{3, 3}, {10, 10}}, 0.5f);
+  const Blob blob = extractor.extract(f, 0.85f, mask);
+  EXPECT_FALSE(blob.found);
+  EXPECT_EQ(blob.area, 0);
+  ASSERT_EQ(mask.size(), f.size());
+  ASSERT_EQ(mask.type(), CV_8U);
+  EXPECT_EQ(cv::countNonZero(mask), 0);
+}
+
+TEST(BlobExtractor, CentroidAndSecondMomentsOfAnLShape) {
+  // (1,1) (2,1) (3,1) / (1,2) / (1,3)
+  const cv::Mat f = field_with({{1, 1}, {2, 1}, {3, 1}, {1, 2}, {1, 3}});
+  BlobExtractor extractor(kW, kH);
+  cv::Mat mask;
+  const Blob blob = extractor.extract(f, 0.85f, mask);
+  ASSERT_TRUE(blob.found);
+  EXPECT_EQ(blob.area, 5);
+  EXPECT_NEAR(blob.cx, 1.6, 1e-12);     // (1+2+3+1+1)/5
+  EXPECT_NEAR(blob.cy, 1.6, 1e-12);     // (1+1+1+2+3)/5
+  EXPECT_NEAR(blob.mu20, 0.64, 1e-12);  // (1+4+9+1+1)/5 - 1.6^2
+  EXPECT_NEAR(blob.mu02, 0.64, 1e-12);
+  EXPECT_NEAR(blob.mu11, -0.36, 1e-12);  // (1+2+3+2+3)/5 - 1.6^2
+}
+
+Blob extract(const cv::Mat& f) {
+  BlobExtractor extractor(f.cols, f.rows);
+  cv::Mat mask;
+  return extractor.extract(f, 0.85f, mask);
+}
+
+TEST(BlobOrientation, VerticalBarIsZero) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  f(cv::Rect(10, 3, 3, 20)).setTo(1.0f);
+  EXPECT_NEAR(blob_orientation_deg(extract(f), 1, 1), 0.0, 1e-9);
+}
+
+TEST(BlobOrientation, HorizontalBarIsNinety) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  f(cv::Rect(5, 10, 25, 3)).setTo(1.0f);
+  EXPECT_NEAR(blob_orientation_deg(extract(f), 1, 1), 90.0, 1e-9);
+}
+
+cv::Mat diagonal_bar(bool lean_right) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  for (int i = 0; i < 20; ++i) {
+    const int y = 25 - i;                       // going up the image
+    const int x = lean_right ? 5 + i : 30 - i;  // to the right or to the left
+    f.at<float>(y, x) = 1.0f;
+    f.at<float>(y, x + 1) = 1.0f;  // two pixels thick
+  }
+  return f;
+}
+
+TEST(BlobOrientation, LeaningRightAtTheTopIsPlus45) {
+  EXPECT_NEAR(blob_orientation_deg(extract(diagonal_bar(true)), 1, 1), 45.0, 0.5);
+}
+
+TEST(BlobOrientation, LeaningLeftAtTheTopIsMinus45) {
+  EXPECT_NEAR(blob_orientation_deg(extract(diagonal_bar(false)), 1, 1), -45.0, 0.5);
+}
+
+TEST(BlobOrientation, NonUniformScalingChangesTheAngle) {
+  // A one-pixel diagonal (1 right per 1 up) stretched twice as wide: 2 right per 1 up.
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  for (int i = 0; i < 20; ++i) f.at<float>(25 - i, 5 + i) = 1.0f;
+  const Blob blob = extract(f);
+  EXPECT_NEAR(blob_orientation_deg(blob, 2, 1), std::atan2(2.0, 1.0) * 180 / CV_PI, 1e-6);
+  EXPECT_NEAR(blob_orientation_deg(blob, 1, 2), std::atan2(1.0, 2.0) * 180 / CV_PI, 1e-6);
+}
+
+}  // namespace
+}  // namespace trailswarm

@@ -1,0 +1,374 @@
+// The configuration: defaults, the parameter table, dump/parse round trips, YAML and JSON files,
+// and the rejection of every kind of invalid input with a ConfigError naming the key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+
+#include <unistd.h>
+
+#include "core/config.hpp"
+
+namespace trailswarm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The ConfigError message for the text; records a failure when nothing is thrown.
+std::string parse_error(const std::string& text, const std::string& format = "yaml") {
+  try {
+    Config::parse(text, format);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  return "";
+}
+
+std::string load_error(const std::string& path) {
+  try {
+    Config::load(path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no ConfigError loading " << path;
+  return "";
+}
+
+#define EXPECT_MENTIONS(message, part) \
+  EXPECT_NE(std::string(message).find(part), std::string::npos) << "message: " << (message)
+
+class ConfigFiles : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("trailswarm_test_config_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+
+  fs::path dir_;
+};
+
+TEST(Config, DefaultsValidate) {
+  const Config config;
+  EXPECT_NO_THROW(config.validate());
+  EXPECT_TRUE(config.adaptive());
+}
+
+TEST(Config, ParameterTableRowsAreComplete) {
+  const auto& table = parameter_table();
+  ASSERT_GT(table.size(), 40u);
+  std::set<std::string> keys;
+  const std::set<std::string> tags = {"paper", "proposed", "engine"};
+  const std::set<std::string> types = {"int", "float", "bool", "enum", "int list"};
+  const Config defaults;
+  for (const auto& p : table) {
+    EXPECT_FALSE(p.key.empty());
+    EXPECT_FALSE(p.type.empty()) << p.key;
+    EXPECT_FALSE(p.range.empty()) << p.key;
+    EXPECT_FALSE(p.tag.empty()) << p.key;
+    EXPECT_FALSE(p.description.empty()) << p.key;
+    EXPECT_TRUE(tags.count(p.tag)) << p.key << " tag " << p.tag;
+    EXPECT_TRUE(types.count(p.type)) << p.key << " type " << p.type;
+    ASSERT_TRUE(p.get) << p.key;
+    EXPECT_FALSE(p.get(defaults).empty()) << p.key;
+    EXPECT_TRUE(keys.insert(p.key).second) << "duplicate key " << p.key;
+  }
+  for (const char* key :
+       {"model", "seed", "frame.map_width", "swarm.rounds", "swarm.lambda", "field.input_gain",
+        "conspicuity.centre_levels", "appearance.update", "output.threshold"})
+    EXPECT_TRUE(keys.count(key)) << key;
+}
+
+TEST(Config, DumpOfDefaultsReparsesToTheSameDump) {
+  const Config config;
+  const std::string text = config.dump();
+  const Config again = Config::parse(text);
+  EXPECT_EQ(again.dump(), text);
+  for (const auto& p : parameter_table()) EXPECT_MENTIONS(text, p.range);
+}
+
+TEST(Config, DumpOfChangedValuesRoundTrips) {
+  Config config;
+  config.model = Model::kBase;
+  config.seed = 12345;
+  config.frame.map_width = 80;
+  config.frame.map_height = 60;
+  config.conspicuity.centre_levels = {1, 2, 4};
+  config.conspicuity.normalisation = Normalisation::kMinMax;
+  config.swarm.rounds = 7;
+  config.swarm.lambda = 0.123456789f;
+  config.motion.enabled = false;
+  config.field.input_gain = 1.0f / 3.0f;
+  config.field.resting_level = -0.25f;
+  config.appearance.update = ReferenceUpdate::kPrinted;
+  config.output.threshold_mode = BlobThreshold::kRelative;
+  const std::string text = config.dump();
+  const Config again = Config::parse(text);
+  EXPECT_EQ(again.dump(), text);
+  EXPECT_EQ(again.model, Model::kBase);
+  EXPECT_EQ(again.seed, 12345);
+  EXPECT_EQ(again.frame.map_width, 80);
+  EXPECT_EQ(again.conspicuity.centre_levels, (std::vector<int>{1, 2, 4}));
+  EXPECT_EQ(again.conspicuity.normalisation, Normalisation::kMinMax);
+  EXPECT_EQ(again.swarm.rounds, 7);
+  EXPECT_EQ(again.swarm.lambda, config.swarm.lambda);  // bit-exact float
+  EXPECT_FALSE(again.motion.enabled);
+  EXPECT_EQ(again.field.input_gain, config.field.input_gain);
+  EXPECT_EQ(again.field.resting_level, -0.25f);
+  EXPECT_EQ(again.appearance.update, ReferenceUpdate::kPrinted);
+  EXPECT_EQ(again.output.threshold_mode, BlobThreshold::kRelative);
+  EXPECT_NE(text, Config().dump());
+}
+
+TEST(Config, EmptyYamlKeepsTheDefaults) {
+  EXPECT_EQ(Config::parse("").dump(), Config().dump());
+  EXPECT_EQ(Config::parse("# nothing but a comment\n").dump(), Config().dump());
+}
+
+TEST(Config, JsonTextParses) {
+  const Config c =
+      Config::parse(R"({"swarm": {"iterations": 33}, "motion": {"enabled": false}})", "json");
+  EXPECT_EQ(c.swarm.iterations, 33);
+  EXPECT_FALSE(c.motion.enabled);
+  EXPECT_EQ(c.swarm.rounds, Config().swarm.rounds);  // untouched
+}
+
+TEST(Config, FileTestValuesDifferFromTheDefaults) {
+  // The file tests below only prove something if their values are not the defaults.
+  const Config d;
+  EXPECT_NE(d.model, Model::kBase);
+  EXPECT_NE(d.swarm.rounds, 17);
+  EXPECT_NE(d.swarm.lambda, 0.25f);
+  EXPECT_NE(d.field.input_gain, 0.75f);
+  EXPECT_NE(d.conspicuity.centre_levels, (std::vector<int>{1, 2}));
+  EXPECT_NE(d.conspicuity.normalisation, Normalisation::kMinMax);
+  EXPECT_TRUE(d.motion.enabled);
+  EXPECT_NE(d.swarm.iterations, 33);
+  EXPECT_NE(d.seed, 9);
+}
+
+TEST_F(ConfigFiles, YamlFileLoads) {
+  const std::string path = write("run.yaml",
+                                 "model: base\n"
+                                 "swarm:\n"
+                                 "  rounds: 17\n"
+                                 "  lambda: 0.25\n"
+                                 "field:\n"
+                                 "  input_gain: 0.75\n"
+                                 "conspicuity:\n"
+                                 "  centre_levels: [1, 2]\n"
+                                 "  normalisation: minmax\n"
+                                 "motion:\n"
+                                 "  enabled: false\n");
+  const Config c = Config::load(path);
+  EXPECT_EQ(c.model, Model::kBase);
+  EXPECT_FALSE(c.adaptive());
+  EXPECT_EQ(c.swarm.rounds, 17);
+  EXPECT_FLOAT_EQ(c.swarm.lambda, 0.25f);
+  EXPECT_FLOAT_EQ(c.field.input_gain, 0.75f);
+  EXPECT_EQ(c.conspicuity.centre_levels, (std::vector<int>{1, 2}));
+  EXPECT_EQ(c.conspicuity.normalisation, Normalisation::kMinMax);
+  EXPECT_FALSE(c.motion.enabled);
+  // Absent keys keep their defaults.
+  const Config defaults;
+  EXPECT_EQ(c.swarm.iterations, defaults.swarm.iterations);
+  EXPECT_EQ(c.conspicuity.surround_deltas, defaults.conspicuity.surround_deltas);
+  EXPECT_EQ(c.field.resting_level, defaults.field.resting_level);
+  EXPECT_EQ(c.seed, defaults.seed);
+}
+
+TEST_F(ConfigFiles, YmlExtensionLoads) {
+  EXPECT_EQ(Config::load(write("run.yml", "seed: 9\n")).seed, 9);
+}
+
+TEST_F(ConfigFiles, JsonFileLoads) {
+  const std::string path = write("run.json", R"({
+  "model": "base",
+  "swarm": {"rounds": 17, "lambda": 0.25},
+  "field": {"input_gain": 0.75},
+  "conspicuity": {"centre_levels": [1, 2]}
+})");
+  const Config c = Config::load(path);
+  EXPECT_EQ(c.model, Model::kBase);
+  EXPECT_EQ(c.swarm.rounds, 17);
+  EXPECT_FLOAT_EQ(c.swarm.lambda, 0.25f);
+  EXPECT_FLOAT_EQ(c.field.input_gain, 0.75f);
+  EXPECT_EQ(c.conspicuity.centre_levels, (std::vector<int>{1, 2}));
+  EXPECT_EQ(c.swarm.iterations, Config().swarm.iterations);
+}
+
+TEST_F(ConfigFiles, DumpWrittenToAFileLoadsBack) {
+  Config config;
+  config.swarm.rounds = 42;
+  const std::string path = write("dumped.yaml", config.dump());
+  EXPECT_EQ(Config::load(path).dump(), config.dump());
+}
+
+TEST(ConfigRejects, UnknownTopLevelKey) {
+  const std::string e = parse_error("colour_space: hsv\n");
+  EXPECT_MENTIONS(e, "colour_space");
+  EXPECT_MENTIONS(e, "unknown");
+}
+
+TEST(ConfigRejects, UnknownNestedKey) {
+  const std::string e = parse_error("swarm:\n  rounds: 10\n  nope: 1\n");
+  EXPECT_MENTIONS(e, "swarm.nope");
+}
+
+TEST(ConfigRejects, StringForAnInt) {
+  const std::string e = parse_error("swarm:\n  rounds: many\n");
+  EXPECT_MENTIONS(e, "swarm.rounds");
+  EXPECT_MENTIONS(e, "integer");
+}
+
+TEST(ConfigRejects, RealForAnInt) {
+  EXPECT_MENTIONS(parse_error("swarm:\n  rounds: 2.5\n"), "swarm.rounds");
+}
+
+TEST(ConfigRejects, MapForAFloat) {
+  const std::string e = parse_error("field:\n  input_gain:\n    a: 1\n");
+  EXPECT_MENTIONS(e, "field.input_gain");
+  EXPECT_MENTIONS(e, "number");
+}
+
+TEST(ConfigRejects, StringForAFloat) {
+  EXPECT_MENTIONS(parse_error("swarm:\n  lambda: small\n"), "swarm.lambda");
+}
+
+TEST(ConfigRejects, ScalarForAList) {
+  EXPECT_MENTIONS(parse_error("conspicuity:\n  centre_levels: 2\n"), "conspicuity.centre_levels");
+}
+
+TEST(ConfigRejects, BadBoolean) {
+  EXPECT_MENTIONS(parse_error("motion:\n  enabled: maybe\n"), "motion.enabled");
+}
+
+// cv::FileStorage reads YAML's .nan / .inf / -.inf as real NaN and infinities (checked: the
+// nodes are isReal() with non-finite values), so they reach the finite check.
+TEST(ConfigRejects, YamlNaN) {
+  const std::string e = parse_error("field:\n  input_gain: .nan\n");
+  EXPECT_MENTIONS(e, "field.input_gain");
+  EXPECT_MENTIONS(e, "finite");
+}
+
+TEST(ConfigRejects, YamlInfinity) {
+  const std::string pos = parse_error("swarm:\n  lambda: .inf\n");
+  EXPECT_MENTIONS(pos, "swarm.lambda");
+  EXPECT_MENTIONS(pos, "finite");
+  const std::string neg = parse_error("field:\n  resting_level: -.inf\n");
+  EXPECT_MENTIONS(neg, "field.resting_level");
+  EXPECT_MENTIONS(neg, "finite");
+}
+
+TEST(ConfigRejects, NaNForAnInt) {
+  EXPECT_MENTIONS(parse_error("swarm:\n  rounds: .nan\n"), "swarm.rounds");
+}
+
+TEST(ConfigRejects, NaNInJson) {
+  // Bare NaN is not JSON; whatever the parser makes of it, it must be a ConfigError.
+  parse_error(R"({"field": {"input_gain": NaN}})", "json");
+}
+
+TEST(ConfigRejects, OutOfRangeRounds) {
+  const std::string e = parse_error("swarm:\n  rounds: 0\n");
+  EXPECT_MENTIONS(e, "swarm.rounds");
+  EXPECT_MENTIONS(e, "[1, 100000]");
+}
+
+TEST(ConfigRejects, OutOfRangeMapWidth) {
+  const std::string e = parse_error("frame:\n  map_width: 5\n");
+  EXPECT_MENTIONS(e, "frame.map_width");
+  EXPECT_MENTIONS(e, "[16, 4096]");
+}
+
+TEST(ConfigRejects, OutOfRangeLambda) {
+  const std::string e = parse_error("swarm:\n  lambda: 2\n");
+  EXPECT_MENTIONS(e, "swarm.lambda");
+  EXPECT_MENTIONS(e, "[0.0, 1.0]");
+}
+
+TEST(ConfigRejects, OutOfRangeListEntry) {
+  const std::string e = parse_error("conspicuity:\n  surround_deltas: [2, 9]\n");
+  EXPECT_MENTIONS(e, "conspicuity.surround_deltas");
+  EXPECT_MENTIONS(e, "[1, 6]");
+}
+
+TEST(ConfigRejects, OutOfRangeValueSetInCode) {
+  Config config;
+  config.field.steps = 0;
+  try {
+    config.validate();
+    ADD_FAILURE() << "validate accepted field.steps = 0";
+  } catch (const ConfigError& e) {
+    EXPECT_MENTIONS(e.what(), "field.steps");
+  }
+}
+
+TEST(ConfigRejects, BadEnumValue) {
+  const std::string e = parse_error("model: fancy\n");
+  EXPECT_MENTIONS(e, "model");
+  EXPECT_MENTIONS(e, "fancy");
+  EXPECT_MENTIONS(e, "adaptive | base");
+  EXPECT_MENTIONS(parse_error("appearance:\n  update: sideways\n"), "appearance.update");
+}
+
+TEST(ConfigRejects, MalformedYaml) {
+  parse_error("swarm:\n  rounds: [1, 2\n");
+  parse_error("swarm:\n  rounds: 3\n   x: : :\n");
+}
+
+TEST(ConfigRejects, MalformedJson) {
+  parse_error(R"({"swarm": {"rounds": 3})", "json");
+}
+
+TEST(ConfigRejects, MapLargerThanProcessingFrame) {
+  const std::string e =
+      parse_error("frame:\n  processing_width: 100\n  processing_height: 80\n  map_width: 160\n");
+  EXPECT_MENTIONS(e, "frame.map_width");
+}
+
+TEST(ConfigRejects, PyramidDeeperThanTheFrame) {
+  EXPECT_MENTIONS(parse_error("conspicuity:\n  centre_levels: [8]\n  surround_deltas: [6]\n"),
+                  "conspicuity.centre_levels");
+}
+
+TEST_F(ConfigFiles, WrongExtension) {
+  const std::string path = write("run.txt", "seed: 3\n");
+  const std::string e = load_error(path);
+  EXPECT_MENTIONS(e, path);
+  EXPECT_MENTIONS(e, ".yaml");
+  EXPECT_MENTIONS(load_error(write("noextension", "seed: 3\n")), "noextension");
+}
+
+TEST_F(ConfigFiles, MissingFile) {
+  const std::string path = (dir_ / "missing.yaml").string();
+  const std::string e = load_error(path);
+  EXPECT_MENTIONS(e, path);
+  EXPECT_MENTIONS(e, "cannot be opened");
+}
+
+TEST_F(ConfigFiles, ErrorInAFileNamesTheFileAndTheKey) {
+  const std::string path = write("bad.yaml", "swarm:\n  rounds: 0\n");
+  const std::string e = load_error(path);
+  EXPECT_MENTIONS(e, path);
+  EXPECT_MENTIONS(e, "swarm.rounds");
+  EXPECT_MENTIONS(e, "[1, 100000]");
+}
+
+TEST_F(ConfigFiles, MalformedYamlFile) {
+  EXPECT_MENTIONS(load_error(write("broken.yaml", "swarm:\n  rounds: [1, 2\n")), "broken.yaml");
+}
+
+}  // namespace
+}  // namespace trailswarm

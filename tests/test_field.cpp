@@ -1,0 +1,210 @@
+// Stage E: the dynamic neural field (spec section 5): its kernels against plain 2-D
+// convolution, its dynamics on zero and constant input, and the motion-compensating warp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "kernels/field_kernels.hpp"
+#include "pipeline/field.hpp"
+#include "tests/test_maps.hpp"
+
+namespace trailswarm {
+namespace {
+
+TEST(GaussianTaps, SumToOneAndAreSymmetric) {
+  for (float sigma : {0.3f, 1.0f, 2.5f, 4.0f, 9.6f}) {
+    const std::vector<float> taps = kernels::gaussian_taps(sigma);
+    const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
+    ASSERT_EQ(taps.size(), static_cast<std::size_t>(2 * radius + 1)) << sigma;
+    EXPECT_NEAR(std::accumulate(taps.begin(), taps.end(), 0.0), 1.0, 1e-6) << sigma;
+    for (int i = 0; i < radius; ++i) {
+      EXPECT_EQ(taps[i], taps[taps.size() - 1 - i]) << sigma;
+      EXPECT_LT(taps[i], taps[i + 1]) << sigma;  // rising towards the centre
+    }
+    // Ratio of neighbouring taps is the Gaussian's.
+    EXPECT_NEAR(taps[radius + 1] / taps[radius], std::exp(-0.5 / (sigma * sigma)), 1e-5) << sigma;
+  }
+}
+
+// out(x,y) = sum_{i,j} t_i t_j in(x+i, y+j), zero outside the map: the plain 2-D convolution.
+cv::Mat direct_convolution(const cv::Mat& in, const std::vector<float>& taps) {
+  const int r = static_cast<int>(taps.size() / 2);
+  cv::Mat out(in.size(), CV_32F);
+  for (int y = 0; y < in.rows; ++y)
+    for (int x = 0; x < in.cols; ++x) {
+      double acc = 0;
+      for (int j = -r; j <= r; ++j)
+        for (int i = -r; i <= r; ++i) {
+          const int px = x + i, py = y + j;
+          if (px < 0 || px >= in.cols || py < 0 || py >= in.rows) continue;
+          acc += static_cast<double>(taps[i + r]) * taps[j + r] * in.at<float>(py, px);
+        }
+      out.at<float>(y, x) = static_cast<float>(acc);
+    }
+  return out;
+}
+
+TEST(SeparableConvolve, MatchesDirectConvolutionWithZeroPadding) {
+  const cv::Mat in = testing_maps::noise(41, 29, 7);
+  // 2.5 px (radius 8) and 9.6 px (radius 29, wider than the map: every tap near a border
+  // falls outside).
+  for (float sigma : {1.0f, 2.5f, 9.6f}) {
+    const std::vector<float> taps = kernels::gaussian_taps(sigma);
+    cv::Mat scratch(in.size(), CV_32F), out(in.size(), CV_32F);
+    kernels::separable_convolve(view(in), taps, span(scratch), span(out));
+    const cv::Mat expected = direct_convolution(in, taps);
+    EXPECT_LT(cv::norm(out, expected, cv::NORM_INF), 1e-4) << "sigma " << sigma;
+    // Zero padding: a corner gets less than the interior on a constant map.
+    cv::Mat ones(in.size(), CV_32F, cv::Scalar(1));
+    kernels::separable_convolve(view(ones), taps, span(scratch), span(out));
+    EXPECT_LT(out.at<float>(0, 0), 0.6f) << sigma;
+  }
+}
+
+TEST(SeparableConvolve, WorksOnRoiViewsWithAStride) {
+  const cv::Mat big = testing_maps::noise(60, 50, 8);
+  const cv::Mat roi = big(cv::Rect(5, 7, 30, 25));
+  const std::vector<float> taps = kernels::gaussian_taps(2.0f);
+  cv::Mat scratch(roi.size(), CV_32F);
+  cv::Mat out_big = cv::Mat::zeros(50, 60, CV_32F);
+  cv::Mat out = out_big(cv::Rect(10, 3, 30, 25));
+  kernels::separable_convolve(view(roi), taps, span(scratch), span(out));
+  EXPECT_LT(cv::norm(out, direct_convolution(roi.clone(), taps), cv::NORM_INF), 1e-4);
+}
+
+// Zero input with the default resting level: if h_rest = 0, U stays exactly 0; if h_rest < 0
+// (the tuned default), U relaxes towards h_rest, never rises above 0, and F stays exactly 0.
+TEST(NeuralField, ZeroInputWithTheDefaultRestingLevel) {
+  const Config config;
+  ASSERT_LE(config.field.resting_level, 0.0f);
+  NeuralField field(config, 160, 120);
+  const cv::Mat zero = cv::Mat::zeros(120, 160, CV_32F);
+  for (int frame = 0; frame < 20; ++frame) field.update(zero);
+  double lo, hi;
+  cv::minMaxLoc(field.potential(), &lo, &hi);
+  if (config.field.resting_level == 0.0f) {
+    EXPECT_EQ(cv::countNonZero(field.potential()), 0);
+  } else {
+    EXPECT_LE(hi, 0.0);
+    EXPECT_LT(lo, 0.5 * config.field.resting_level);  // it relaxed towards h_rest
+  }
+  cv::Mat f;
+  field.activation(f);
+  EXPECT_EQ(cv::countNonZero(f), 0);
+}
+
+TEST(NeuralField, ZeroInputAndZeroRestingLevelKeepThePotentialExactlyZero) {
+  Config config;
+  config.field.resting_level = 0.0f;
+  NeuralField field(config, 160, 120);
+  const cv::Mat zero = cv::Mat::zeros(120, 160, CV_32F);
+  for (int frame = 0; frame < 20; ++frame) field.update(zero);
+  EXPECT_EQ(cv::countNonZero(field.potential()), 0);
+}
+
+TEST(NeuralField, NegativeRestingLevelRelaxesTowardsIt) {
+  Config config;
+  config.field.resting_level = -0.3f;
+  NeuralField field(config, 160, 120);
+  const cv::Mat zero = cv::Mat::zeros(120, 160, CV_32F);
+  for (int frame = 0; frame < 100; ++frame) field.update(zero);
+  // With F = 0 the lateral term vanishes: U -> h_rest exactly in the limit.
+  double lo, hi;
+  cv::minMaxLoc(field.potential(), &lo, &hi);
+  EXPECT_NEAR(lo, -0.3, 1e-4);
+  EXPECT_NEAR(hi, -0.3, 1e-4);
+  cv::Mat f;
+  field.activation(f);
+  EXPECT_EQ(cv::countNonZero(f), 0);
+}
+
+double max_change(const cv::Mat& a, const cv::Mat& b) {
+  return cv::norm(a, b, cv::NORM_INF);
+}
+
+TEST(NeuralField, ConstantInputConverges) {
+  for (float input : {0.3f, 1.0f}) {
+    Config config;
+    NeuralField field(config, 160, 120);
+    const cv::Mat s(120, 160, CV_32F, cv::Scalar(input));
+    cv::Mat previous, f;
+    field.activation(previous);
+    double change = 1;
+    for (int frame = 0; frame < 300; ++frame) {
+      field.update(s);
+      field.activation(f);
+      double lo, hi;
+      cv::minMaxLoc(f, &lo, &hi);
+      ASSERT_GE(lo, 0.0);
+      ASSERT_LE(hi, 1.0);
+      change = max_change(f, previous);
+      f.copyTo(previous);
+    }
+    EXPECT_LT(change, 1e-4) << "input " << input;
+    EXPECT_GT(cv::mean(f)[0], 0.05) << "input " << input;  // the field did respond
+  }
+}
+
+TEST(NeuralField, LocalisedInputRaisesTheFieldThere) {
+  Config config;
+  NeuralField field(config, 160, 120);
+  cv::Mat s = cv::Mat::zeros(120, 160, CV_32F);
+  cv::circle(s, cv::Point(50, 70), 8, cv::Scalar(1), cv::FILLED);
+  for (int frame = 0; frame < 30; ++frame) field.update(s);
+  cv::Mat f;
+  field.activation(f);
+  EXPECT_GT(f.at<float>(70, 50), 0.5f);
+  EXPECT_LT(f.at<float>(20, 140), 0.01f);
+}
+
+// A field with a Gaussian-ish bump of U around (x, y), by driving it with a disc.
+NeuralField bump_field(const Config& config, cv::Point centre, float background = 0.0f) {
+  NeuralField field(config, 160, 120);
+  cv::Mat s(120, 160, CV_32F, cv::Scalar(background));
+  cv::circle(s, centre, 6, cv::Scalar(1), cv::FILLED);
+  for (int frame = 0; frame < 10; ++frame) field.update(s);
+  return field;
+}
+
+cv::Point peak(const cv::Mat& m) {
+  cv::Point at;
+  cv::minMaxLoc(m, nullptr, nullptr, nullptr, &at);
+  return at;
+}
+
+TEST(NeuralField, IdentityWarpIsBitIdentical) {
+  const Config config;
+  NeuralField field = bump_field(config, {60, 50}, 0.2f);
+  const cv::Mat before = field.potential().clone();
+  ASSERT_GT(cv::countNonZero(before), 0);
+  field.warp(cv::Matx33d::eye());
+  EXPECT_EQ(testing_maps::count_different_bits(field.potential(), before), 0);
+}
+
+TEST(NeuralField, TranslationMovesTheBlobAndFillsFromOutsideWithZero) {
+  const Config config;
+  NeuralField field = bump_field(config, {60, 50}, 0.2f);  // background keeps U > 0 at borders
+  const cv::Mat before = field.potential().clone();
+  ASSERT_GT(cv::countNonZero(before.col(0)), 0);
+  const cv::Point peak_before = peak(before);
+  // previous -> current: content moves 3 px right (and 2 px up).
+  field.warp(cv::Matx33d(1, 0, 3, 0, 1, -2, 0, 0, 1));
+  const cv::Mat& after = field.potential();
+  EXPECT_EQ(peak(after), peak_before + cv::Point(3, -2));
+  // Cells whose source lies outside the map: the 3 leftmost columns and the 2 bottom rows.
+  EXPECT_EQ(cv::countNonZero(after.colRange(0, 3)), 0);
+  EXPECT_EQ(cv::countNonZero(after.rowRange(118, 120)), 0);
+  // Everything else is the old potential, shifted.
+  const cv::Mat moved = after(cv::Rect(3, 0, 157, 118));
+  const cv::Mat source = before(cv::Rect(0, 2, 157, 118));
+  EXPECT_LT(cv::norm(moved, source, cv::NORM_INF), 1e-6);
+}
+
+}  // namespace
+}  // namespace trailswarm

@@ -1,0 +1,106 @@
+// Philox4x32-10 against the Random123 known-answer vectors, and the per-p-ant streams.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/rng.hpp"
+
+namespace trailswarm {
+namespace {
+
+// Random123 kat_vectors, "philox4x32 10" lines: counter, key -> output.
+TEST(Philox4x32, ZeroCounterZeroKey) {
+  const Philox4x32Block out = philox4x32({0u, 0u}, {0u, 0u, 0u, 0u});
+  const Philox4x32Block expected = {0x6627e8d5u, 0xe169c58du, 0xbc57ac4cu, 0x9b00dbd8u};
+  EXPECT_EQ(out, expected);
+}
+
+TEST(Philox4x32, AllOnes) {
+  const Philox4x32Block out =
+      philox4x32({0xffffffffu, 0xffffffffu}, {0xffffffffu, 0xffffffffu, 0xffffffffu, 0xffffffffu});
+  const Philox4x32Block expected = {0x408f276du, 0x41c83b0eu, 0xa20bc7c6u, 0x6d5451fdu};
+  EXPECT_EQ(out, expected);
+}
+
+TEST(Philox4x32, PiDigits) {
+  const Philox4x32Block out =
+      philox4x32({0xa4093822u, 0x299f31d0u}, {0x243f6a88u, 0x85a308d3u, 0x13198a2eu, 0x03707344u});
+  const Philox4x32Block expected = {0xd16cfe09u, 0x94fdccebu, 0x5001e420u, 0x24126ea1u};
+  EXPECT_EQ(out, expected);
+}
+
+std::vector<std::uint32_t> draws(RngStream stream, int n) {
+  std::vector<std::uint32_t> v(n);
+  for (auto& x : v) x = stream.next_u32();
+  return v;
+}
+
+TEST(RngStream, SameKeyGivesTheSameSequence) {
+  const auto a = draws(RngStream(42, 7, Feature::kColour, 13), 64);
+  const auto b = draws(RngStream(42, 7, Feature::kColour, 13), 64);
+  EXPECT_EQ(a, b);
+  // The sequence is not stuck: a block of four is followed by a different block.
+  EXPECT_NE(std::vector<std::uint32_t>(a.begin(), a.begin() + 4),
+            std::vector<std::uint32_t>(a.begin() + 4, a.begin() + 8));
+}
+
+TEST(RngStream, AnyKeyComponentChangesTheSequence) {
+  const auto base = draws(RngStream(42, 7, Feature::kIntensity, 13), 16);
+  EXPECT_NE(base, draws(RngStream(43, 7, Feature::kIntensity, 13), 16)) << "seed";
+  EXPECT_NE(base, draws(RngStream(42ull | (1ull << 32), 7, Feature::kIntensity, 13), 16))
+      << "seed, high 32 bits";
+  EXPECT_NE(base, draws(RngStream(42, 8, Feature::kIntensity, 13), 16)) << "frame";
+  EXPECT_NE(base, draws(RngStream(42, 7, Feature::kColour, 13), 16)) << "feature";
+  EXPECT_NE(base, draws(RngStream(42, 7, Feature::kIntensity, 14), 16)) << "ant";
+  // Streams of neighbouring ants share no leading value.
+  const auto other = draws(RngStream(42, 7, Feature::kIntensity, 14), 16);
+  for (std::uint32_t v : base)
+    for (std::uint32_t w : other) EXPECT_NE(v, w);
+}
+
+TEST(RngStream, UniformIsInUnitIntervalWithMeanOneHalf) {
+  RngStream rng(1, 0, Feature::kIntensity, 0);
+  double sum = 0;
+  float lo = 1, hi = 0;
+  constexpr int kDraws = 100000;
+  for (int i = 0; i < kDraws; ++i) {
+    const float u = rng.uniform();
+    ASSERT_GE(u, 0.0f);
+    ASSERT_LT(u, 1.0f);
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / kDraws, 0.5, 0.01);
+  EXPECT_LT(lo, 0.001f);
+  EXPECT_GT(hi, 0.999f);
+}
+
+TEST(RngStream, BelowIsInRangeAndRoughlyUniform) {
+  for (int n : {1, 2, 7, 10, 120}) {
+    RngStream rng(5, 3, Feature::kColour, static_cast<std::uint32_t>(n));
+    constexpr int kDraws = 100000;
+    std::vector<int> counts(n, 0);
+    for (int i = 0; i < kDraws; ++i) {
+      const int k = rng.below(n);
+      ASSERT_GE(k, 0);
+      ASSERT_LT(k, n);
+      ++counts[k];
+    }
+    if (n == 1) continue;
+    const double expected = static_cast<double>(kDraws) / n;
+    double chi2 = 0;
+    for (int c : counts) chi2 += (c - expected) * (c - expected) / expected;
+    // n-1 degrees of freedom: mean n-1, sd sqrt(2(n-1)); allow a wide margin.
+    const double dof = n - 1;
+    EXPECT_LT(chi2, dof + 6 * std::sqrt(2 * dof) + 10) << "n = " << n;
+    for (int k = 0; k < n; ++k) EXPECT_GT(counts[k], 0) << "n = " << n << " value " << k;
+  }
+}
+
+}  // namespace
+}  // namespace trailswarm
