@@ -48,7 +48,9 @@ add_library(trailswarm_tools
   tools/frame_source.cpp
   tools/overlay.cpp
   tools/evaluation.cpp
-  tools/run_session.cpp)
+  tools/run_session.cpp
+  tools/cli.cpp
+  tools/command_run.cpp)
 target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio)
 
 add_executable(trailswarm_cli tools/trailswarm_main.cpp)
