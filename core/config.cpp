@@ -148,6 +148,10 @@ const std::vector<Row>& rows() {
     t.push_back(enumeration<Model>("model", TS_FIELD(model),
                                    {{Model::kAdaptive, "adaptive"}, {Model::kBase, "base"}}, kPaper,
                                    "adaptive (ECAL 2011) or base (non-adaptive, IROS 2010) model"));
+    t.push_back(enumeration<SaliencySource>(
+        "saliency", TS_FIELD(saliency),
+        {{SaliencySource::kSwarm, "swarm"}, {SaliencySource::kConspicuity, "conspicuity"}}, kEngine,
+        "swarm: S = (P^I + P^C)/2; conspicuity: the classical S = (C^I + C^C)/2, no swarm"));
     t.push_back(number<int>("seed", TS_FIELD(seed), 0, 2147483647, kEngine,
                             "seed of the per-p-ant random streams"));
     // frame

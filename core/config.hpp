@@ -18,6 +18,8 @@ class ConfigError : public std::runtime_error {
 };
 
 enum class Model { kAdaptive, kBase };
+// What feeds the field: the swarm's S = (P^I + P^C)/2, or the classical S = (C^I + C^C)/2.
+enum class SaliencySource { kSwarm, kConspicuity };
 enum class Normalisation { kItti, kMinMax };
 enum class Opponency { kItti, kContrast };
 enum class ReferenceUpdate { kText, kPrinted };
@@ -104,6 +106,7 @@ struct OutputConfig {
 
 struct Config {
   Model model = Model::kAdaptive;
+  SaliencySource saliency = SaliencySource::kSwarm;
   int seed = 1;
   FrameConfig frame;
   ConspicuityConfig conspicuity;

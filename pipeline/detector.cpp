@@ -63,6 +63,18 @@ void Detector::reset() {
 }
 
 const FrameResult& Detector::process(const cv::Mat& bgr) {
+  return process_frame(bgr, nullptr);
+}
+
+const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external_saliency) {
+  if (external_saliency.empty() || external_saliency.channels() != 1 ||
+      (external_saliency.depth() != CV_32F && external_saliency.depth() != CV_8U))
+    throw InputError(
+        "process(): the external saliency map must be a non-empty CV_32FC1 or CV_8UC1 map");
+  return process_frame(bgr, &external_saliency);
+}
+
+const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* external_saliency) {
   if (bgr.empty()) throw InputError("process(): empty frame");
   if (bgr.type() != CV_8UC3)
     throw InputError("process(): expected an 8-bit 3-channel BGR frame (CV_8UC3), got " +
@@ -103,11 +115,20 @@ const FrameResult& Detector::process(const cv::Mat& bgr) {
   // D: the swarm. P^I = P^C = lambda F~, then 2n p-ants; S = (P^I + P^C) / 2.
   t = Clock::now();
   for (cv::Mat& p : pheromone_) kernels::scale(view(warped_field_), config_.swarm.lambda, span(p));
-  const SwarmFrame swarm_frame{{view(conspicuity_intensity_), view(conspicuity_colour_)},
-                               view(backprojection_),
-                               static_cast<std::uint32_t>(frame_index_)};
-  swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
-  kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
+  if (external_saliency) {
+    external_saliency->convertTo(external_, CV_32F,
+                                 external_saliency->depth() == CV_8U ? 1 / 255.0 : 1.0);
+    cv::resize(external_, saliency_, map_size_, 0, 0, cv::INTER_AREA);
+    kernels::clamp01(view(saliency_), span(saliency_));
+  } else if (config_.saliency == SaliencySource::kConspicuity) {
+    kernels::average(view(conspicuity_intensity_), view(conspicuity_colour_), span(saliency_));
+  } else {
+    const SwarmFrame swarm_frame{{view(conspicuity_intensity_), view(conspicuity_colour_)},
+                                 view(backprojection_),
+                                 static_cast<std::uint32_t>(frame_index_)};
+    swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
+    kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
+  }
   r.times.swarm = elapsed_ms(t);
 
   // E: the dynamic neural field integrates S.

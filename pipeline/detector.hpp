@@ -36,6 +36,10 @@ class Detector {
   // Processes one CV_8UC3 BGR frame of any size; frames of a sequence may differ in size.
   // The result stays valid until the next process() or reset().
   const FrameResult& process(const cv::Mat& bgr);
+  // The same frame with an external saliency map in place of stage D (a baseline such as
+  // OpenCV's saliency module): any size, single channel, values in [0,1] (CV_32F) or 0-255
+  // (CV_8U). Motion compensation, the field, the blob and learning run as usual.
+  const FrameResult& process(const cv::Mat& bgr, const cv::Mat& external_saliency);
 
   // Forgets the sequence: field, appearance model, motion history and frame counter.
   void reset();
@@ -46,6 +50,8 @@ class Detector {
   const AppearanceModel& appearance() const { return appearance_; }
 
  private:
+  const FrameResult& process_frame(const cv::Mat& bgr, const cv::Mat* external_saliency);
+
   Config config_;
   cv::Size processing_size_, map_size_;
   ConspicuityStage conspicuity_;
@@ -60,7 +66,7 @@ class Detector {
   cv::Mat processing_, map_bgr_;
   cv::Mat conspicuity_intensity_, conspicuity_colour_, backprojection_;
   std::array<cv::Mat, 2> pheromone_;
-  cv::Mat warped_field_, saliency_, field_activation_;
+  cv::Mat warped_field_, saliency_, field_activation_, external_;
   FrameResult result_;
 };
 

@@ -182,3 +182,32 @@ TEST(Detector, DegenerateFramesNeverProduceNaN) {
 
 }  // namespace
 }  // namespace trailswarm
+
+namespace trailswarm {
+namespace {
+
+TEST(Detector, ClassicSaliencySourceFeedsTheConspicuityAverage) {
+  Config config;
+  config.saliency = SaliencySource::kConspicuity;
+  Detector detector(config);
+  for (int i = 0; i < 3; ++i) detector.process(demo_sequence().frame(i).bgr);
+  const DebugMaps maps = detector.debug_maps();
+  const cv::Mat expected = 0.5 * maps.conspicuity_intensity + 0.5 * maps.conspicuity_colour;
+  EXPECT_LT(cv::norm(expected, maps.saliency, cv::NORM_INF), 1e-6);
+}
+
+TEST(Detector, ExternalSaliencyDrivesTheFieldToItsPeak) {
+  Detector detector{Config{}};
+  cv::Mat saliency(240, 320, CV_8U, cv::Scalar(0));
+  cv::rectangle(saliency, cv::Rect(40, 160, 40, 40), cv::Scalar(255), cv::FILLED);
+  const FrameResult* r = nullptr;
+  for (int i = 0; i < 15; ++i) r = &detector.process(demo_sequence().frame(0).bgr, saliency);
+  ASSERT_TRUE(r->found);
+  EXPECT_NEAR(r->centroid_map.x, 30, 3);  // square centre (60, 180) at half map scale
+  EXPECT_NEAR(r->centroid_map.y, 90, 3);
+  EXPECT_THROW(detector.process(demo_sequence().frame(0).bgr, cv::Mat()), InputError);
+  EXPECT_THROW(detector.process(demo_sequence().frame(0).bgr, cv::Mat(9, 9, CV_8UC3)), InputError);
+}
+
+}  // namespace
+}  // namespace trailswarm
