@@ -16,6 +16,7 @@ set(TRAILSWARM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
 
 find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d)
 find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
 find_package(Threads REQUIRED)
 
 # fp-contract=off: no fused multiply-add contraction, so results are bit-identical across
@@ -39,7 +40,7 @@ add_library(trailswarm
   pipeline/detector.cpp)
 target_include_directories(trailswarm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
-  OpenCV::features2d TBB::tbb Threads::Threads)
+  OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)
 
 # Helpers shared by the command line, the tests and the benchmarks: input sources, the demo
 # sequence generator, the overlay renderer and the success metric.

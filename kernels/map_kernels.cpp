@@ -1,60 +1,166 @@
-#include "kernels/map_kernels.hpp"
+// One source, compiled once per SIMD target by Highway and dispatched at run time. Every kernel
+// is written once as a template over the vector tag and applied to full vectors and then, for
+// the tail, to 1-lane vectors, so all targets (and the scalar one) compute the same IEEE
+// operations in the same order: results are bit-identical across targets.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/map_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/map_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace trailswarm::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Applies body(d, offset) over [0, n): full vectors first, then single lanes.
+template <class Body>
+HWY_INLINE void for_each_lane_block(int n, const Body& body) {
+  const hn::ScalableTag<float> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) body(d, i);
+  const hn::CappedTag<float, 1> d1;
+  for (; i < n; ++i) body(d1, i);
+}
+
+int MaxChannelSum(const std::uint8_t* bgr, int n) {
+  int best = 0;
+  for_each_lane_block(n, [&](auto d, int i) {
+    const hn::Rebind<std::uint8_t, decltype(d)> d8;
+    const hn::Rebind<std::int32_t, decltype(d)> di;
+    hn::VFromD<decltype(d8)> b, g, r;
+    hn::LoadInterleaved3(d8, bgr + 3 * i, b, g, r);
+    const auto sum =
+        hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
+    best = std::max(best, static_cast<int>(hn::GetLane(hn::MaxOfLanes(di, sum))));
+  });
+  return best;
+}
+
+void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,
+                  float* by) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    const hn::Rebind<std::uint8_t, decltype(d)> d8;
+    const hn::Rebind<std::int32_t, decltype(d)> di;
+    hn::VFromD<decltype(d8)> b8, g8, r8;
+    hn::LoadInterleaved3(d8, bgr + 3 * i, b8, g8, r8);
+    const auto inv255 = hn::Set(d, 1.0f / 255.0f);
+    const auto b = hn::Mul(hn::ConvertTo(d, hn::PromoteTo(di, b8)), inv255);
+    const auto g = hn::Mul(hn::ConvertTo(d, hn::PromoteTo(di, g8)), inv255);
+    const auto r = hn::Mul(hn::ConvertTo(d, hn::PromoteTo(di, r8)), inv255);
+    const auto I = hn::Div(hn::Add(hn::Add(r, g), b), hn::Set(d, 3.0f));
+    hn::StoreU(I, d, intensity + i);
+    // Where I > floor, normalise by I; elsewhere the chromatic channels are 0.
+    const auto coloured = hn::Gt(I, hn::Set(d, colour_floor));
+    const auto safe_i = hn::IfThenElse(coloured, I, hn::Set(d, 1.0f));
+    const auto rn = hn::Div(r, safe_i), gn = hn::Div(g, safe_i), bn = hn::Div(b, safe_i);
+    const auto half = hn::Set(d, 0.5f), zero = hn::Zero(d);
+    const auto R = hn::Max(zero, hn::Sub(rn, hn::Mul(hn::Add(gn, bn), half)));
+    const auto G = hn::Max(zero, hn::Sub(gn, hn::Mul(hn::Add(rn, bn), half)));
+    const auto B = hn::Max(zero, hn::Sub(bn, hn::Mul(hn::Add(rn, gn), half)));
+    const auto Y = hn::Max(zero, hn::Sub(hn::Sub(hn::Mul(hn::Add(rn, gn), half),
+                                                 hn::Mul(hn::Abs(hn::Sub(rn, gn)), half)),
+                                         bn));
+    hn::StoreU(hn::IfThenElseZero(coloured, hn::Sub(R, G)), d, rg + i);
+    hn::StoreU(hn::IfThenElseZero(coloured, hn::Sub(B, Y)), d, by + i);
+  });
+}
+
+void CentreSurround(const float* centre, const float* surround, float sign, float* out, int n) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    const auto c = hn::LoadU(d, centre + i), s = hn::LoadU(d, surround + i);
+    hn::StoreU(hn::Abs(hn::Add(c, hn::Mul(hn::Set(d, sign), s))), d, out + i);
+  });
+}
+
+void MinMaxRow(const float* row, int n, float* lo, float* hi) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    const auto v = hn::LoadU(d, row + i);
+    *lo = std::min(*lo, hn::GetLane(hn::MinOfLanes(d, v)));
+    *hi = std::max(*hi, hn::GetLane(hn::MaxOfLanes(d, v)));
+  });
+}
+
+// row = range > 0 ? (row - lo) / range : 0
+void RescaleRow(float* row, int n, float lo, float range, bool constant) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    const auto v = hn::LoadU(d, row + i);
+    hn::StoreU(constant ? hn::Zero(d) : hn::Div(hn::Sub(v, hn::Set(d, lo)), hn::Set(d, range)), d,
+               row + i);
+  });
+}
+
+void AccumulateScaledRow(const float* src, float weight, float* dst, int n) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    hn::StoreU(hn::Add(hn::LoadU(d, dst + i), hn::Mul(hn::Set(d, weight), hn::LoadU(d, src + i))),
+               d, dst + i);
+  });
+}
+
+void Clamp01Row(const float* src, float* dst, int n) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    hn::StoreU(hn::Min(hn::Max(hn::LoadU(d, src + i), hn::Zero(d)), hn::Set(d, 1.0f)), d, dst + i);
+  });
+}
+
+void ScaleRow(const float* src, float a, float* dst, int n) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    hn::StoreU(hn::Mul(hn::Set(d, a), hn::LoadU(d, src + i)), d, dst + i);
+  });
+}
+
+void AverageRow(const float* a, const float* b, float* dst, int n) {
+  for_each_lane_block(n, [&](auto d, int i) {
+    const auto half = hn::Set(d, 0.5f);
+    hn::StoreU(hn::Add(hn::Mul(half, hn::LoadU(d, a + i)), hn::Mul(half, hn::LoadU(d, b + i))), d,
+               dst + i);
+  });
+}
+
+}  // namespace trailswarm::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace trailswarm::kernels {
 
+HWY_EXPORT(MaxChannelSum);
+HWY_EXPORT(IttiChannels);
+HWY_EXPORT(CentreSurround);
+HWY_EXPORT(MinMaxRow);
+HWY_EXPORT(RescaleRow);
+HWY_EXPORT(AccumulateScaledRow);
+HWY_EXPORT(Clamp01Row);
+HWY_EXPORT(ScaleRow);
+HWY_EXPORT(AverageRow);
+
 int max_channel_sum(const std::uint8_t* bgr, int n) {
-  int best = 0;
-  for (int i = 0; i < n; ++i) best = std::max(best, bgr[3 * i] + bgr[3 * i + 1] + bgr[3 * i + 2]);
-  return best;
+  return HWY_DYNAMIC_DISPATCH(MaxChannelSum)(bgr, n);
 }
 
 void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,
                    float* by) {
-  constexpr float kInv255 = 1.0f / 255.0f;
-  for (int i = 0; i < n; ++i) {
-    const float b = bgr[3 * i] * kInv255, g = bgr[3 * i + 1] * kInv255,
-                r = bgr[3 * i + 2] * kInv255;
-    const float I = (r + g + b) / 3.0f;
-    intensity[i] = I;
-    if (I > colour_floor) {
-      const float rn = r / I, gn = g / I, bn = b / I;
-      const float R = std::max(0.0f, rn - (gn + bn) / 2);
-      const float G = std::max(0.0f, gn - (rn + bn) / 2);
-      const float B = std::max(0.0f, bn - (rn + gn) / 2);
-      const float Y = std::max(0.0f, (rn + gn) / 2 - std::fabs(rn - gn) / 2 - bn);
-      rg[i] = R - G;
-      by[i] = B - Y;
-    } else {
-      rg[i] = 0;
-      by[i] = 0;
-    }
-  }
+  HWY_DYNAMIC_DISPATCH(IttiChannels)(bgr, n, colour_floor, intensity, rg, by);
 }
 
 void centre_surround(const float* centre, const float* surround, float sign, float* out, int n) {
-  for (int i = 0; i < n; ++i) out[i] = std::fabs(centre[i] + sign * surround[i]);
+  HWY_DYNAMIC_DISPATCH(CentreSurround)(centre, surround, sign, out, n);
 }
 
 void minmax_normalise(MapSpan map) {
   float lo = map.at(0, 0), hi = lo;
-  for (int y = 0; y < map.height; ++y) {
-    const float* row = map.row(y);
-    for (int x = 0; x < map.width; ++x) {
-      lo = std::min(lo, row[x]);
-      hi = std::max(hi, row[x]);
-    }
-  }
+  for (int y = 0; y < map.height; ++y)
+    HWY_DYNAMIC_DISPATCH(MinMaxRow)(map.row(y), map.width, &lo, &hi);
   // Maps are O(1); a smaller spread is rounding noise (pyrDown of a constant is not exactly
   // constant), which must not be blown up to a full-range map.
   constexpr float kNoiseRange = 1e-5f;
   const float range = hi - lo;
-  for (int y = 0; y < map.height; ++y) {
-    float* row = map.row(y);
-    for (int x = 0; x < map.width; ++x) row[x] = range > kNoiseRange ? (row[x] - lo) / range : 0.0f;
-  }
+  for (int y = 0; y < map.height; ++y)
+    HWY_DYNAMIC_DISPATCH(RescaleRow)(map.row(y), map.width, lo, range, !(range > kNoiseRange));
 }
 
 float itti_weight(MapView map, float threshold) {
@@ -95,36 +201,23 @@ float itti_weight(MapView map, float threshold) {
 }
 
 void accumulate_scaled(MapView src, float weight, MapSpan dst) {
-  for (int y = 0; y < src.height; ++y) {
-    const float* s = src.row(y);
-    float* d = dst.row(y);
-    for (int x = 0; x < src.width; ++x) d[x] += weight * s[x];
-  }
+  for (int y = 0; y < src.height; ++y)
+    HWY_DYNAMIC_DISPATCH(AccumulateScaledRow)(src.row(y), weight, dst.row(y), src.width);
 }
 
 void clamp01(MapView in, MapSpan out) {
-  for (int y = 0; y < in.height; ++y) {
-    const float* s = in.row(y);
-    float* d = out.row(y);
-    for (int x = 0; x < in.width; ++x) d[x] = std::clamp(s[x], 0.0f, 1.0f);
-  }
+  for (int y = 0; y < in.height; ++y)
+    HWY_DYNAMIC_DISPATCH(Clamp01Row)(in.row(y), out.row(y), in.width);
 }
 
 void scale(MapView in, float a, MapSpan out) {
-  for (int y = 0; y < in.height; ++y) {
-    const float* s = in.row(y);
-    float* d = out.row(y);
-    for (int x = 0; x < in.width; ++x) d[x] = a * s[x];
-  }
+  for (int y = 0; y < in.height; ++y)
+    HWY_DYNAMIC_DISPATCH(ScaleRow)(in.row(y), a, out.row(y), in.width);
 }
 
 void average(MapView a, MapView b, MapSpan out) {
-  for (int y = 0; y < a.height; ++y) {
-    const float* pa = a.row(y);
-    const float* pb = b.row(y);
-    float* d = out.row(y);
-    for (int x = 0; x < a.width; ++x) d[x] = 0.5f * pa[x] + 0.5f * pb[x];
-  }
+  for (int y = 0; y < a.height; ++y)
+    HWY_DYNAMIC_DISPATCH(AverageRow)(a.row(y), b.row(y), out.row(y), a.width);
 }
 
 void lookup(const std::uint8_t* index, const float* table, float* out, int n) {
@@ -132,3 +225,4 @@ void lookup(const std::uint8_t* index, const float* table, float* out, int n) {
 }
 
 }  // namespace trailswarm::kernels
+#endif  // HWY_ONCE
