@@ -38,7 +38,7 @@ add_library(trailswarm
   pipeline/field.cpp
   pipeline/blob.cpp
   pipeline/detector.cpp)
-target_include_directories(trailswarm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
   OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)
 
@@ -64,4 +64,66 @@ if(TRAILSWARM_BUILD_TESTS)
 endif()
 if(TRAILSWARM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+# ---------------------------------------------------------------------------------------------
+# Embedding: install rules, CMake package and pkg-config file, Python bindings, example test.
+# `cmake --install` puts the headers under include/trailswarm/ (source layout kept, so both
+# <trailswarm/pipeline/detector.hpp> and the headers' own "core/..." includes resolve), the
+# library, the trailswarm tool, lib/cmake/trailswarm/ and lib/pkgconfig/trailswarm.pc.
+# ---------------------------------------------------------------------------------------------
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(TRAILSWARM_OPENCV_MODULES core imgproc imgcodecs videoio video calib3d features2d)
+set(TRAILSWARM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trailswarm)
+
+# Static libraries that may end up in a shared object (the Python module, a user's plugin).
+set_target_properties(trailswarm trailswarm_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(trailswarm PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/trailswarm>)
+
+install(TARGETS trailswarm EXPORT trailswarmTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS trailswarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY core pipeline kernels DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trailswarm
+  FILES_MATCHING PATTERN "*.hpp")
+install(FILES include/trailswarm/trailswarm.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trailswarm)
+
+# The package config and trailswarm.pc name the library's dependencies, read from its links.
+get_target_property(trailswarm_links trailswarm LINK_LIBRARIES)
+set(TRAILSWARM_FIND_DEPENDENCIES "find_dependency(TBB)\nfind_dependency(Threads)")
+set(TRAILSWARM_PC_REQUIRES tbb)
+if("hwy::hwy" IN_LIST trailswarm_links)
+  string(APPEND TRAILSWARM_FIND_DEPENDENCIES "\nfind_dependency(hwy)")
+  string(APPEND TRAILSWARM_PC_REQUIRES " libhwy")
+endif()
+set(TRAILSWARM_OPENCV_LIBS "")
+foreach(lib IN LISTS trailswarm_links)
+  if(lib MATCHES "^OpenCV::(.+)$")
+    string(APPEND TRAILSWARM_OPENCV_LIBS " -lopencv_${CMAKE_MATCH_1}")
+  endif()
+endforeach()
+
+install(EXPORT trailswarmTargets NAMESPACE trailswarm:: DESTINATION ${TRAILSWARM_CMAKE_DIR})
+configure_package_config_file(cmake/trailswarmConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/trailswarmConfig.cmake INSTALL_DESTINATION ${TRAILSWARM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/trailswarmConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trailswarmConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/trailswarmConfigVersion.cmake cmake/FindOpenCVModules.cmake
+  DESTINATION ${TRAILSWARM_CMAKE_DIR})
+# relocatable: the prefix is found from the .pc file's own place
+file(RELATIVE_PATH TRAILSWARM_PC_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+configure_file(cmake/trailswarm.pc.in ${CMAKE_CURRENT_BINARY_DIR}/trailswarm.pc @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trailswarm.pc
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+if(TRAILSWARM_BUILD_TESTS)
+  # Installs into a scratch prefix, then configures, builds and runs examples/ against it.
+  add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
+    -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR} -DEXAMPLE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/examples
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
+    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_consumer.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 endif()
