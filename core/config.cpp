@@ -163,6 +163,9 @@ const std::vector<Row>& rows() {
                             "width w of the conspicuity, pheromone, saliency and field maps"));
     t.push_back(number<int>("frame.map_height", TS_FIELD(frame.map_height), 12, 4096, kProposed,
                             "height h of the conspicuity, pheromone, saliency and field maps"));
+    t.push_back(number<int>("frame.max_input_pixels", TS_FIELD(frame.max_input_pixels), 1,
+                            1'000'000'000, kEngine,
+                            "input frames with more pixels than this are rejected, not resized"));
     // conspicuity
     t.push_back(int_list("conspicuity.centre_levels", TS_FIELD(conspicuity.centre_levels), 0, 8,
                          kProposed, "pyramid levels c used as centres (Itti et al. 1998)"));

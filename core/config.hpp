@@ -30,6 +30,7 @@ struct FrameConfig {
   int processing_height = 480;
   int map_width = 160;
   int map_height = 120;
+  int max_input_pixels = 50'000'000;  // larger input frames are rejected (InputError)
 };
 
 struct ConspicuityConfig {

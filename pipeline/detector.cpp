@@ -79,6 +79,10 @@ const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* ex
   if (bgr.type() != CV_8UC3)
     throw InputError("process(): expected an 8-bit 3-channel BGR frame (CV_8UC3), got " +
                      cv::typeToString(bgr.type()));
+  if (bgr.total() > static_cast<std::size_t>(config_.frame.max_input_pixels))
+    throw InputError("process(): " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
+                     " frame has more pixels than frame.max_input_pixels (" +
+                     std::to_string(config_.frame.max_input_pixels) + ")");
   const auto start = Clock::now();
   FrameResult& r = result_;
   r.frame_index = frame_index_;

@@ -22,7 +22,8 @@
 
 namespace trailswarm {
 
-// Thrown by process() for a frame it cannot take (empty, not 8-bit BGR).
+// Thrown by process() for a frame it cannot take (empty, not 8-bit BGR, more pixels than
+// frame.max_input_pixels).
 class InputError : public std::invalid_argument {
  public:
   using std::invalid_argument::invalid_argument;

@@ -14,7 +14,8 @@ set(TRAILSWARM_TESTS
   test_blob
   test_detector
   test_cli
-  test_real_data)
+  test_real_data
+  test_robustness_inputs)
 
 foreach(name IN LISTS TRAILSWARM_TESTS)
   add_executable(${name} ${name}.cpp)

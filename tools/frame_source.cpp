@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <vector>
 
 #include <opencv2/imgcodecs.hpp>
@@ -50,10 +51,13 @@ class FolderSource final : public FrameSource {
 
 class CaptureSource final : public FrameSource {
  public:
-  CaptureSource(cv::VideoCapture capture, std::string name)
-      : capture_(std::move(capture)), name_(std::move(name)) {}
+  CaptureSource(cv::VideoCapture capture, std::string name, bool camera)
+      : capture_(std::move(capture)), name_(std::move(name)), camera_(camera) {}
   bool next(cv::Mat& bgr) override {
-    if (!capture_.read(bgr) || bgr.empty()) return false;
+    if (!capture_.read(bgr) || bgr.empty()) {
+      report_early_end();
+      return false;
+    }
     check_colour_frame(bgr, name_ + " frame " + std::to_string(frames_));
     ++frames_;
     return true;
@@ -66,8 +70,24 @@ class CaptureSource final : public FrameSource {
   }
 
  private:
+  // A camera that stops, or a video that ends before the frame count in its header (truncated or
+  // damaged): the run ends normally with the frames read so far, and says so once on stderr.
+  void report_early_end() {
+    if (reported_ || frames_ == 0) return;  // no frame at all: the run reports that as an error
+    reported_ = true;
+    const int announced = frame_count();
+    if (camera_)
+      std::cerr << "trailswarm: warning: " << name_ << " stopped delivering after " << frames_
+                << " frames\n";
+    else if (announced > frames_)
+      std::cerr << "trailswarm: warning: input '" << name_ << "' ended after " << frames_
+                << " of the " << announced << " frames in its header (truncated or damaged?)\n";
+  }
+
   mutable cv::VideoCapture capture_;
   std::string name_;
+  bool camera_;
+  bool reported_ = false;
   int frames_ = 0;
 };
 
@@ -86,11 +106,11 @@ void check_colour_frame(const cv::Mat& frame, const std::string& where) {
 std::unique_ptr<FrameSource> FrameSource::open(const std::string& input) {
   if (input.rfind("camera:", 0) == 0) {
     const std::string index = input.substr(7);
-    if (index.empty() || !std::all_of(index.begin(), index.end(), ::isdigit))
+    if (index.empty() || index.size() > 4 || !std::all_of(index.begin(), index.end(), ::isdigit))
       throw SourceError("input '" + input + "': expected camera:N with N a camera index");
     cv::VideoCapture capture(std::stoi(index));
     if (!capture.isOpened()) throw SourceError("camera " + index + " cannot be opened");
-    return std::make_unique<CaptureSource>(std::move(capture), input);
+    return std::make_unique<CaptureSource>(std::move(capture), input, true);
   }
   const fs::path path(input);
   std::error_code error;
@@ -101,7 +121,7 @@ std::unique_ptr<FrameSource> FrameSource::open(const std::string& input) {
   cv::VideoCapture capture(input, cv::CAP_FFMPEG);
   if (!capture.isOpened())
     throw SourceError("input '" + input + "' cannot be opened as a video (or image folder)");
-  return std::make_unique<CaptureSource>(std::move(capture), input);
+  return std::make_unique<CaptureSource>(std::move(capture), input, false);
 }
 
 }  // namespace trailswarm

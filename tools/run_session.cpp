@@ -1,5 +1,6 @@
 #include "tools/run_session.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -85,14 +86,16 @@ RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions
     if (options.write_video) {
       draw_overlay(frame, result, overlay);
       if (!video.isOpened()) {
-        video_size = overlay.size();
+        // the encoder takes neither 1-pixel sides nor huge frames: tiny or huge inputs are scaled
+        video_size =
+            cv::Size(std::clamp(overlay.cols, 16, 4096), std::clamp(overlay.rows, 16, 4096));
         const double fps = source.fps() > 0 && source.fps() < 1000 ? source.fps() : 10.0;
         video.open(partial.paths[1].string(), cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps,
                    video_size);
         if (!video.isOpened())
           throw OutputError("cannot write video '" + partial.paths[1].string() + "'");
       }
-      if (overlay.size() != video_size) {  // inputs of mixed sizes: keep the first size
+      if (overlay.size() != video_size) {  // mixed, tiny or huge inputs: keep the first size
         cv::resize(overlay, resized, video_size);
         video.write(resized);
       } else {

@@ -1,0 +1,299 @@
+// Bad and unusual inputs, through the API (FrameSource, Detector, run_session) and the CLI: every
+// case ends with a clear error or a complete result, and never leaves a half-written output.
+// The plainer CLI cases (missing path, empty folder, zero-byte file, text named .mp4, grey and
+// 16-bit images, bad options) are in test_cli.cpp (CliTest.BadInputsFailWithClearMessages).
+#include <csignal>
+#include <thread>
+
+#include <unistd.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "pipeline/detector.hpp"
+#include "tests/test_robustness.hpp"
+#include "tools/demo_sequence.hpp"
+#include "tools/frame_source.hpp"
+#include "tools/run_session.hpp"
+
+namespace trailswarm {
+namespace {
+
+using namespace robustness;
+
+const demo::DemoSequence& small_demo() {
+  static const demo::DemoSequence sequence{demo::DemoOptions{30, {160, 120}, 7}};
+  return sequence;
+}
+
+// Writes the small demo as a video (fourcc) and cuts the file to `keep` of its size.
+void write_video(const std::string& file, int fourcc, double keep = 1.0) {
+  {
+    cv::VideoWriter writer(file, fourcc, 10, small_demo().options().size);
+    ASSERT_TRUE(writer.isOpened()) << file;
+    for (int i = 0; i < small_demo().size(); ++i) writer.write(small_demo().frame(i).bgr);
+  }
+  fs::resize_file(file, static_cast<std::uintmax_t>(fs::file_size(file) * keep));
+}
+
+const int kMp4 = cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+const int kMjpg = cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
+
+std::string source_error(const std::string& input) {
+  try {
+    auto source = FrameSource::open(input);
+    for (cv::Mat frame; source->next(frame);) {
+    }
+  } catch (const SourceError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no SourceError for " << input;
+  return "";
+}
+
+// A frame source that delivers `frames` demo frames and then stops (a camera unplugged) or
+// throws (a read error).
+class StoppingSource final : public FrameSource {
+ public:
+  StoppingSource(int frames, bool throws) : frames_(frames), throws_(throws) {}
+  bool next(cv::Mat& bgr) override {
+    if (index_ == frames_) {
+      if (throws_) throw SourceError("test source: read error");
+      return false;
+    }
+    bgr = small_demo().frame(index_++).bgr;
+    return true;
+  }
+  std::string name() const override { return "stopping source"; }
+
+ private:
+  int frames_, index_ = 0;
+  bool throws_;
+};
+
+// ---- the API ---------------------------------------------------------------------------------
+
+class RobustnessApi : public ScratchTest {};
+
+TEST_F(RobustnessApi, UnopenableInputsThrowSourceErrorsNamingThem) {
+  fs::create_directories(path("no_images"));
+  write_text(path("no_images/notes.txt"), "x");
+  std::ofstream(path("zero.mp4")).close();
+  write_text(path("text.mp4"), "this is text, not a video");
+  write_video(path("cut.mp4"), kMp4, 0.5);  // an mp4 keeps its index at the end: cut, no index
+  const struct {
+    std::string input, message;
+  } cases[] = {{path("missing"), "does not exist"},
+               {path("no_images"), "holds no images"},
+               {path("zero.mp4"), "empty (0 bytes)"},
+               {path("text.mp4"), "cannot be opened as a video"},
+               {path("cut.mp4"), "cannot be opened as a video"},
+               {"camera:99999999999", "camera:N"}};
+  for (const auto& c : cases) {
+    const std::string e = source_error(c.input);
+    EXPECT_CONTAINS(e, c.message);
+    EXPECT_CONTAINS(e, c.input);
+  }
+}
+
+TEST_F(RobustnessApi, FolderFramesThatAreNotBgrAreRejected) {
+  const struct {
+    cv::Mat image;
+    std::string message;
+  } cases[] = {{cv::Mat(20, 30, CV_8UC1, cv::Scalar(9)), "1-channel"},
+               {cv::Mat(20, 30, CV_16UC3, cv::Scalar(900, 9, 9)), "16-bit"},
+               {cv::Mat(20, 30, CV_8UC4, cv::Scalar(9, 9, 9, 255)), "4-channel"}};
+  for (const auto& c : cases) {
+    fs::remove_all(path("f"));
+    fs::create_directories(path("f"));
+    cv::imwrite(path("f/a.png"), c.image);
+    const std::string e = source_error(path("f"));
+    EXPECT_CONTAINS(e, c.message);
+    EXPECT_CONTAINS(e, "a.png");
+  }
+  std::ofstream(path("f/b.png")).close();  // a zero-byte image after a good one
+  cv::imwrite(path("f/a.png"), small_demo().frame(0).bgr);
+  EXPECT_CONTAINS(source_error(path("f")), "b.png' is empty (0 bytes)");
+}
+
+TEST_F(RobustnessApi, TruncatedVideoEndsEarlyWithAWarning) {
+  write_video(path("cut.avi"), kMjpg, 0.5);  // AVI decodes without its index: a short video
+  auto source = FrameSource::open(path("cut.avi"));
+  EXPECT_EQ(source->frame_count(), small_demo().size());
+  testing::internal::CaptureStderr();
+  int frames = 0;
+  for (cv::Mat frame; source->next(frame); ++frames) ASSERT_EQ(frame.type(), CV_8UC3);
+  cv::Mat frame;
+  EXPECT_FALSE(source->next(frame));  // stays ended, warns once
+  const std::string warning = testing::internal::GetCapturedStderr();
+  EXPECT_GT(frames, 0);
+  EXPECT_LT(frames, small_demo().size());
+  EXPECT_CONTAINS(warning, "ended after " + std::to_string(frames) + " of the 30 frames");
+  EXPECT_EQ(warning.find("ended after", warning.find("ended after") + 1), std::string::npos);
+}
+
+TEST_F(RobustnessApi, MixedFrameSizesAreEachProcessedAtTheirOwnSize) {
+  const std::vector<cv::Size> sizes = {{160, 120}, {1280, 720}, {1, 1}, {37, 91}, {640, 480}};
+  fs::create_directories(path("mixed"));
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    cv::Mat frame;
+    cv::resize(small_demo().frame(static_cast<int>(i)).bgr, frame, sizes[i]);
+    cv::imwrite(path("mixed/f" + std::to_string(i) + ".png"), frame);
+  }
+  auto source = FrameSource::open(path("mixed"));
+  Detector detector{Config{}};
+  std::size_t i = 0;
+  for (cv::Mat frame; source->next(frame); ++i) {
+    ASSERT_LT(i, sizes.size());
+    EXPECT_EQ(frame.size(), sizes[i]);
+    const FrameResult& r = detector.process(frame);
+    EXPECT_EQ(r.mask_input.size(), sizes[i]);
+    EXPECT_TRUE(std::isfinite(r.max_activation));
+  }
+  EXPECT_EQ(i, sizes.size());
+}
+
+TEST_F(RobustnessApi, FramesAboveThePixelLimitAreRejectedNotResized) {
+  Config config;
+  config.frame.max_input_pixels = 100 * 100;
+  Detector detector(config);
+  EXPECT_NO_THROW(detector.process(cv::Mat(100, 100, CV_8UC3, cv::Scalar(1, 2, 3))));
+  try {
+    detector.process(cv::Mat(100, 101, CV_8UC3, cv::Scalar(1, 2, 3)));
+    ADD_FAILURE() << "a 101x100 frame passed a 10000-pixel limit";
+  } catch (const InputError& e) {
+    EXPECT_CONTAINS(e.what(), "frame.max_input_pixels");
+    EXPECT_CONTAINS(e.what(), "101x100");
+  }
+  cv::Mat frame;
+  cv::resize(small_demo().frame(0).bgr, frame, {100, 100});
+  EXPECT_NO_THROW(detector.process(frame));  // still usable
+
+  // The default limit, 50 megapixels (the frame is rejected before any pixel is read).
+  Detector defaults{Config{}};
+  EXPECT_EQ(Config{}.frame.max_input_pixels, 50'000'000);
+  EXPECT_THROW(defaults.process(cv::Mat(1, 50'000'001, CV_8UC3)), InputError);
+}
+
+TEST_F(RobustnessApi, SourceThatStopsEarlyLeavesCompleteOutputs) {
+  Detector detector{Config{}};
+  StoppingSource source(7, false);
+  RunOptions options;
+  options.out_dir = path("out");
+  options.progress = false;
+  const RunSummary summary = run_session(detector, source, options);
+  EXPECT_EQ(summary.frames, 7);
+  EXPECT_EQ(lines(path("out/frames.csv")).size(), 8u);
+  cv::VideoCapture video(path("out/overlay.mp4"));
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), 7);
+  EXPECT_EQ(files_in(path("out")), (std::vector<std::string>{"frames.csv", "overlay.mp4"}));
+}
+
+TEST_F(RobustnessApi, SourceErrorMidRunLeavesNoOutputFile) {
+  Detector detector{Config{}};
+  StoppingSource source(7, true);
+  RunOptions options;
+  options.out_dir = path("out");
+  options.progress = false;
+  EXPECT_THROW(run_session(detector, source, options), SourceError);
+  EXPECT_EQ(files_in(path("out")), std::vector<std::string>{});
+}
+
+// ---- the CLI ---------------------------------------------------------------------------------
+
+class RobustnessCli : public ScratchTest {
+ protected:
+  // A folder of `n` small demo frames.
+  std::string frames_folder(const std::string& name, int n) {
+    fs::create_directories(path(name));
+    for (int i = 0; i < n; ++i)
+      cv::imwrite(path(name + "/f" + std::to_string(10 + i) + ".png"), small_demo().frame(i).bgr);
+    return path(name);
+  }
+  // Runs the CLI expecting failure: non-zero exit, the message, and no file in the output folder.
+  void expect_failure(const std::string& args, const std::string& message,
+                      const std::string& out = "o") {
+    const CliResult r = cli(args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_CONTAINS(r.output, message);
+    EXPECT_CONTAINS(r.output, "trailswarm: error:");
+    EXPECT_EQ(files_in(path(out)), std::vector<std::string>{}) << args;
+  }
+};
+
+TEST_F(RobustnessCli, RgbaImagesAreRejected) {
+  fs::create_directories(path("rgba"));
+  cv::imwrite(path("rgba/a.png"), cv::Mat(48, 64, CV_8UC4, cv::Scalar(9, 99, 9, 255)));
+  expect_failure("run --input " + path("rgba") + " --out " + path("o"), "4-channel");
+}
+
+TEST_F(RobustnessCli, TruncatedMp4IsRejected) {
+  write_video(path("cut.mp4"), kMp4, 0.6);
+  expect_failure("run --input " + path("cut.mp4") + " --out " + path("o"),
+                 "cannot be opened as a video");
+}
+
+TEST_F(RobustnessCli, BadFrameMidFolderRemovesThePartialOutputs) {
+  frames_folder("frames", 4);
+  cv::imwrite(path("frames/f99.png"), cv::Mat(48, 64, CV_8UC1, cv::Scalar(9)));  // the last one
+  expect_failure("run --input " + path("frames") + " --out " + path("o"), "f99.png");
+}
+
+TEST_F(RobustnessCli, FrameAboveTheConfiguredPixelLimitIsRejected) {
+  frames_folder("frames", 2);  // 160x120 = 19200 pixels
+  write_text(path("limit.yaml"), "frame:\n  max_input_pixels: 19199\n");
+  expect_failure(
+      "run --input " + path("frames") + " --out " + path("o") + " --config " + path("limit.yaml"),
+      "frame.max_input_pixels");
+}
+
+TEST_F(RobustnessCli, OutputPathThatIsAFileIsRejected) {
+  frames_folder("frames", 1);
+  write_text(path("taken"), "a file, not a folder");
+  const CliResult r = cli("run --input " + path("frames") + " --out " + path("taken"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_CONTAINS(r.output, "cannot be created");
+  EXPECT_EQ(lines(path("taken")), std::vector<std::string>{"a file, not a folder"});
+}
+
+TEST_F(RobustnessCli, TruncatedVideoEndsWithAWarningAndCompleteOutputs) {
+  write_video(path("cut.avi"), kMjpg, 0.5);
+  int readable = 0;
+  {
+    cv::VideoCapture capture(path("cut.avi"), cv::CAP_FFMPEG);
+    for (cv::Mat f; capture.read(f);) ++readable;
+  }
+  ASSERT_GT(readable, 0);
+  ASSERT_LT(readable, small_demo().size());
+  const CliResult r = cli("run --input " + path("cut.avi") + " --out " + path("o"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_CONTAINS(r.output, "ended after " + std::to_string(readable) + " of the 30 frames");
+  EXPECT_EQ(lines(path("o/frames.csv")).size(), readable + 1u);
+  cv::VideoCapture video(path("o/overlay.mp4"));
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), readable);
+  EXPECT_EQ(files_in(path("o")), (std::vector<std::string>{"frames.csv", "overlay.mp4"}));
+}
+
+TEST_F(RobustnessCli, MixedSizesAndOnePixelFramesRunToTheEnd) {
+  const std::vector<cv::Size> sizes = {{160, 120}, {1, 1}, {1280, 720}, {37, 91}, {3, 1}};
+  fs::create_directories(path("mixed"));
+  for (std::size_t i = 0; i < sizes.size(); ++i) {
+    cv::Mat frame;
+    cv::resize(small_demo().frame(static_cast<int>(i)).bgr, frame, sizes[i]);
+    cv::imwrite(path("mixed/f" + std::to_string(i) + ".png"), frame);
+  }
+  fs::create_directories(path("tiny"));
+  cv::imwrite(path("tiny/a.png"), cv::Mat(1, 1, CV_8UC3, cv::Scalar(40, 120, 60)));
+  for (const std::string input : {"mixed", "tiny"}) {
+    const CliResult r = cli("run --input " + path(input) + " --out " + path("o_" + input));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto rows = lines(path("o_" + input + "/frames.csv"));
+    EXPECT_EQ(rows.size(), (input == "mixed" ? sizes.size() : 1u) + 1);
+    for (std::size_t i = 1; i < rows.size(); ++i) EXPECT_EQ(rows[i].find("nan"), std::string::npos);
+    cv::VideoCapture video(path("o_" + input + "/overlay.mp4"));
+    EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), rows.size() - 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace trailswarm
