@@ -30,6 +30,7 @@ add_library(trailswarm
   core/threads.cpp
   kernels/map_kernels.cpp
   kernels/field_kernels.cpp
+  kernels/simd.cpp
   pipeline/conspicuity.cpp
   pipeline/appearance.cpp
   pipeline/motion.cpp

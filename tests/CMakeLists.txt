@@ -13,6 +13,7 @@ set(TRAILSWARM_TESTS
   test_appearance
   test_blob
   test_detector
+  test_simd
   test_cli
   test_real_data
   test_robustness_inputs)

@@ -3,6 +3,7 @@
 #include <string>
 #include <utility>
 
+#include "kernels/simd.hpp"
 #include "tools/cli.hpp"
 
 namespace {
@@ -18,10 +19,18 @@ commands:
           prints the success rate against its ground truth (after a 20-frame warm-up).
   config  --dump [--config F] [--seed N]
           Prints the configuration (defaults, or F merged over them) as commented YAML.
+  eval    --dataset <ycor:DIR | seq:DIR> [--protocol sway|static|runs] [--select SELECTOR]
+          [--methods adaptive,base,classic,opencv-sr,opencv-fg,prior] [--runs N] [--seed N]
+          [--frames N] [--size WxH] [--config F] [--threads N] [--sweep KEY=V1,V2,...]
+          [--json F] [--markdown F] [--frames-csv F] [--plot F.png] [--gallery DIR] [--quiet]
+          | --export seq:DIR [--force]
+          Scores every method on the dataset's sequences (spec section 9) and prints the
+          summary table; --export writes the protocol's sequences instead (docs/results.md).
 
 examples:
   trailswarm demo --out out/demo
   trailswarm run --input ../shared/data/orfd_sequence --out out/orfd --no-video
+  trailswarm eval --dataset ycor:../shared/data/ycor --select report,stride:8 --json out/sway.json
   trailswarm config --dump > my.yaml && trailswarm run --input walk.mp4 --out out/walk --config my.yaml
 )";
 
@@ -30,13 +39,15 @@ examples:
 int main(int argc, char** argv) {
   using namespace trailswarm::cli;
   const std::pair<const char*, Command> commands[] = {
-      {"run", command_run}, {"demo", command_demo}, {"config", command_config}};
+      {"run", command_run}, {"demo", command_demo}, {"config", command_config},
+      {"eval", command_eval}};
   const std::string name = argc > 1 ? argv[1] : "";
   try {
     if (name == "--help" || name == "-h" || name == "help") {
       std::cout << kUsage;
       return 0;
     }
+    trailswarm::simd::apply_simd_environment();
     for (const auto& [command, run] : commands)
       if (name == command) return run(argc, argv);
     throw UsageError(name.empty() ? "no command given" : "unknown command '" + name + "'");

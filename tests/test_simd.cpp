@@ -1,0 +1,104 @@
+// Every compiled SIMD target gives bit-identical results to the scalar target, kernel by kernel
+// and end to end.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "kernels/field_kernels.hpp"
+#include "kernels/map_kernels.hpp"
+#include "kernels/simd.hpp"
+#include "pipeline/detector.hpp"
+#include "tests/test_maps.hpp"
+#include "tools/demo_sequence.hpp"
+
+namespace trailswarm {
+namespace {
+
+// Runs fn once per available target and once on the scalar target; fn returns the maps to compare.
+template <typename Fn>
+void expect_same_on_every_target(const Fn& fn) {
+  simd::force_target(simd::scalar_target().bits);
+  const std::vector<cv::Mat> expected = fn();
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    ASSERT_EQ(simd::active_target().name, target.name);
+    const std::vector<cv::Mat> actual = fn();
+    ASSERT_EQ(actual.size(), expected.size());
+    for (std::size_t i = 0; i < actual.size(); ++i)
+      EXPECT_EQ(testing_maps::count_different_bits(actual[i], expected[i]), 0)
+          << "target " << target.name << ", map " << i;
+  }
+  simd::force_target(0);
+}
+
+TEST(Simd, ScalarTargetIsAvailableAndMoreThanOneTargetIsCompiled) {
+  const auto targets = simd::available_targets();
+  ASSERT_FALSE(targets.empty());
+  EXPECT_EQ(targets.back().name, simd::scalar_target().name);
+  EXPECT_GE(targets.size(), 2u) << "no SIMD target compiled: dispatch untested";
+}
+
+TEST(Simd, MapKernelsAreBitIdenticalAcrossTargets) {
+  // Odd widths exercise the single-lane tails.
+  cv::Mat bgr(37, 53, CV_8UC3);
+  cv::randu(bgr, 0, 256);
+  const cv::Mat a = testing_maps::noise(53, 37, 1), b = testing_maps::noise(53, 37, 2) * 3 - 1;
+  expect_same_on_every_target([&] {
+    cv::Mat i(37, 53, CV_32F), rg(37, 53, CV_32F), by(37, 53, CV_32F), cs(37, 53, CV_32F);
+    for (int y = 0; y < 37; ++y)
+      kernels::itti_channels(bgr.ptr<std::uint8_t>(y), 53, 0.05f, i.ptr<float>(y), rg.ptr<float>(y),
+                             by.ptr<float>(y));
+    for (int y = 0; y < 37; ++y)
+      kernels::centre_surround(a.ptr<float>(y), b.ptr<float>(y), -1.0f, cs.ptr<float>(y), 53);
+    cv::Mat norm = b.clone(), acc = a.clone(), clamp(37, 53, CV_32F), avg(37, 53, CV_32F);
+    kernels::minmax_normalise(span(norm));
+    kernels::accumulate_scaled(view(b), 0.7f, span(acc));
+    kernels::clamp01(view(b), span(clamp));
+    kernels::average(view(a), view(b), span(avg));
+    cv::Mat sums(1, 1, CV_32F,
+                 cv::Scalar(kernels::max_channel_sum(bgr.ptr<std::uint8_t>(), 37 * 53)));
+    return std::vector<cv::Mat>{i, rg, by, cs, norm, acc, clamp, avg, sums};
+  });
+}
+
+TEST(Simd, FieldKernelsAreBitIdenticalAcrossTargets) {
+  const cv::Mat f = testing_maps::noise(61, 45, 3), s = testing_maps::noise(61, 45, 4);
+  expect_same_on_every_target([&] {
+    cv::Mat scratch(45, 61, CV_32F), e(45, 61, CV_32F), inh(45, 61, CV_32F), u = f.clone();
+    kernels::separable_convolve(view(f), kernels::gaussian_taps(2.5f), span(scratch), span(e));
+    kernels::separable_convolve(view(f), kernels::gaussian_taps(9.0f), span(scratch), span(inh));
+    kernels::euler_step(span(u), view(e), view(inh), view(s),
+                        {0.15f, 1.0f, 1.2f, 1.5f, 5.0f, -0.2f});
+    return std::vector<cv::Mat>{e, inh, u};
+  });
+}
+
+TEST(Simd, WholeDetectorIsBitIdenticalAcrossTargets) {
+  const demo::DemoSequence sequence(demo::DemoOptions{.frames = 8});
+  expect_same_on_every_target([&] {
+    Detector detector{Config{}};
+    for (int i = 0; i < sequence.size(); ++i) detector.process(sequence.frame(i).bgr);
+    const DebugMaps m = detector.debug_maps();
+    return std::vector<cv::Mat>{m.conspicuity_intensity.clone(),
+                                m.conspicuity_colour.clone(),
+                                m.backprojection.clone(),
+                                m.pheromone_intensity.clone(),
+                                m.pheromone_colour.clone(),
+                                m.saliency.clone(),
+                                m.field.clone()};
+  });
+}
+
+TEST(Simd, EnvironmentSwitchSelectsScalarAndRejectsUnknownNames) {
+  setenv("TRAILSWARM_SIMD", "scalar", 1);
+  simd::apply_simd_environment();
+  EXPECT_EQ(simd::active_target().name, simd::scalar_target().name);
+  setenv("TRAILSWARM_SIMD", "NEON9000", 1);
+  EXPECT_THROW(simd::apply_simd_environment(), std::invalid_argument);
+  unsetenv("TRAILSWARM_SIMD");
+  simd::force_target(0);
+  EXPECT_EQ(simd::active_target().name, simd::available_targets().front().name);
+}
+
+}  // namespace
+}  // namespace trailswarm
