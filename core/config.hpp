@@ -74,8 +74,8 @@ struct BootstrapConfig {
 
 struct MotionConfig {
   bool enabled = true;
-  float scale = 0.5f;
-  int max_corners = 300;
+  float scale = 0.25f;
+  int max_corners = 100;
   float corner_quality = 0.01f;
   float corner_min_distance = 8.0f;
   int min_inliers = 20;
