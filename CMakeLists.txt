@@ -120,11 +120,16 @@ configure_file(cmake/trailswarm.pc.in ${CMAKE_CURRENT_BINARY_DIR}/trailswarm.pc 
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trailswarm.pc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
+add_subdirectory(python)
+
 if(TRAILSWARM_BUILD_TESTS)
-  # Installs into a scratch prefix, then configures, builds and runs examples/ against it.
+  # Installs into a scratch prefix, then configures, builds and runs examples/ against it
+  # (and imports the installed Python module).
   add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR} -DEXAMPLE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/examples
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
-    -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_consumer.cmake)
+    -DCXX=${CMAKE_CXX_COMPILER} "-DPYTHON=$<$<TARGET_EXISTS:trailswarm_python>:${Python3_EXECUTABLE}>"
+    "-DPYTHON_DIR=$<$<TARGET_EXISTS:trailswarm_python>:${TRAILSWARM_PYTHON_INSTALL_DIR}>"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_consumer.cmake)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 endif()

@@ -1,6 +1,7 @@
 # ctest install_consumer: installs the build tree into a scratch prefix, then builds and runs
 # examples/ against it with find_package(trailswarm), and links a probe through pkg-config.
-# Arguments: BUILD_DIR, EXAMPLE_DIR, WORK_DIR, GENERATOR, CXX.
+# Arguments: BUILD_DIR, EXAMPLE_DIR, WORK_DIR, GENERATOR, CXX; PYTHON and PYTHON_DIR (relative
+# to the prefix) when the Python module is built.
 cmake_minimum_required(VERSION 3.25)
 set(prefix ${WORK_DIR}/prefix)
 file(REMOVE_RECURSE ${WORK_DIR})
@@ -43,4 +44,8 @@ file(WRITE ${WORK_DIR}/probe.cpp "#include <trailswarm/pipeline/detector.hpp>\n"
   "int main() { trailswarm::Detector d{trailswarm::Config{}}; return d.config().seed == 1 ? 0 : 1; }\n")
 run(${CXX} ${WORK_DIR}/probe.cpp -o ${WORK_DIR}/probe ${flags})
 run(${WORK_DIR}/probe)
+if(PYTHON)
+  run(${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${PYTHON} -c
+    "import trailswarm; assert trailswarm.__file__.startswith('${prefix}')")
+endif()
 message(STATUS "install_consumer: find_package and pkg-config consumers built and ran")

@@ -16,6 +16,7 @@ set(TRAILSWARM_TESTS
   test_simd
   test_cli
   test_real_data
+  test_eval
   test_robustness_inputs)
 
 foreach(name IN LISTS TRAILSWARM_TESTS)

@@ -1,0 +1,29 @@
+# The Python module `trailswarm` (pybind11). Built when Python 3 (with NumPy and its headers) and
+# pybind11 are found, skipped with a message otherwise. Debian's /usr/bin/python3 is the default
+# because a python3 first on PATH (pyenv, venv) may lack NumPy.
+if(EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the bindings are built for")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "Python bindings skipped: need python3-dev, python3-numpy and pybind11-dev")
+  return()
+endif()
+
+pybind11_add_module(trailswarm_python trailswarm_module.cpp)
+set_target_properties(trailswarm_python PROPERTIES OUTPUT_NAME trailswarm)
+target_link_libraries(trailswarm_python PRIVATE trailswarm_tools)
+set(TRAILSWARM_PYTHON_INSTALL_DIR
+    ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
+    CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix")
+install(TARGETS trailswarm_python LIBRARY DESTINATION ${TRAILSWARM_PYTHON_INSTALL_DIR})
+
+if(TRAILSWARM_BUILD_TESTS)
+  add_test(NAME python_bindings
+    COMMAND ${Python3_EXECUTABLE} -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  set_tests_properties(python_bindings PROPERTIES TIMEOUT 600 ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:trailswarm_python>;TRAILSWARM_CLI=$<TARGET_FILE:trailswarm_cli>")
+endif()

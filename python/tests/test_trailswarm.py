@@ -1,0 +1,169 @@
+"""Tests of the Python module: config round trips, detection, result arrays, evaluation.
+
+Run by ctest (python_bindings) with PYTHONPATH at the built module and TRAILSWARM_CLI at the
+built command line tool.
+"""
+import os
+import re
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+import trailswarm
+
+
+class ConfigTest(unittest.TestCase):
+    def test_defaults_dump_and_load_round_trip(self):
+        config = trailswarm.Config()
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "c.yaml")
+            with open(path, "w") as f:
+                f.write(config.dump())
+            self.assertEqual(trailswarm.Config.load(path), config)
+            self.assertEqual(trailswarm.Config(path), config)
+
+    def test_dict_nested_dotted_and_to_dict(self):
+        config = trailswarm.Config({"swarm": {"rounds": 7}, "field.steps": 3,
+                                    "motion": {"enabled": False}, "model": "base"})
+        d = config.to_dict()
+        self.assertEqual(d["swarm"]["rounds"], 7)
+        self.assertEqual(d["field"]["steps"], 3)
+        self.assertIs(d["motion"]["enabled"], False)
+        self.assertEqual(d["model"], "base")
+        self.assertEqual(d["conspicuity"]["centre_levels"], [2, 3])
+        self.assertEqual(trailswarm.Config(d), config)
+        self.assertNotEqual(config, trailswarm.Config())
+
+    def test_parse_yaml_text(self):
+        config = trailswarm.Config.parse("seed: 42\n")
+        self.assertEqual(config.to_dict()["seed"], 42)
+
+    def test_errors_name_the_key(self):
+        with self.assertRaisesRegex(trailswarm.ConfigError, "swarm.roundz"):
+            trailswarm.Config({"swarm": {"roundz": 3}})
+        with self.assertRaisesRegex(ValueError, "swarm.rounds"):
+            trailswarm.Config({"swarm.rounds": -3})
+        with self.assertRaises(TypeError):
+            trailswarm.Config(3)
+
+
+class DetectorTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.sequence = trailswarm.DemoSequence(frames=30)
+
+    def test_demo_sequence(self):
+        self.assertEqual(len(self.sequence), 30)
+        frame, trail = self.sequence[0]
+        self.assertEqual(frame.shape, (480, 640, 3))
+        self.assertEqual(frame.dtype, np.uint8)
+        self.assertEqual(trail.shape, (480, 640))
+        self.assertGreater(np.count_nonzero(trail), 0)
+        with self.assertRaises(IndexError):
+            self.sequence[30]
+
+    def test_process_returns_result_and_maps(self):
+        detector = trailswarm.Detector({"seed": 3})
+        for i in range(25):
+            result = detector.process(self.sequence[i][0])
+        self.assertEqual(result.frame_index, 24)
+        self.assertTrue(result.found)
+        self.assertEqual(result.mask.shape, (480, 640))
+        self.assertEqual(result.mask.dtype, np.uint8)
+        self.assertEqual(result.mask_map.shape, (120, 160))
+        blob = np.argwhere(result.mask > 0)
+        cy, cx = blob.mean(axis=0)
+        self.assertAlmostEqual(result.centroid[0], cx, delta=3)
+        self.assertAlmostEqual(result.centroid[1], cy, delta=3)
+        self.assertAlmostEqual(result.area, len(blob), delta=0.05 * len(blob))
+        self.assertLess(abs(result.orientation_deg), 90.01)
+        self.assertEqual(result.homography.shape, (3, 3))
+        self.assertEqual(set(result.maps), {
+            "conspicuity_intensity", "conspicuity_colour", "backprojection",
+            "pheromone_intensity", "pheromone_colour", "saliency", "field"})
+        field = result.maps["field"]
+        self.assertEqual(field.dtype, np.float32)
+        self.assertEqual(field.shape, (120, 160))
+        self.assertAlmostEqual(float(field.max()), result.max_activation, places=5)
+        self.assertGreater(result.times["total"], 0)
+
+    def test_same_seed_same_results_and_reset(self):
+        a, b = trailswarm.Detector(), trailswarm.Detector(trailswarm.Config())
+        frames = [self.sequence[i][0] for i in range(5)]
+        first = [a.process(f) for f in frames]
+        second = [b.process(f) for f in frames]
+        for x, y in zip(first, second):
+            self.assertEqual(x.centroid, y.centroid)
+            np.testing.assert_array_equal(x.maps["field"], y.maps["field"])
+        a.reset()
+        again = a.process(frames[0])
+        self.assertEqual(again.frame_index, 0)
+        np.testing.assert_array_equal(again.mask, first[0].mask)
+
+    def test_non_contiguous_frame_equals_contiguous(self):
+        frame = self.sequence[0][0]
+        wide = np.zeros((480, 1280, 3), np.uint8)
+        wide[:, ::2] = frame
+        r1 = trailswarm.Detector().process(wide[:, ::2])
+        r2 = trailswarm.Detector().process(frame.copy())
+        np.testing.assert_array_equal(r1.maps["conspicuity_colour"], r2.maps["conspicuity_colour"])
+
+    def test_external_saliency(self):
+        detector = trailswarm.Detector()
+        frame = self.sequence[0][0]
+        saliency = np.zeros((120, 160), np.float32)
+        saliency[60:, 70:90] = 1.0
+        for _ in range(10):
+            result = detector.process(frame, saliency)
+        self.assertTrue(result.found)
+        self.assertGreater(result.centroid[1], 240)
+
+    def test_bad_frames_raise_value_error(self):
+        detector = trailswarm.Detector()
+        for bad in (np.zeros((40, 50), np.uint8), np.zeros((40, 50, 3), np.float64),
+                    np.zeros((40, 50, 4), np.uint8)):
+            with self.assertRaisesRegex(ValueError, "uint8 array of shape"):
+                detector.process(bad)
+        with self.assertRaises(trailswarm.InputError):
+            detector.process(np.zeros((0, 0, 3), np.uint8))
+
+
+class EvaluationTest(unittest.TestCase):
+    def test_score_frame(self):
+        trail = np.zeros((100, 100), np.uint8)
+        trail[:, 40:60] = 255
+        inside = np.zeros_like(trail)
+        inside[50:60, 45:55] = 255
+        score = trailswarm.score_frame(inside, True, trail)
+        self.assertTrue(score.counted and score.success)
+        self.assertEqual(score.inside_fraction, 1.0)
+        outside = np.roll(inside, 30, axis=1)
+        self.assertFalse(trailswarm.score_frame(outside, True, trail).success)
+
+    def test_evaluate_matches_the_command_line_demo(self):
+        frames = 60
+        tally = trailswarm.evaluate(trailswarm.DemoSequence(frames), warm_up=20)
+        self.assertEqual(tally.counted + tally.uncounted, frames - 20)
+        with tempfile.TemporaryDirectory() as tmp:
+            out = subprocess.run(
+                [os.environ["TRAILSWARM_CLI"], "demo", "--frames", str(frames), "--no-video",
+                 "--out", tmp, "--force"], check=True, capture_output=True, text=True).stdout
+        match = re.search(r"success ([0-9.]+)% \((\d+) of (\d+) frames", out)
+        self.assertIsNotNone(match, out)
+        self.assertEqual((tally.successes, tally.counted), (int(match[2]), int(match[3])))
+        self.assertAlmostEqual(tally.rate_percent, float(match[1]), places=1)
+
+    def test_evaluate_over_zipped_lists(self):
+        sequence = trailswarm.DemoSequence(8)
+        frames = [sequence[i][0] for i in range(8)]
+        masks = [sequence[i][1] for i in range(8)]
+        tally = trailswarm.evaluate(zip(frames, masks), config={"seed": 2})
+        self.assertEqual(tally.counted + tally.uncounted, 8)
+        with self.assertRaisesRegex(ValueError, "trail mask"):
+            trailswarm.evaluate([(frames[0], masks[0][:10])])
+
+
+if __name__ == "__main__":
+    unittest.main()

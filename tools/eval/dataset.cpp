@@ -1,0 +1,268 @@
+#include "tools/eval/dataset.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace trailswarm::eval {
+namespace fs = std::filesystem;
+namespace {
+
+cv::Mat read_image(const fs::path& file, int flags) {
+  cv::Mat image = cv::imread(file.string(), flags);
+  if (image.empty()) throw DatasetError("cannot read image '" + file.string() + "'");
+  return image;
+}
+
+// A still and its trail mask, checked to be of one size.
+struct Still {
+  cv::Mat image, trail;
+};
+
+Still read_ycor_still(const fs::path& folder) {
+  Still still{read_image(folder / "rgb.jpg", cv::IMREAD_COLOR),
+              ycor_trail_mask(read_image(folder / "labels.png", cv::IMREAD_COLOR))};
+  if (still.image.size() != still.trail.size())
+    throw DatasetError("'" + folder.string() + "': rgb.jpg and labels.png differ in size");
+  return still;
+}
+
+bool is_iid_folder(const fs::directory_entry& entry) {
+  const std::string name = entry.path().filename().string();
+  return entry.is_directory() && name.size() > 3 && name.rfind("iid", 0) == 0 &&
+         std::all_of(name.begin() + 3, name.end(), ::isdigit);
+}
+
+// iid -> folder, from <dir> itself or its split subfolders.
+std::map<int, fs::path> ycor_stills(const fs::path& dir) {
+  std::map<int, fs::path> stills;
+  auto scan = [&](const fs::path& folder) {
+    for (const auto& entry : fs::directory_iterator(folder))
+      if (is_iid_folder(entry))
+        stills[std::stoi(entry.path().filename().string().substr(3))] = entry.path();
+  };
+  scan(dir);
+  if (stills.empty())
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.is_directory()) scan(entry.path());
+  if (stills.empty()) throw DatasetError("no YCOR iidNNNNNN folders in '" + dir.string() + "'");
+  return stills;
+}
+
+std::vector<SequenceSpec> ycor_runs(const fs::path& dir, const std::map<int, fs::path>& stills) {
+  fs::path csv = dir / "runs.csv";
+  if (!fs::exists(csv)) csv = dir.parent_path() / "runs.csv";
+  std::ifstream in(csv);
+  if (!in)
+    throw DatasetError("protocol runs needs runs.csv in '" + dir.string() + "' or its parent");
+  std::vector<SequenceSpec> specs;
+  std::string line;
+  std::getline(in, line);  // header: run,split,first_iid,last_iid,n_images
+  while (std::getline(in, line)) {
+    int run = 0, first = 0, last = 0;
+    char split[64];
+    if (std::sscanf(line.c_str(), "%d,%63[^,],%d,%d", &run, split, &first, &last) != 4)
+      throw DatasetError(csv.string() + ": malformed line '" + line + "'");
+    std::vector<fs::path> folders;
+    for (int iid = first; iid <= last; ++iid) {
+      const auto it = stills.find(iid);
+      if (it == stills.end())
+        throw DatasetError(csv.string() + ": run " + std::to_string(run) + " needs iid " +
+                           std::to_string(iid) + ", which is not in '" + dir.string() + "'");
+      folders.push_back(it->second);
+    }
+    char name[32];
+    std::snprintf(name, sizeof name, "run%03d", run);
+    specs.push_back({name, run, [folders] {
+                       Sequence sequence;
+                       for (const fs::path& folder : folders) {
+                         Still still = read_ycor_still(folder);
+                         sequence.frames.push_back(still.image);
+                         sequence.trails.push_back(still.trail);
+                       }
+                       return sequence;
+                     }});
+  }
+  return specs;
+}
+
+std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& options) {
+  const std::map<int, fs::path> stills = ycor_stills(dir);
+  if (options.protocol == Protocol::kRuns) return ycor_runs(dir, stills);
+  std::vector<SequenceSpec> specs;
+  for (const auto& [iid, folder] : stills) {
+    const SwayOptions sway = options.sway;
+    const bool still_view = options.protocol == Protocol::kStatic;
+    specs.push_back({folder.filename().string(), iid, [folder, sway, still_view, iid] {
+                       const Still still = read_ycor_still(folder);
+                       Sequence sequence;
+                       if (still_view) {  // the same image, shared by every frame
+                         sequence.frames.assign(sway.frames, still.image);
+                         sequence.trails.assign(sway.frames, still.trail);
+                         return sequence;
+                       }
+                       const SwayCamera camera =
+                           sway_camera(still.image.size(), sway, static_cast<std::uint64_t>(iid));
+                       sequence.frames.resize(sway.frames);
+                       sequence.trails.resize(sway.frames);
+                       for (int t = 0; t < sway.frames; ++t)
+                         sway_frame(camera, t, still.image, still.trail, sway.size,
+                                    sequence.frames[t], sequence.trails[t]);
+                       return sequence;
+                     }});
+  }
+  return specs;
+}
+
+bool is_image_file(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+  return ext == ".png" || ext == ".jpg" || ext == ".jpeg";
+}
+
+Sequence read_seq_folder(const fs::path& folder) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(folder / "frames"))
+    if (entry.is_regular_file() && is_image_file(entry.path())) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw DatasetError("'" + (folder / "frames").string() + "' holds no images");
+  Sequence sequence;
+  for (const fs::path& file : files) {
+    fs::path mask = folder / "masks" / file.filename();
+    if (!fs::exists(mask)) mask = (folder / "masks" / file.stem()).string() + ".png";
+    if (!fs::exists(mask)) throw DatasetError("no mask for frame '" + file.string() + "'");
+    sequence.frames.push_back(read_image(file, cv::IMREAD_COLOR));
+    const cv::Mat labels = read_image(mask, cv::IMREAD_GRAYSCALE);
+    if (labels.size() != sequence.frames.back().size())
+      throw DatasetError("mask '" + mask.string() + "' differs in size from its frame");
+    sequence.trails.push_back(labels > 0);
+  }
+  return sequence;
+}
+
+std::vector<SequenceSpec> open_seq(const fs::path& dir, const ProtocolOptions& options) {
+  if (options.protocol != Protocol::kRuns)
+    throw std::invalid_argument(std::string("protocol ") + protocol_name(options.protocol) +
+                                " needs stills (ycor:); seq: sequences are evaluated as they "
+                                "are (--protocol runs)");
+  std::vector<fs::path> folders;
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.is_directory() && fs::is_directory(entry.path() / "frames") &&
+        fs::is_directory(entry.path() / "masks"))
+      folders.push_back(entry.path());
+  std::sort(folders.begin(), folders.end());
+  if (folders.empty())
+    throw DatasetError("no sequence folders (with frames/ and masks/) in '" + dir.string() + "'");
+  std::vector<SequenceSpec> specs;
+  for (std::size_t i = 0; i < folders.size(); ++i)
+    specs.push_back({folders[i].filename().string(), static_cast<int>(i),
+                     [folder = folders[i]] { return read_seq_folder(folder); }});
+  return specs;
+}
+
+int parse_count(const std::string& text, const std::string& term, int lo) {
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || value < lo)
+    throw std::invalid_argument("selector term '" + term + "': expected an integer >= " +
+                                std::to_string(lo) + ", got '" + text + "'");
+  return value;
+}
+
+}  // namespace
+
+Protocol parse_protocol(const std::string& name) {
+  for (Protocol p : {Protocol::kSway, Protocol::kStatic, Protocol::kRuns})
+    if (name == protocol_name(p)) return p;
+  throw std::invalid_argument("unknown protocol '" + name + "' (sway, static or runs)");
+}
+
+const char* protocol_name(Protocol protocol) {
+  switch (protocol) {
+    case Protocol::kSway:
+      return "sway";
+    case Protocol::kStatic:
+      return "static";
+    case Protocol::kRuns:
+      return "runs";
+  }
+  return "?";
+}
+
+std::vector<SequenceSpec> open_dataset(const std::string& dataset, const ProtocolOptions& options) {
+  const auto colon = dataset.find(':');
+  const std::string kind = dataset.substr(0, colon);
+  if (colon == std::string::npos || (kind != "ycor" && kind != "seq"))
+    throw std::invalid_argument("dataset '" + dataset + "': expected ycor:<dir> or seq:<dir>");
+  const fs::path dir = dataset.substr(colon + 1);
+  if (!fs::is_directory(dir))
+    throw DatasetError("dataset folder '" + dir.string() + "' does not exist");
+  return kind == "ycor" ? open_ycor(dir, options) : open_seq(dir, options);
+}
+
+std::vector<SequenceSpec> select(std::vector<SequenceSpec> specs, const std::string& selector) {
+  std::stringstream terms(selector);
+  for (std::string term; std::getline(terms, term, ',');) {
+    const auto colon = term.find(':');
+    const std::string head = term.substr(0, colon);
+    const std::string arg = colon == std::string::npos ? "" : term.substr(colon + 1);
+    std::vector<SequenceSpec> kept;
+    auto keep_if = [&](auto predicate) {
+      for (std::size_t i = 0; i < specs.size(); ++i)
+        if (predicate(specs[i], i)) kept.push_back(std::move(specs[i]));
+    };
+    if ((head == "all" || head == "tune" || head == "report") && arg.empty()) {
+      keep_if([&](const SequenceSpec& s, std::size_t) {
+        return head == "all" || (head == "tune") == (s.key % 5 == 0);
+      });
+    } else if (head == "every" && !arg.empty()) {
+      const auto second = arg.find(':');
+      const int k = parse_count(arg.substr(0, second), term, 1);
+      const int r = second == std::string::npos ? 0 : parse_count(arg.substr(second + 1), term, 0);
+      if (r >= k) throw std::invalid_argument("selector term '" + term + "': need R < K");
+      keep_if([&](const SequenceSpec& s, std::size_t) { return s.key % k == r; });
+    } else if (head == "stride" && !arg.empty()) {
+      const int k = parse_count(arg, term, 1);
+      keep_if([&](const SequenceSpec&, std::size_t i) { return i % k == 0; });
+    } else if (head == "first" && !arg.empty()) {
+      const std::size_t n = parse_count(arg, term, 1);
+      keep_if([&](const SequenceSpec&, std::size_t i) { return i < n; });
+    } else if (head == "name" && !arg.empty()) {
+      keep_if([&](const SequenceSpec& s, std::size_t) { return s.name == arg; });
+    } else {
+      throw std::invalid_argument("selector term '" + term +
+                                  "' is not one of all, tune, report, every:K[:R], stride:K, "
+                                  "first:N, name:NAME");
+    }
+    specs = std::move(kept);
+  }
+  if (specs.empty()) throw std::invalid_argument("selector '" + selector + "' selects nothing");
+  return specs;
+}
+
+cv::Mat ycor_trail_mask(const cv::Mat& labels_bgr) {
+  cv::Mat smooth, rough;
+  cv::inRange(labels_bgr, cv::Scalar(153, 176, 178), cv::Scalar(153, 176, 178), smooth);
+  cv::inRange(labels_bgr, cv::Scalar(30, 76, 156), cv::Scalar(30, 76, 156), rough);
+  return smooth | rough;
+}
+
+void export_sequence(const Sequence& sequence, const fs::path& dir) {
+  fs::create_directories(dir / "frames");
+  fs::create_directories(dir / "masks");
+  for (std::size_t t = 0; t < sequence.frames.size(); ++t) {
+    char name[32];
+    std::snprintf(name, sizeof name, "%06zu.png", t);
+    if (!cv::imwrite((dir / "frames" / name).string(), sequence.frames[t]) ||
+        !cv::imwrite((dir / "masks" / name).string(), sequence.trails[t]))
+      throw DatasetError("cannot write sequence images under '" + dir.string() + "'");
+  }
+}
+
+}  // namespace trailswarm::eval

@@ -1,0 +1,67 @@
+// Evaluation data: datasets (YCOR stills, folders of labelled sequences), the protocols that turn
+// them into sequences (sway, static, runs), selectors that choose a subset, and the export of
+// sequences in the generic `seq:` format.
+//
+//   ycor:<dir>  <dir> (or <dir>/train, <dir>/valid) holds iidNNNNNN/rgb.jpg and labels.png;
+//               runs.csv (in <dir> or its parent) groups consecutive iids into runs.
+//   seq:<dir>   one subfolder per sequence with frames/ and masks/ (same file names, or the
+//               frame's name with .png); masks 8-bit, non-zero = trail; name order.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "tools/eval/sway.hpp"
+
+namespace trailswarm::eval {
+
+// A dataset that cannot be read (missing folder or file, undecodable image, size mismatch).
+class DatasetError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Sequence {
+  std::vector<cv::Mat> frames;  // CV_8UC3 BGR
+  std::vector<cv::Mat> trails;  // CV_8UC1, 255 = trail, frame size
+};
+
+// A sequence not yet loaded: load() reads (and for sway, generates) its frames.
+struct SequenceSpec {
+  std::string name;
+  int key = 0;  // what selectors test: the iid (YCOR stills), run number (YCOR runs), position
+  std::function<Sequence()> load;
+};
+
+enum class Protocol { kSway, kStatic, kRuns };
+Protocol parse_protocol(const std::string& name);  // throws std::invalid_argument
+const char* protocol_name(Protocol protocol);
+
+struct ProtocolOptions {
+  Protocol protocol = Protocol::kSway;
+  SwayOptions sway;  // sway: its frames, size and seed; static: frames (the still's own size)
+};
+
+// "ycor:<dir>" or "seq:<dir>". Throws DatasetError when the data are missing and
+// std::invalid_argument for an unknown kind or a protocol the dataset cannot serve.
+std::vector<SequenceSpec> open_dataset(const std::string& dataset, const ProtocolOptions& options);
+
+// Keeps the sequences a selector chooses, in order. Terms separated by commas apply in turn:
+//   all | tune (key % 5 == 0) | report (key % 5 != 0) | every:K[:R] (key % K == R)
+//   | stride:K (every K-th of those left) | first:N | name:NAME
+// Throws std::invalid_argument for a malformed selector or an empty result.
+std::vector<SequenceSpec> select(std::vector<SequenceSpec> specs, const std::string& selector);
+
+// YCOR labels (BGR) -> trail mask (255 = smooth or rough trail).
+cv::Mat ycor_trail_mask(const cv::Mat& labels_bgr);
+
+// Writes <dir>/<name>/frames/NNNNNN.png and masks/NNNNNN.png.
+void export_sequence(const Sequence& sequence, const std::filesystem::path& dir);
+
+}  // namespace trailswarm::eval

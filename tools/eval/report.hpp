@@ -1,0 +1,58 @@
+// Summaries of an evaluation and the files `trailswarm eval` writes: JSON, Markdown (the paper's
+// Table 1 layout), one CSV row per frame, and a PNG bar chart of success per sequence.
+//
+// Success of a run = successes / counted frames over all its sequences (frames with under 1%
+// trail are not counted); mean and sample standard deviation over the runs, in percent.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tools/eval/evaluate.hpp"
+
+namespace trailswarm::eval {
+
+struct Stat {
+  double mean = 0, std = 0;  // percent; std = 0 for a single run
+};
+
+struct SequenceSummary {
+  int frames = 0;               // counted frames
+  std::optional<Stat> success;  // none when no frame is counted
+};
+
+struct VariantSummary {
+  std::string label;
+  Stat success;
+  int frames = 0;                  // counted frames per run
+  int uncounted = 0;               // frames per run with under 1% trail
+  double false_alarm_percent = 0;  // of uncounted frames, those with a blob (pooled over runs)
+  double no_blob_percent = 0;      // of counted frames, those without a blob
+  double inside_percent = 0;       // mean share of the blob on the trail (counted frames with one)
+  double centroid_error_percent = 0;  // mean centroid error, percent of the frame width
+  std::vector<SequenceSummary> per_sequence;
+};
+
+std::vector<VariantSummary> summarise(const Results& results);
+
+// What the report says about how it was made.
+struct ReportInfo {
+  std::string command, dataset, protocol, selector;
+  int seed = 0;
+};
+
+// Each throws std::runtime_error naming the file when it cannot be written.
+void write_json(const std::filesystem::path& file, const ReportInfo& info, const Results& results,
+                const std::vector<VariantSummary>& summaries);
+void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
+                    const Results& results, const std::vector<VariantSummary>& summaries);
+void write_frames_csv(const std::filesystem::path& file, const Results& results);
+void write_plot(const std::filesystem::path& file, const Results& results,
+                const std::vector<VariantSummary>& summaries);
+
+// The summary table (one row per variant) as Markdown, also printed by the command.
+std::string summary_table(const std::vector<VariantSummary>& summaries);
+
+}  // namespace trailswarm::eval
