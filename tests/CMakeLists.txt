@@ -17,7 +17,8 @@ set(TRAILSWARM_TESTS
   test_cli
   test_real_data
   test_eval
-  test_robustness_inputs)
+  test_robustness_inputs
+  test_robustness_scenes)
 
 foreach(name IN LISTS TRAILSWARM_TESTS)
   add_executable(${name} ${name}.cpp)
