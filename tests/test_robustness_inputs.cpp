@@ -2,6 +2,7 @@
 // case ends with a clear error or a complete result, and never leaves a half-written output.
 // The plainer CLI cases (missing path, empty folder, zero-byte file, text named .mp4, grey and
 // 16-bit images, bad options) are in test_cli.cpp (CliTest.BadInputsFailWithClearMessages).
+#include <chrono>
 #include <csignal>
 #include <thread>
 
@@ -293,6 +294,101 @@ TEST_F(RobustnessCli, MixedSizesAndOnePixelFramesRunToTheEnd) {
     cv::VideoCapture video(path("o_" + input + "/overlay.mp4"));
     EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), rows.size() - 1.0);
   }
+}
+
+// ---- configuration through the CLI ------------------------------------------------------------
+// test_config.cpp checks Config::parse/load case by case; here each kind of bad file goes through
+// `trailswarm run`: exit code 1, a message naming the file and the key, no output folder.
+
+TEST_F(RobustnessCli, BadConfigFilesNameTheFileAndTheKey) {
+  const std::string frames = frames_folder("frames", 1);
+  const struct {
+    std::string file, text, key;
+  } cases[] = {
+      {"malformed.yaml", "swarm:\n  rounds: [1, 2\n", "malformed yaml"},
+      {"malformed.json", R"({"swarm": {"rounds": 3})", "malformed json"},
+      {"unknown.json", R"({"swarm": {"roundz": 3}})", "swarm.roundz"},
+      {"unknown_section.yaml", "swarms:\n  rounds: 3\n", "swarms"},
+      {"type.yaml", "swarm:\n  iterations: many\n", "swarm.iterations"},
+      {"type.json", R"({"frame": {"map_width": "wide"}})", "frame.map_width"},
+      {"list.yaml", "conspicuity:\n  centre_levels: [2, x]\n", "conspicuity.centre_levels"},
+      {"nan.yaml", "field:\n  input_gain: .nan\n", "field.input_gain"},
+      {"inf.yaml", "field:\n  dt_over_tau: .inf\n", "field.dt_over_tau"},
+      {"inf.json", R"({"swarm": {"lambda": 1e999}})", "swarm.lambda"},
+      {"zero_n.yaml", "swarm:\n  rounds: 0\n", "swarm.rounds"},
+      {"zero_eta.yaml", "swarm:\n  iterations: 0\n", "swarm.iterations"},
+      {"negative_eta.json", R"({"swarm": {"iterations": -5}})", "swarm.iterations"},
+      {"zero_map.yaml", "frame:\n  map_width: 0\n", "frame.map_width"},
+      {"negative_map.json", R"({"frame": {"map_height": -120}})", "frame.map_height"},
+      {"huge_count.yaml", "swarm:\n  rounds: 99999999999\n", "swarm.rounds"},
+      {"map_too_big.yaml", "frame:\n  processing_width: 100\n  processing_height: 80\n",
+       "frame.map_width"},
+      {"zero_limit.yaml", "frame:\n  max_input_pixels: 0\n", "frame.max_input_pixels"},
+      {"config.txt", "seed: 3\n", ".yaml"},
+  };
+  for (const auto& c : cases) {
+    write_text(path(c.file), c.text);
+    const CliResult r =
+        cli("run --input " + frames + " --out " + path("o") + " --config " + path(c.file));
+    EXPECT_EQ(r.exit_code, 1) << c.file << "\n" << r.output;
+    EXPECT_CONTAINS(r.output, c.key);
+    EXPECT_CONTAINS(r.output, path(c.file));
+    EXPECT_FALSE(fs::exists(path("o"))) << c.file;
+  }
+}
+
+// ---- outputs ---------------------------------------------------------------------------------
+
+// Starts the CLI in the background (output discarded); returns its process id.
+pid_t spawn_cli(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv{const_cast<char*>(TRAILSWARM_CLI)};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execv(TRAILSWARM_CLI, argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Runs a long demo into `out` and kills it with SIGKILL once rows are being written.
+void kill_mid_run(const fs::path& out, const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {"demo", "--frames", "5000", "--out", out.string()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const pid_t pid = spawn_cli(args);
+  ASSERT_GT(pid, 0);
+  // wait for a partial frames file with rows in it (named frames.partial.csv today)
+  bool writing = false;
+  for (int waited = 0; waited < 1200 && !writing; ++waited) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const auto& name : files_in(out))
+      writing |= name.rfind("frames.", 0) == 0 && name != "frames.csv" && fs::file_size(out / name);
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(writing) << "the run never started writing";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run ended by itself";
+}
+
+TEST_F(RobustnessCli, KilledRunLeavesNoPartialResult) {
+  kill_mid_run(path("o"), {});
+  EXPECT_FALSE(fs::exists(path("o/frames.csv")));
+  EXPECT_FALSE(fs::exists(path("o/overlay.mp4")));
+}
+
+TEST_F(RobustnessCli, KilledForcedRunLeavesTheOldResultIntact) {
+  ASSERT_EQ(cli("demo --frames 4 --no-video --out " + path("o")).exit_code, 0);
+  const auto old = lines(path("o/frames.csv"));
+  ASSERT_EQ(old.size(), 5u);
+  kill_mid_run(path("o"), {"--no-video", "--force"});
+  EXPECT_EQ(lines(path("o/frames.csv")), old);
+  // and the next run replaces it with a complete new one
+  ASSERT_EQ(cli("demo --frames 6 --no-video --force --out " + path("o")).exit_code, 0);
+  EXPECT_EQ(lines(path("o/frames.csv")).size(), 7u);
 }
 
 }  // namespace
