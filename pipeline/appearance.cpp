@@ -33,14 +33,18 @@ void AppearanceModel::bin_indices(const cv::Mat& bgr, cv::Mat& hsv, cv::Mat& bin
 }
 
 void AppearanceModel::backproject(const cv::Mat& bgr, cv::Mat& out) {
-  out.create(bgr.size(), CV_32F);
+  bin_indices(bgr, map_hsv_, map_bins_);
+  backproject_bins(map_bins_, out);
+}
+
+void AppearanceModel::backproject_bins(const cv::Mat& bins, cv::Mat& out) const {
+  out.create(bins.size(), CV_32F);
   if (empty()) {
     out.setTo(0);
     return;
   }
-  bin_indices(bgr, map_hsv_, map_bins_);
   for (int y = 0; y < out.rows; ++y)
-    kernels::lookup(map_bins_.ptr<std::uint8_t>(y), lookup_.data(), out.ptr<float>(y), out.cols);
+    kernels::lookup(bins.ptr<std::uint8_t>(y), lookup_.data(), out.ptr<float>(y), out.cols);
 }
 
 void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map,

@@ -26,6 +26,8 @@ class AppearanceModel {
   // Stage B. bgr: CV_8UC3 at map size; out: CV_32F at map size, each pixel's bin of h_ref
   // scaled so the largest bin is 1. All zero while h_ref is empty.
   void backproject(const cv::Mat& bgr, cv::Mat& out);
+  // The same from precomputed bin indices (bin_indices of the map-size frame).
+  void backproject_bins(const cv::Mat& bins, cv::Mat& out) const;
 
   // Stage G, h_ref update (Eq. 5 as the text intends, or as printed): h is the normalised
   // histogram of the processing-frame pixels under the blob mask (map size, scaled up).
@@ -40,8 +42,8 @@ class AppearanceModel {
   ReferenceUpdate update_;
   Histogram reference_{};
   float reference_max_ = 0;
-  std::array<float, 256> lookup_{};  // reference / max, indexed by bin
-  cv::Mat hsv_, bins_, mask_up_, map_hsv_, map_bins_;
+  std::array<float, 256> lookup_{};                    // reference / max, indexed by bin
+  cv::Mat hsv_, bins_, mask_up_, map_hsv_, map_bins_;  // scratch
 };
 
 // The learning gate (paper 4.2): a blob exists and its centroid column lies within

@@ -44,8 +44,8 @@ Detector::Detector(const Config& config)
       field_(config, map_size_.width, map_size_.height),
       blobs_(map_size_.width, map_size_.height) {
   for (cv::Mat* m :
-       {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_, &pheromone_[0],
-        &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
+       {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
+        &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
     m->create(map_size_, CV_32F);
   reset();
 }
@@ -56,14 +56,16 @@ void Detector::reset() {
   appearance_.reset();
   motion_.reset();
   for (cv::Mat* m :
-       {&conspicuity_intensity_, &conspicuity_colour_, &backprojection_, &pheromone_[0],
-        &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
+       {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
+        &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
     m->setTo(0);
+  last_conspicuity_ = {prepared_.conspicuity_intensity, prepared_.conspicuity_colour};
   result_ = FrameResult{};
 }
 
 const FrameResult& Detector::process(const cv::Mat& bgr) {
-  return process_frame(bgr, nullptr);
+  prepare(bgr, prepared_);
+  return finish(prepared_);
 }
 
 const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external_saliency) {
@@ -71,10 +73,11 @@ const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external
       (external_saliency.depth() != CV_32F && external_saliency.depth() != CV_8U))
     throw InputError(
         "process(): the external saliency map must be a non-empty CV_32FC1 or CV_8UC1 map");
-  return process_frame(bgr, &external_saliency);
+  prepare(bgr, prepared_);
+  return finish(prepared_, &external_saliency);
 }
 
-const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* external_saliency) {
+void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
   if (bgr.empty()) throw InputError("process(): empty frame");
   if (bgr.type() != CV_8UC3)
     throw InputError("process(): expected an 8-bit 3-channel BGR frame (CV_8UC3), got " +
@@ -83,35 +86,47 @@ const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* ex
     throw InputError("process(): " + std::to_string(bgr.cols) + "x" + std::to_string(bgr.rows) +
                      " frame has more pixels than frame.max_input_pixels (" +
                      std::to_string(config_.frame.max_input_pixels) + ")");
-  const auto start = Clock::now();
-  FrameResult& r = result_;
-  r.frame_index = frame_index_;
-  resize_to(bgr, processing_, processing_size_);
-
-  // Stages A, B and C read only this frame (and h_ref of the previous one): run them together.
-  MotionEstimate motion;
+  frame.start = Clock::now();
+  frame.input_size = bgr.size();
+  resize_to(bgr, frame.processing, processing_size_);
+  // A, the frame-only part of B, and C read only this frame (C also the previous one).
   tbb::parallel_invoke(
       [&] {  // A: conspicuity maps
         const auto t = Clock::now();
-        conspicuity_.compute(processing_, conspicuity_intensity_, conspicuity_colour_);
-        r.times.conspicuity = elapsed_ms(t);
+        conspicuity_.compute(frame.processing, frame.conspicuity_intensity,
+                             frame.conspicuity_colour);
+        frame.times.conspicuity = elapsed_ms(t);
       },
-      [&] {  // B: back-projection through h_ref (one frame old, spec 8.3)
+      [&] {  // B: histogram bin of every map pixel
         const auto t = Clock::now();
-        cv::resize(processing_, map_bgr_, map_size_, 0, 0, cv::INTER_AREA);
-        appearance_.backproject(map_bgr_, backprojection_);
-        r.times.appearance = elapsed_ms(t);
+        cv::resize(frame.processing, frame.map_bgr, map_size_, 0, 0, cv::INTER_AREA);
+        AppearanceModel::bin_indices(frame.map_bgr, frame.map_hsv, frame.map_bins);
+        frame.times.appearance = elapsed_ms(t);
       },
       [&] {  // C: motion estimate H_{t-1 -> t}
         const auto t = Clock::now();
-        motion = motion_.estimate(processing_);
-        r.times.motion = elapsed_ms(t);
+        frame.motion = motion_.estimate(frame.processing);
+        frame.times.motion = elapsed_ms(t);
       });
+}
+
+const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* external_saliency) {
+  FrameResult& r = result_;
+  r.frame_index = frame_index_;
+  r.times = frame.times;
+  const cv::Size input = frame.input_size;
+  const cv::Mat& conspicuity_intensity = frame.conspicuity_intensity;
+  const cv::Mat& conspicuity_colour = frame.conspicuity_colour;
+
+  // B: back-projection through h_ref, as learned up to the previous frame (spec 8.3).
+  auto t = Clock::now();
+  appearance_.backproject_bins(frame.map_bins, backprojection_);
+  r.times.appearance += elapsed_ms(t);
 
   // C (cont.): motion-compensate the field, F~ = f(warp(U)).
-  auto t = Clock::now();
-  r.homography = to_map_coordinates(motion.homography, processing_size_, map_size_);
-  r.motion_ok = motion.ok;
+  t = Clock::now();
+  r.homography = to_map_coordinates(frame.motion.homography, processing_size_, map_size_);
+  r.motion_ok = frame.motion.ok;
   field_.warp(r.homography);
   field_.activation(warped_field_);
   r.times.motion += elapsed_ms(t);
@@ -119,15 +134,16 @@ const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* ex
   // D: the swarm. P^I = P^C = lambda F~, then 2n p-ants; S = (P^I + P^C) / 2.
   t = Clock::now();
   for (cv::Mat& p : pheromone_) kernels::scale(view(warped_field_), config_.swarm.lambda, span(p));
+  last_conspicuity_ = {conspicuity_intensity, conspicuity_colour};
   if (external_saliency) {
     external_saliency->convertTo(external_, CV_32F,
                                  external_saliency->depth() == CV_8U ? 1 / 255.0 : 1.0);
     cv::resize(external_, saliency_, map_size_, 0, 0, cv::INTER_AREA);
     kernels::clamp01(view(saliency_), span(saliency_));
   } else if (config_.saliency == SaliencySource::kConspicuity) {
-    kernels::average(view(conspicuity_intensity_), view(conspicuity_colour_), span(saliency_));
+    kernels::average(view(conspicuity_intensity), view(conspicuity_colour), span(saliency_));
   } else {
-    const SwarmFrame swarm_frame{{view(conspicuity_intensity_), view(conspicuity_colour_)},
+    const SwarmFrame swarm_frame{{view(conspicuity_intensity), view(conspicuity_colour)},
                                  view(backprojection_),
                                  static_cast<std::uint32_t>(frame_index_)};
     swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
@@ -150,8 +166,8 @@ const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* ex
                               ? config_.output.threshold
                               : config_.output.threshold * r.max_activation;
   const Blob blob = blobs_.extract(field_activation_, threshold, r.mask_map);
-  const double sx = static_cast<double>(bgr.cols) / map_size_.width;
-  const double sy = static_cast<double>(bgr.rows) / map_size_.height;
+  const double sx = static_cast<double>(input.width) / map_size_.width;
+  const double sy = static_cast<double>(input.height) / map_size_.height;
   r.found = blob.found;
   r.area_map_px = blob.area;
   r.area_input_px = blob.area * sx * sy;
@@ -160,24 +176,25 @@ const FrameResult& Detector::process_frame(const cv::Mat& bgr, const cv::Mat* ex
                          ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
                          : cv::Point2d(-1, -1);
   r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
-  cv::resize(r.mask_map, r.mask_input, bgr.size(), 0, 0, cv::INTER_NEAREST);
+  cv::resize(r.mask_map, r.mask_input, input, 0, 0, cv::INTER_NEAREST);
   r.times.output = elapsed_ms(t);
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
   t = Clock::now();
   r.learned = config_.adaptive() &&
               learning_gate(blob.found, blob.cx, map_size_.width, config_.appearance.gate_width);
-  if (r.learned) appearance_.learn(processing_, r.mask_map, r.max_activation);
+  if (r.learned) appearance_.learn(frame.processing, r.mask_map, r.max_activation);
   r.times.learning = elapsed_ms(t);
 
   ++frame_index_;
-  r.times.total = elapsed_ms(start);
+  r.times.total = elapsed_ms(frame.start);
   return r;
 }
 
 DebugMaps Detector::debug_maps() const {
-  return {conspicuity_intensity_, conspicuity_colour_, backprojection_,  pheromone_[0],
-          pheromone_[1],          saliency_,           field_activation_};
+  return {last_conspicuity_[0], last_conspicuity_[1], backprojection_,
+          pheromone_[0],        pheromone_[1],        saliency_,
+          field_activation_};
 }
 
 }  // namespace trailswarm

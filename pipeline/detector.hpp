@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -29,6 +30,19 @@ class InputError : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// Stages A and C and the frame-only part of B for one frame: everything that depends on the
+// frame itself (and, for motion, on the frame before it) but not on the detector's field or
+// appearance model. A pipelined stream prepares frame t+1 while frame t finishes.
+struct PreparedFrame {
+  std::chrono::steady_clock::time_point start;  // when prepare() began
+  cv::Size input_size;
+  cv::Mat processing;                  // the input at processing size
+  cv::Mat map_bgr, map_hsv, map_bins;  // map-size frame and its histogram bins (stage B)
+  cv::Mat conspicuity_intensity, conspicuity_colour;
+  MotionEstimate motion;
+  StageTimes times;  // conspicuity, appearance and motion filled in
+};
+
 class Detector {
  public:
   // Throws ConfigError if the config is invalid.
@@ -42,6 +56,13 @@ class Detector {
   // (CV_8U). Motion compensation, the field, the blob and learning run as usual.
   const FrameResult& process(const cv::Mat& bgr, const cv::Mat& external_saliency);
 
+  // The two halves of process(), for pipelining. prepare() checks the frame (throws InputError)
+  // and runs stages A, C and the frame-only part of B; it must see the frames in order.
+  // finish() runs the rest for a prepared frame; frames must be finished in the order they
+  // were prepared. process(f) is exactly prepare(f, p) followed by finish(p).
+  void prepare(const cv::Mat& bgr, PreparedFrame& frame);
+  const FrameResult& finish(const PreparedFrame& frame, const cv::Mat* external_saliency = nullptr);
+
   // Forgets the sequence: field, appearance model, motion history and frame counter.
   void reset();
 
@@ -51,8 +72,6 @@ class Detector {
   const AppearanceModel& appearance() const { return appearance_; }
 
  private:
-  const FrameResult& process_frame(const cv::Mat& bgr, const cv::Mat* external_saliency);
-
   Config config_;
   cv::Size processing_size_, map_size_;
   ConspicuityStage conspicuity_;
@@ -64,8 +83,9 @@ class Detector {
   int frame_index_ = 0;
 
   // per-frame buffers, allocated once
-  cv::Mat processing_, map_bgr_;
-  cv::Mat conspicuity_intensity_, conspicuity_colour_, backprojection_;
+  PreparedFrame prepared_;  // for process()
+  cv::Mat backprojection_;
+  std::array<cv::Mat, 2> last_conspicuity_;  // headers of the last finished frame's C^I, C^C
   std::array<cv::Mat, 2> pheromone_;
   cv::Mat warped_field_, saliency_, field_activation_, external_;
   FrameResult result_;
