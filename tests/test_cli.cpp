@@ -1,10 +1,21 @@
-// The trailswarm command line: outputs, exit codes and messages.
+// The trailswarm command line: outputs, exit codes, messages, help, progress and Ctrl-C.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <pty.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -207,6 +218,166 @@ TEST_F(CliTest, ExistingResultsAreNotOverwrittenWithoutForce) {
   EXPECT_EQ(lines(path("o/frames.csv")), std::vector<std::string>{"precious"});
   ASSERT_EQ(cli("demo --frames 3 --no-video --force --out " + path("o")).exit_code, 0);
   EXPECT_EQ(lines(path("o/frames.csv")).size(), 4u);
+}
+
+TEST_F(CliTest, EveryCommandHasHelpWithItsOptionsAndExamples) {
+  const std::map<std::string, std::vector<std::string>> options = {
+      {"run",
+       {"--input", "--out", "--config", "--seed", "--threads", "--max-frames", "--jsonl",
+        "--mosaic", "--snapshot", "--snapshot-width", "--no-video", "--force", "Ctrl-C"}},
+      {"demo",
+       {"--out", "--frames", "--config", "--seed", "--threads", "--jsonl", "--mosaic", "--snapshot",
+        "--no-video", "--force"}},
+      {"config", {"--dump", "--markdown", "--config", "--seed"}},
+      {"eval", {"--dataset", "--protocol", "--methods"}}};
+  for (const auto& [command, words] : options) {
+    for (const std::string& ask : {command + " --help", command + " -h", "help " + command}) {
+      const CliResult r = cli(ask);
+      EXPECT_EQ(r.exit_code, 0) << ask;
+      EXPECT_EQ(r.output.rfind("usage: trailswarm " + command + " ", 0), 0u) << ask << r.output;
+      EXPECT_NE(r.output.find("examples:\n  trailswarm " + command), std::string::npos) << ask;
+      for (const std::string& word : words)
+        EXPECT_NE(r.output.find(word), std::string::npos) << ask << ": " << word;
+    }
+  }
+  // --help wins over everything else on the line, even a missing required option
+  EXPECT_EQ(cli("run --out nowhere --help").exit_code, 0);
+}
+
+// One field of a CSV row.
+std::string field(const std::string& row, int index) {
+  std::stringstream in(row);
+  std::string value;
+  for (int i = 0; i <= index; ++i) std::getline(in, value, ',');
+  return value;
+}
+
+TEST_F(CliTest, JsonLinesParseAndMatchTheCsv) {
+  const CliResult r =
+      cli("demo --frames 30 --no-video --out " + path("o") + " --jsonl " + path("j/f.jsonl"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto csv = lines(path("o/frames.csv"));
+  const auto json = lines(path("j/f.jsonl"));
+  ASSERT_EQ(csv.size(), 31u);
+  ASSERT_EQ(json.size(), csv.size() - 1);
+  EXPECT_FALSE(fs::exists(path("j/f.partial.jsonl")));
+  int found = 0;
+  for (std::size_t i = 0; i < json.size(); ++i) {
+    cv::FileStorage object(
+        json[i], cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
+    ASSERT_TRUE(object.isOpened()) << json[i];
+    const std::string& row = csv[i + 1];
+    EXPECT_EQ(static_cast<int>(object["frame"]), std::stoi(field(row, 0)));
+    EXPECT_EQ(static_cast<int>(object["found"]), std::stoi(field(row, 1)));
+    EXPECT_DOUBLE_EQ(static_cast<double>(object["cx"]), std::stod(field(row, 2)));
+    EXPECT_DOUBLE_EQ(static_cast<double>(object["cy"]), std::stod(field(row, 3)));
+    EXPECT_DOUBLE_EQ(static_cast<double>(object["area_px"]), std::stod(field(row, 5)));
+    EXPECT_DOUBLE_EQ(static_cast<double>(object["ms"]["total"]), std::stod(field(row, 9)));
+    EXPECT_EQ(object["homography"].size(), 9u);
+    found += static_cast<int>(object["found"]);
+  }
+  EXPECT_GT(found, 0);
+}
+
+TEST_F(CliTest, MosaicShowsTheMapsBesideTheFrameAndSnapshots) {
+  const CliResult r =
+      cli("demo --frames 25 --mosaic --out " + path("m") + " --snapshot " + path("m/full.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  cv::VideoCapture video(path("m/overlay.mp4"));
+  cv::Mat frame;
+  ASSERT_TRUE(video.read(frame));
+  // 640x480 frame + two columns of 160-row panels at the map's 4:3 aspect: 2 x 213 pixels
+  EXPECT_EQ(frame.size(), cv::Size(640 + 2 * 213, 480));
+  const cv::Mat full = cv::imread(path("m/full.png"));
+  ASSERT_EQ(full.size(), frame.size());
+  // the field panel (third row, left) is not black once the trail is found
+  const cv::Mat field_panel = full(cv::Rect(640, 320, 213, 160));
+  EXPECT_GT(cv::countNonZero(field_panel.reshape(1) > 100), 0);
+
+  const CliResult small = cli("demo --frames 3 --no-video --out " + path("s") + " --snapshot " +
+                              path("s/small.png") + " --snapshot-width 320");
+  ASSERT_EQ(small.exit_code, 0) << small.output;
+  EXPECT_EQ(cv::imread(path("s/small.png")).size(), cv::Size(320, 240));
+}
+
+TEST_F(CliTest, ProgressIsPlainLinesWhenNotATerminal) {
+  const CliResult r = cli("demo --frames 50 --no-video --out " + path("p"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("trailswarm: frame 25/50 (50%), "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(" frames/s, ETA 0:"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find('\r'), std::string::npos);
+}
+
+TEST_F(CliTest, ProgressIsABarOnATerminal) {
+  int terminal = -1;
+  const pid_t pid = forkpty(&terminal, nullptr, nullptr, nullptr);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string out = path("bar");
+    execl(TRAILSWARM_CLI, TRAILSWARM_CLI, "demo", "--frames", "30", "--no-video", "--out",
+          out.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::string output;
+  std::array<char, 4096> buffer;
+  for (ssize_t n; (n = read(terminal, buffer.data(), buffer.size())) > 0;)
+    output.append(buffer.data(), n);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  close(terminal);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
+  EXPECT_NE(output.find("\r[##############################] frame 30/30 (100%)"), std::string::npos)
+      << output;
+  EXPECT_NE(output.find("frames/s, ETA"), std::string::npos) << output;
+}
+
+TEST_F(CliTest, SigintStopsWithCompleteValidOutputs) {
+  const std::string out = path("long");
+  const std::string log = path("log.txt");
+  std::vector<std::string> args = {TRAILSWARM_CLI, "demo",        "--frames", "100000",
+                                   "--out",        out,           "--jsonl",  out + "/f.jsonl",
+                                   "--snapshot",   out + "/s.png"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, TRAILSWARM_CLI, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // wait until a few frames are written, then Ctrl-C
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (lines(out + "/frames.partial.csv").size() < 12 &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  std::ifstream log_file(log);
+  const std::string output((std::istreambuf_iterator<char>(log_file)), {});
+  ASSERT_TRUE(WIFEXITED(status)) << output;
+  EXPECT_EQ(WEXITSTATUS(status), 130) << output;
+  EXPECT_NE(output.find("interrupted after"), std::string::npos) << output;
+
+  for (const char* partial :
+       {"frames.partial.csv", "overlay.partial.mp4", "f.partial.jsonl", "s.partial.png"})
+    EXPECT_FALSE(fs::exists(out + "/" + partial)) << partial;
+  const auto csv = lines(out + "/frames.csv");
+  const auto json = lines(out + "/f.jsonl");
+  ASSERT_GE(csv.size(), 12u);
+  const std::size_t frames = csv.size() - 1;
+  EXPECT_EQ(std::count(csv.back().begin(), csv.back().end(), ','), 16) << csv.back();
+  EXPECT_EQ(std::stoul(field(csv.back(), 0)), frames - 1);
+  ASSERT_EQ(json.size(), frames);
+  EXPECT_EQ(json.back().back(), '}');
+  cv::VideoCapture video(out + "/overlay.mp4");
+  ASSERT_TRUE(video.isOpened());
+  std::size_t decoded = 0;
+  for (cv::Mat frame; video.read(frame);) ++decoded;
+  EXPECT_EQ(decoded, frames);
+  EXPECT_EQ(cv::imread(out + "/s.png").size(), cv::Size(640, 480));
 }
 
 TEST_F(CliTest, HelpListsTheCommands) {

@@ -45,6 +45,10 @@ RunOptions run_options(const Arguments& args) {
   options.out_dir = args.require("--out");
   options.max_frames = args.integer("--max-frames", -1, 1, 100000000);
   options.write_video = !args.has("--no-video");
+  options.mosaic = args.has("--mosaic");
+  options.jsonl = args.get("--jsonl").value_or("");
+  options.snapshot = args.get("--snapshot").value_or("");
+  options.snapshot_width = args.integer("--snapshot-width", 0, 16, 8192);
   options.force = args.has("--force");
   return options;
 }

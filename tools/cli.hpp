@@ -44,7 +44,7 @@ Arguments parse(int argc, char** argv, const std::vector<std::string>& with_valu
 // --config F (defaults otherwise) with --seed N applied, validated.
 Config load_config(const Arguments& args);
 
-// --out, --max-frames, --no-video, --force.
+// --out, --max-frames, --no-video, --mosaic, --jsonl, --snapshot(-width), --force.
 RunOptions run_options(const Arguments& args);
 
 // A subcommand: argc/argv as given to main (argv[1] is the command's name).

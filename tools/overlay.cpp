@@ -1,7 +1,10 @@
 #include "tools/overlay.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <tuple>
 
 #include <opencv2/imgproc.hpp>
 
@@ -21,6 +24,54 @@ void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out)
   const int thickness = std::max(1, out.rows / 160);
   cv::line(out, c - axis, c + axis, cv::Scalar(255, 255, 0), thickness, cv::LINE_AA);
   cv::circle(out, c, 2 * thickness + 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+}
+
+void draw_mosaic(const cv::Mat& overlay, const DebugMaps& maps, cv::Mat& out) {
+  struct Panel {
+    const char *name, *superscript;
+    const cv::Mat& map;
+  };
+  const Panel panels[] = {{"C", "I", maps.conspicuity_intensity},
+                          {"C", "C", maps.conspicuity_colour},
+                          {"P", "I", maps.pheromone_intensity},
+                          {"P", "C", maps.pheromone_colour},
+                          {"F", "", maps.field},
+                          {"S", "", maps.saliency}};
+  constexpr int kColumns = 2, kRows = 3;
+  const int height = std::max(1, overlay.rows / kRows);
+  const int width = std::max(1, height * maps.field.cols / std::max(1, maps.field.rows));
+  out.create(std::max(overlay.rows, kRows * height), overlay.cols + kColumns * width, CV_8UC3);
+  out.setTo(cv::Scalar::all(0));
+  overlay.copyTo(out(cv::Rect(0, 0, overlay.cols, overlay.rows)));
+  const double font = height / 300.0;
+  const int margin = std::max(2, height / 32);
+  cv::Mat grey, colour;
+  for (int i = 0; i < kColumns * kRows; ++i) {
+    const Panel& panel = panels[i];
+    double max = 0;
+    cv::minMaxLoc(panel.map, nullptr, &max);
+    panel.map.convertTo(grey, CV_8U, max > 0 ? 255.0 / max : 0.0);
+    cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
+    cv::Mat cell =
+        out(cv::Rect(overlay.cols + i % kColumns * width, i / kColumns * height, width, height));
+    cv::resize(colour, cell, cell.size(), 0, 0, cv::INTER_NEAREST);
+    // the name, its superscript raised and smaller, then the scale: white on a dark outline
+    int baseline = 0;
+    const cv::Size name_size =
+        cv::getTextSize(panel.name, cv::FONT_HERSHEY_SIMPLEX, font, 1, &baseline);
+    const cv::Point at(margin, margin + name_size.height);
+    const std::string scale = "  max " + cv::format("%.2f", max);
+    const std::tuple<const char*, cv::Point, double> texts[] = {
+        {panel.name, at, font},
+        {panel.superscript, at + cv::Point(name_size.width, -name_size.height / 2), 0.6 * font},
+        {scale.c_str(), at + cv::Point(name_size.width * 2, 0), 0.6 * font}};
+    for (const auto& [text, where, size] : texts) {
+      cv::putText(cell, text, where, cv::FONT_HERSHEY_SIMPLEX, size, cv::Scalar::all(0), 3,
+                  cv::LINE_AA);
+      cv::putText(cell, text, where, cv::FONT_HERSHEY_SIMPLEX, size, cv::Scalar::all(255), 1,
+                  cv::LINE_AA);
+    }
+  }
 }
 
 }  // namespace trailswarm
