@@ -128,8 +128,13 @@ if(TRAILSWARM_BUILD_TESTS)
   add_test(NAME install_consumer COMMAND ${CMAKE_COMMAND}
     -DBUILD_DIR=${CMAKE_CURRENT_BINARY_DIR} -DEXAMPLE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/examples
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DGENERATOR=${CMAKE_GENERATOR}
-    -DCXX=${CMAKE_CXX_COMPILER} "-DPYTHON=$<$<TARGET_EXISTS:trailswarm_python>:${Python3_EXECUTABLE}>"
+    -DCXX=${CMAKE_CXX_COMPILER}
+    "-DPYTHON=$<$<TARGET_EXISTS:trailswarm_python>:${Python3_EXECUTABLE}>"
     "-DPYTHON_DIR=$<$<TARGET_EXISTS:trailswarm_python>:${TRAILSWARM_PYTHON_INSTALL_DIR}>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_consumer.cmake)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+  # docs/config.md must equal `trailswarm config --markdown`.
+  add_test(NAME docs_config_md COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:trailswarm_cli>
+    -DDOC=${CMAKE_CURRENT_SOURCE_DIR}/docs/config.md
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_config_md.cmake)
 endif()

@@ -40,8 +40,8 @@ set(ENV{PKG_CONFIG_PATH} ${prefix}/lib/pkgconfig)
 execute_process(COMMAND ${PKG_CONFIG} --cflags --libs trailswarm OUTPUT_VARIABLE flags
   COMMAND_ERROR_IS_FATAL ANY)
 separate_arguments(flags UNIX_COMMAND "${flags}")
-file(WRITE ${WORK_DIR}/probe.cpp "#include <trailswarm/pipeline/detector.hpp>\n"
-  "int main() { trailswarm::Detector d{trailswarm::Config{}}; return d.config().seed == 1 ? 0 : 1; }\n")
+file(WRITE ${WORK_DIR}/probe.cpp "#include <trailswarm/pipeline/detector.hpp>\nint main() {\n"
+  "  trailswarm::Detector d{trailswarm::Config{}};\n  return d.config().seed == 1 ? 0 : 1;\n}\n")
 run(${CXX} ${WORK_DIR}/probe.cpp -o ${WORK_DIR}/probe ${flags})
 run(${WORK_DIR}/probe)
 if(PYTHON)

@@ -13,7 +13,7 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
-pybind11_add_module(trailswarm_python trailswarm_module.cpp)
+pybind11_add_module(trailswarm_python NO_EXTRAS trailswarm_module.cpp)  # no LTO: links faster
 set_target_properties(trailswarm_python PROPERTIES OUTPUT_NAME trailswarm)
 target_link_libraries(trailswarm_python PRIVATE trailswarm_tools)
 set(TRAILSWARM_PYTHON_INSTALL_DIR

@@ -72,7 +72,7 @@ const CommandInfo kCommands[] = {
      kDemoDetails.c_str(),
      R"(  trailswarm demo --out out/demo
   trailswarm demo --out out/demo --mosaic --jsonl out/demo/frames.jsonl --force
-  trailswarm demo --out out/still --frames 120 --mosaic --no-video --snapshot docs/overlay.png \
+  trailswarm demo --out out/still --frames 50 --mosaic --no-video --snapshot docs/overlay.png \
                   --snapshot-width 720
 )"},
     {"config", trailswarm::cli::command_config,

@@ -6,6 +6,7 @@ built command line tool.
 import os
 import re
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -163,6 +164,15 @@ class EvaluationTest(unittest.TestCase):
         self.assertEqual(tally.counted + tally.uncounted, 8)
         with self.assertRaisesRegex(ValueError, "trail mask"):
             trailswarm.evaluate([(frames[0], masks[0][:10])])
+
+
+class ExampleTest(unittest.TestCase):
+    def test_the_documented_example_runs(self):
+        example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "detect.py")
+        out = subprocess.run([sys.executable, example], check=True, capture_output=True,
+                             text=True).stdout
+        self.assertIn("trail at (", out)
+        self.assertRegex(out, r"success [0-9.]+% \(\d+ of 40 frames\)")
 
 
 if __name__ == "__main__":
