@@ -38,7 +38,8 @@ add_library(trailswarm
   pipeline/reference_swarm.cpp
   pipeline/field.cpp
   pipeline/blob.cpp
-  pipeline/detector.cpp)
+  pipeline/detector.cpp
+  pipeline/stream.cpp)
 target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
   OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)

@@ -14,6 +14,7 @@ set(TRAILSWARM_TESTS
   test_blob
   test_detector
   test_simd
+  test_stream
   test_cli
   test_real_data
   test_eval

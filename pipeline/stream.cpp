@@ -1,0 +1,136 @@
+#include "pipeline/stream.hpp"
+
+#include <exception>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <tbb/flow_graph.h>
+
+namespace trailswarm {
+namespace {
+
+struct Slot {
+  cv::Mat frame;
+  PreparedFrame prepared;
+};
+
+}  // namespace
+
+int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& deliver,
+               const StreamOptions& options) {
+  if (options.max_in_flight < 1)
+    throw std::invalid_argument("run_stream: max_in_flight must be at least 1");
+  namespace flow = tbb::flow;
+  // The input node may hold one frame beyond the limiter.
+  std::vector<std::unique_ptr<Slot>> slots;
+  std::vector<Slot*> free;
+  for (int i = 0; i <= options.max_in_flight; ++i) {
+    slots.push_back(std::make_unique<Slot>());
+    free.push_back(slots.back().get());
+  }
+  std::mutex mutex;  // guards free and error
+  std::exception_ptr error;
+  std::atomic<bool> failed = false;
+  auto record = [&](std::exception_ptr e) {
+    const std::lock_guard lock(mutex);
+    if (!error) error = e;
+    failed = true;
+  };
+  int frames = 0;
+
+  flow::graph graph;
+  flow::input_node<Slot*> input(graph, [&](tbb::flow_control& control) -> Slot* {
+    Slot* slot = nullptr;
+    {
+      const std::lock_guard lock(mutex);
+      slot = free.back();
+      free.pop_back();
+    }
+    try {
+      if (!failed && next(slot->frame)) {
+        ++frames;
+        return slot;
+      }
+    } catch (...) {
+      record(std::current_exception());
+    }
+    control.stop();
+    return nullptr;
+  });
+  flow::limiter_node<Slot*> limiter(graph, options.max_in_flight);
+  flow::function_node<Slot*, Slot*> prepare(graph, flow::serial, [&](Slot* slot) {
+    try {
+      if (!failed) detector.prepare(slot->frame, slot->prepared);
+    } catch (...) {
+      record(std::current_exception());
+    }
+    return slot;
+  });
+  flow::function_node<Slot*, flow::continue_msg> finish(graph, flow::serial, [&](Slot* slot) {
+    try {
+      if (!failed) deliver(detector.finish(slot->prepared), slot->frame);
+    } catch (...) {
+      record(std::current_exception());
+    }
+    const std::lock_guard lock(mutex);
+    free.push_back(slot);
+    return flow::continue_msg();
+  });
+  flow::make_edge(input, limiter);
+  flow::make_edge(limiter, prepare);
+  flow::make_edge(prepare, finish);
+  flow::make_edge(finish, limiter.decrementer());
+  input.activate();
+  graph.wait_for_all();
+  if (error) std::rethrow_exception(error);
+  return frames;
+}
+
+LatestFrameGrabber::LatestFrameGrabber(NextFrame grab)
+    : grab_(std::move(grab)), thread_([this] { grab_loop(); }) {}
+
+LatestFrameGrabber::~LatestFrameGrabber() {
+  {
+    const std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  thread_.join();
+}
+
+void LatestFrameGrabber::grab_loop() {
+  for (;;) {
+    bool got = false;
+    try {
+      got = grab_(grabbing_);
+    } catch (...) {
+      const std::lock_guard lock(mutex_);
+      error_ = std::current_exception();
+    }
+    {
+      const std::lock_guard lock(mutex_);
+      if (!got || stopping_) {
+        ended_ = true;
+        fresh_.notify_all();
+        return;
+      }
+      ++grabbed_;
+      if (have_frame_) ++dropped_;  // nobody took the previous one: it is stale now
+      cv::swap(latest_, grabbing_);
+      have_frame_ = true;
+    }
+    fresh_.notify_all();
+  }
+}
+
+bool LatestFrameGrabber::next(cv::Mat& bgr) {
+  std::unique_lock lock(mutex_);
+  fresh_.wait(lock, [this] { return have_frame_ || ended_; });
+  if (error_) std::rethrow_exception(error_);
+  if (!have_frame_) return false;
+  latest_.copyTo(bgr);
+  have_frame_ = false;
+  return true;
+}
+
+}  // namespace trailswarm

@@ -1,0 +1,65 @@
+// A pipelined stream over one Detector, built on a oneTBB flow graph:
+//
+//   input (next frame) -> limiter (max_in_flight) -> prepare: A, C, B bins -> finish: B, D-G ->
+//   deliver
+//
+// prepare and finish are serial nodes, so stages A and C of frame t+1 run while D-G of frame t
+// run, and results come out in frame order. The caller's thread works in the graph too, so
+// two threads really overlap the two halves. Without drops the results are identical to
+// Detector::process() on the same frames.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "pipeline/detector.hpp"
+
+namespace trailswarm {
+
+// Fills the frame and returns true, or returns false at the end of the input.
+using NextFrame = std::function<bool(cv::Mat& bgr)>;
+// Receives each result, in frame order, with its frame; both are valid only during the call
+// (the detector's debug maps too).
+using ResultCallback = std::function<void(const FrameResult&, const cv::Mat& frame)>;
+
+struct StreamOptions {
+  int max_in_flight = 3;  // frames between input and delivery; 2 or more for any overlap
+};
+
+// Runs the detector over every frame next() gives, pipelined; returns the frames processed.
+// An exception from next(), the detector (e.g. InputError) or the callback stops the stream
+// and is rethrown here.
+int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& deliver,
+               const StreamOptions& options = {});
+
+// Latest-frame semantics for live cameras: a thread grabs frames as fast as the camera gives
+// them and keeps only the newest; next() hands it over, waiting for a fresh one if needed.
+// Frames overwritten before anyone took them are counted as dropped.
+class LatestFrameGrabber {
+ public:
+  explicit LatestFrameGrabber(NextFrame grab);
+  ~LatestFrameGrabber();  // stops the grabbing thread
+  LatestFrameGrabber(const LatestFrameGrabber&) = delete;
+  LatestFrameGrabber& operator=(const LatestFrameGrabber&) = delete;
+
+  bool next(cv::Mat& bgr);  // false once the camera has ended and the last frame was taken
+  int dropped() const { return dropped_; }
+  int grabbed() const { return grabbed_; }
+
+ private:
+  void grab_loop();
+
+  NextFrame grab_;
+  std::mutex mutex_;
+  std::condition_variable fresh_;
+  cv::Mat latest_, grabbing_;
+  bool have_frame_ = false, ended_ = false, stopping_ = false;
+  std::exception_ptr error_;
+  std::atomic<int> dropped_ = 0, grabbed_ = 0;
+  std::thread thread_;
+};
+
+}  // namespace trailswarm
