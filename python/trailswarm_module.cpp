@@ -18,8 +18,10 @@ using namespace trailswarm;
 
 namespace {
 
-// A view of a NumPy image as a cv::Mat (no copy; the array must outlive it). channels 0: (H, W).
+// A view of a NumPy image as a cv::Mat (no copy; the array must outlive it), read only.
+// channels 0: (H, W).
 cv::Mat as_mat(py::array& array, const char* what, int channels) {
+  if (!array) throw py::value_error(std::string(what) + " must be a NumPy array");
   const bool u8 = py::isinstance<py::array_t<std::uint8_t>>(array);
   const bool f32 = channels == 0 && py::isinstance<py::array_t<float>>(array);
   const bool shape_ok =
@@ -34,7 +36,7 @@ cv::Mat as_mat(py::array& array, const char* what, int channels) {
   array = py::array::ensure(array, py::array::c_style);  // slices and views become contiguous
   const int type = f32 ? CV_32F : CV_8UC(channels ? channels : 1);
   return cv::Mat(static_cast<int>(array.shape(0)), static_cast<int>(array.shape(1)), type,
-                 array.mutable_data());
+                 const_cast<void*>(array.data()));  // only read: read-only arrays are fine
 }
 
 template <typename T>

@@ -103,12 +103,14 @@ class DetectorTest(unittest.TestCase):
         self.assertEqual(again.frame_index, 0)
         np.testing.assert_array_equal(again.mask, first[0].mask)
 
-    def test_non_contiguous_frame_equals_contiguous(self):
+    def test_non_contiguous_and_read_only_frames(self):
         frame = self.sequence[0][0]
         wide = np.zeros((480, 1280, 3), np.uint8)
         wide[:, ::2] = frame
+        read_only = frame.copy()
+        read_only.flags.writeable = False
         r1 = trailswarm.Detector().process(wide[:, ::2])
-        r2 = trailswarm.Detector().process(frame.copy())
+        r2 = trailswarm.Detector().process(read_only)
         np.testing.assert_array_equal(r1.maps["conspicuity_colour"], r2.maps["conspicuity_colour"])
 
     def test_external_saliency(self):
@@ -129,6 +131,12 @@ class DetectorTest(unittest.TestCase):
                 detector.process(bad)
         with self.assertRaises(trailswarm.InputError):
             detector.process(np.zeros((0, 0, 3), np.uint8))
+        class NotAnArray:
+            def __array__(self, *args):
+                raise RuntimeError("no")
+
+        with self.assertRaisesRegex(ValueError, "must be a NumPy array"):
+            trailswarm.evaluate([(NotAnArray(), NotAnArray())])
 
 
 class EvaluationTest(unittest.TestCase):
