@@ -14,7 +14,8 @@ option(TRAILSWARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 set(TRAILSWARM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real trail data (ycor/, orfd_sequence/); tests skip when absent")
 
-find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d)
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d
+  saliency)
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 find_package(Threads REQUIRED)
@@ -53,8 +54,15 @@ add_library(trailswarm_tools
   tools/evaluation.cpp
   tools/run_session.cpp
   tools/cli.cpp
-  tools/command_run.cpp)
-target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio)
+  tools/command_run.cpp
+  tools/command_eval.cpp
+  tools/eval/sway.cpp
+  tools/eval/dataset.cpp
+  tools/eval/evaluate.cpp
+  tools/eval/report.cpp
+  tools/eval/gallery.cpp)
+target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio
+  OpenCV::saliency)
 
 add_executable(trailswarm_cli tools/trailswarm_main.cpp)
 set_target_properties(trailswarm_cli PROPERTIES OUTPUT_NAME trailswarm)
