@@ -198,6 +198,8 @@ TEST_F(CliTest, BadInputsFailWithClearMessages) {
       {"demo --out " + path("o") + " --frames ten", "--frames"},
       {"run --out " + path("o"), "--input"},
       {"demo --out " + path("o") + " --bogus", "unknown option"},
+      {"demo --out " + path("o") + " --snapshot " + path("o/s.txt"), "not an image type"},
+      {"demo --out " + path("o") + " --snapshot-width 300", "needs --snapshot"},
       {"fly", "unknown command"},
   };
   for (const auto& c : cases) {

@@ -49,6 +49,8 @@ RunOptions run_options(const Arguments& args) {
   options.jsonl = args.get("--jsonl").value_or("");
   options.snapshot = args.get("--snapshot").value_or("");
   options.snapshot_width = args.integer("--snapshot-width", 0, 16, 8192);
+  if (options.snapshot_width && options.snapshot.empty())
+    throw UsageError("--snapshot-width needs --snapshot");
   options.force = args.has("--force");
   return options;
 }

@@ -209,6 +209,9 @@ std::string json_row(const FrameResult& r) {
 
 RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions& options,
                        const FrameCallback& on_frame) {
+  if (!options.snapshot.empty() && !cv::haveImageWriter(options.snapshot.string()))
+    throw OutputError("snapshot '" + options.snapshot.string() +
+                      "': not an image type OpenCV writes (use .png or .jpg)");
   Outputs outputs(options.force);
   const fs::path csv_file = outputs.add(options.out_dir / "frames.csv");
   const fs::path video_file =
