@@ -29,6 +29,7 @@ add_library(trailswarm
   core/config.cpp
   core/rng.cpp
   core/threads.cpp
+  core/trace.cpp
   kernels/map_kernels.cpp
   kernels/field_kernels.cpp
   kernels/simd.cpp
@@ -55,6 +56,7 @@ add_library(trailswarm_tools
   tools/run_session.cpp
   tools/cli.cpp
   tools/command_run.cpp
+  tools/command_bench.cpp
   tools/command_eval.cpp
   tools/eval/sway.cpp
   tools/eval/dataset.cpp

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/map.hpp"
+#include "core/trace.hpp"
 #include "kernels/map_kernels.hpp"
 
 namespace trailswarm {
@@ -16,6 +17,28 @@ using Clock = std::chrono::steady_clock;
 double elapsed_ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
+
+// Times one stage into its StageTimes field (adding, for stages split over both halves) and,
+// when tracing, records the span on the calling thread.
+class StageScope {
+ public:
+  StageScope(const char* name, double& ms, Trace* trace, int frame)
+      : name_(name), ms_(ms), trace_(trace), frame_(frame), start_(Clock::now()) {}
+  ~StageScope() {
+    const auto end = Clock::now();
+    ms_ += std::chrono::duration<double, std::milli>(end - start_).count();
+    if (trace_) trace_->span(name_, frame_, start_, end);
+  }
+  StageScope(const StageScope&) = delete;
+  StageScope& operator=(const StageScope&) = delete;
+
+ private:
+  const char* name_;
+  double& ms_;
+  Trace* trace_;
+  int frame_;
+  Clock::time_point start_;
+};
 
 const Config& validated(const Config& config) {
   config.validate();
@@ -52,6 +75,7 @@ Detector::Detector(const Config& config)
 
 void Detector::reset() {
   frame_index_ = 0;
+  prepared_frames_ = 0;
   field_.reset();
   appearance_.reset();
   motion_.reset();
@@ -88,25 +112,24 @@ void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
                      std::to_string(config_.frame.max_input_pixels) + ")");
   frame.start = Clock::now();
   frame.input_size = bgr.size();
+  frame.times = StageTimes{};
+  const int index = prepared_frames_++;
   resize_to(bgr, frame.processing, processing_size_);
   // A, the frame-only part of B, and C read only this frame (C also the previous one).
   tbb::parallel_invoke(
       [&] {  // A: conspicuity maps
-        const auto t = Clock::now();
+        const StageScope stage("A conspicuity", frame.times.conspicuity, trace_, index);
         conspicuity_.compute(frame.processing, frame.conspicuity_intensity,
                              frame.conspicuity_colour);
-        frame.times.conspicuity = elapsed_ms(t);
       },
       [&] {  // B: histogram bin of every map pixel
-        const auto t = Clock::now();
+        const StageScope stage("B appearance bins", frame.times.appearance, trace_, index);
         cv::resize(frame.processing, frame.map_bgr, map_size_, 0, 0, cv::INTER_AREA);
         AppearanceModel::bin_indices(frame.map_bgr, frame.map_hsv, frame.map_bins);
-        frame.times.appearance = elapsed_ms(t);
       },
       [&] {  // C: motion estimate H_{t-1 -> t}
-        const auto t = Clock::now();
+        const StageScope stage("C motion", frame.times.motion, trace_, index);
         frame.motion = motion_.estimate(frame.processing);
-        frame.times.motion = elapsed_ms(t);
       });
 }
 
@@ -114,77 +137,86 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   FrameResult& r = result_;
   r.frame_index = frame_index_;
   r.times = frame.times;
+  r.times.swarm = r.times.field = r.times.output = r.times.learning = 0;
   const cv::Size input = frame.input_size;
   const cv::Mat& conspicuity_intensity = frame.conspicuity_intensity;
   const cv::Mat& conspicuity_colour = frame.conspicuity_colour;
 
   // B: back-projection through h_ref, as learned up to the previous frame (spec 8.3).
-  auto t = Clock::now();
-  appearance_.backproject_bins(frame.map_bins, backprojection_);
-  r.times.appearance += elapsed_ms(t);
+  {
+    const StageScope stage("B backprojection", r.times.appearance, trace_, frame_index_);
+    appearance_.backproject_bins(frame.map_bins, backprojection_);
+  }
 
   // C (cont.): motion-compensate the field, F~ = f(warp(U)).
-  t = Clock::now();
-  r.homography = to_map_coordinates(frame.motion.homography, processing_size_, map_size_);
-  r.motion_ok = frame.motion.ok;
-  field_.warp(r.homography);
-  field_.activation(warped_field_);
-  r.times.motion += elapsed_ms(t);
+  {
+    const StageScope stage("C warp field", r.times.motion, trace_, frame_index_);
+    r.homography = to_map_coordinates(frame.motion.homography, processing_size_, map_size_);
+    r.motion_ok = frame.motion.ok;
+    field_.warp(r.homography);
+    field_.activation(warped_field_);
+  }
 
   // D: the swarm. P^I = P^C = lambda F~, then 2n p-ants; S = (P^I + P^C) / 2.
-  t = Clock::now();
-  for (cv::Mat& p : pheromone_) kernels::scale(view(warped_field_), config_.swarm.lambda, span(p));
-  last_conspicuity_ = {conspicuity_intensity, conspicuity_colour};
-  if (external_saliency) {
-    external_saliency->convertTo(external_, CV_32F,
-                                 external_saliency->depth() == CV_8U ? 1 / 255.0 : 1.0);
-    cv::resize(external_, saliency_, map_size_, 0, 0, cv::INTER_AREA);
-    kernels::clamp01(view(saliency_), span(saliency_));
-  } else if (config_.saliency == SaliencySource::kConspicuity) {
-    kernels::average(view(conspicuity_intensity), view(conspicuity_colour), span(saliency_));
-  } else {
-    const SwarmFrame swarm_frame{{view(conspicuity_intensity), view(conspicuity_colour)},
-                                 view(backprojection_),
-                                 static_cast<std::uint32_t>(frame_index_)};
-    swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
-    kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
+  {
+    const StageScope stage("D swarm", r.times.swarm, trace_, frame_index_);
+    for (cv::Mat& p : pheromone_)
+      kernels::scale(view(warped_field_), config_.swarm.lambda, span(p));
+    last_conspicuity_ = {conspicuity_intensity, conspicuity_colour};
+    if (external_saliency) {
+      external_saliency->convertTo(external_, CV_32F,
+                                   external_saliency->depth() == CV_8U ? 1 / 255.0 : 1.0);
+      cv::resize(external_, saliency_, map_size_, 0, 0, cv::INTER_AREA);
+      kernels::clamp01(view(saliency_), span(saliency_));
+    } else if (config_.saliency == SaliencySource::kConspicuity) {
+      kernels::average(view(conspicuity_intensity), view(conspicuity_colour), span(saliency_));
+    } else {
+      const SwarmFrame swarm_frame{{view(conspicuity_intensity), view(conspicuity_colour)},
+                                   view(backprojection_),
+                                   static_cast<std::uint32_t>(frame_index_)};
+      swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
+      kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
+    }
   }
-  r.times.swarm = elapsed_ms(t);
 
   // E: the dynamic neural field integrates S.
-  t = Clock::now();
-  field_.update(saliency_);
-  field_.activation(field_activation_);
-  r.times.field = elapsed_ms(t);
+  {
+    const StageScope stage("E field", r.times.field, trace_, frame_index_);
+    field_.update(saliency_);
+    field_.activation(field_activation_);
+  }
 
   // F: the biggest blob of F above the threshold.
-  t = Clock::now();
-  double max_field = 0;
-  cv::minMaxLoc(field_activation_, nullptr, &max_field);
-  r.max_activation = static_cast<float>(max_field);
-  const float threshold = config_.output.threshold_mode == BlobThreshold::kAbsolute
-                              ? config_.output.threshold
-                              : config_.output.threshold * r.max_activation;
-  const Blob blob = blobs_.extract(field_activation_, threshold, r.mask_map);
-  const double sx = static_cast<double>(input.width) / map_size_.width;
-  const double sy = static_cast<double>(input.height) / map_size_.height;
-  r.found = blob.found;
-  r.area_map_px = blob.area;
-  r.area_input_px = blob.area * sx * sy;
-  r.centroid_map = {blob.cx, blob.cy};
-  r.centroid_input = blob.found
-                         ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
-                         : cv::Point2d(-1, -1);
-  r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
-  cv::resize(r.mask_map, r.mask_input, input, 0, 0, cv::INTER_NEAREST);
-  r.times.output = elapsed_ms(t);
+  Blob blob;
+  {
+    const StageScope stage("F blob", r.times.output, trace_, frame_index_);
+    double max_field = 0;
+    cv::minMaxLoc(field_activation_, nullptr, &max_field);
+    r.max_activation = static_cast<float>(max_field);
+    const float threshold = config_.output.threshold_mode == BlobThreshold::kAbsolute
+                                ? config_.output.threshold
+                                : config_.output.threshold * r.max_activation;
+    blob = blobs_.extract(field_activation_, threshold, r.mask_map);
+    const double sx = static_cast<double>(input.width) / map_size_.width;
+    const double sy = static_cast<double>(input.height) / map_size_.height;
+    r.found = blob.found;
+    r.area_map_px = blob.area;
+    r.area_input_px = blob.area * sx * sy;
+    r.centroid_map = {blob.cx, blob.cy};
+    r.centroid_input = blob.found
+                           ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
+                           : cv::Point2d(-1, -1);
+    r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
+    cv::resize(r.mask_map, r.mask_input, input, 0, 0, cv::INTER_NEAREST);
+  }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
-  t = Clock::now();
-  r.learned = config_.adaptive() &&
-              learning_gate(blob.found, blob.cx, map_size_.width, config_.appearance.gate_width);
-  if (r.learned) appearance_.learn(frame.processing, r.mask_map, r.max_activation);
-  r.times.learning = elapsed_ms(t);
+  {
+    const StageScope stage("G learning", r.times.learning, trace_, frame_index_);
+    r.learned = config_.adaptive() &&
+                learning_gate(blob.found, blob.cx, map_size_.width, config_.appearance.gate_width);
+    if (r.learned) appearance_.learn(frame.processing, r.mask_map, r.max_activation);
+  }
 
   ++frame_index_;
   r.times.total = elapsed_ms(frame.start);

@@ -13,6 +13,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/config.hpp"
+#include "core/trace.hpp"
 #include "core/types.hpp"
 #include "pipeline/appearance.hpp"
 #include "pipeline/blob.hpp"
@@ -66,6 +67,10 @@ class Detector {
   // Forgets the sequence: field, appearance model, motion history and frame counter.
   void reset();
 
+  // Records one span per stage per frame into trace (nullptr stops); the trace must outlive
+  // the detector's use of it.
+  void set_trace(Trace* trace) { trace_ = trace; }
+
   const Config& config() const { return config_; }
   // The maps of the last processed frame (views into the detector's buffers).
   DebugMaps debug_maps() const;
@@ -80,7 +85,9 @@ class Detector {
   Swarm swarm_;
   NeuralField field_;
   BlobExtractor blobs_;
-  int frame_index_ = 0;
+  int frame_index_ = 0;      // frames finished since reset
+  int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
+  Trace* trace_ = nullptr;
 
   // per-frame buffers, allocated once
   PreparedFrame prepared_;  // for process()

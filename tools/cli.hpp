@@ -52,6 +52,7 @@ using Command = int (*)(int argc, char** argv);
 int command_run(int argc, char** argv);
 int command_demo(int argc, char** argv);
 int command_config(int argc, char** argv);
+int command_bench(int argc, char** argv);
 int command_eval(int argc, char** argv);
 
 }  // namespace trailswarm::cli

@@ -103,6 +103,26 @@ const CommandInfo kCommands[] = {
      "",
      R"(  trailswarm eval --dataset ycor:../shared/data/ycor --select report,stride:8 --json out/sway.json
 )"},
+    {"bench", trailswarm::cli::command_bench,
+     R"(bench   [--input <video | folder | demo>] [--frames N] [--threads N] [--mode sync|pipelined]
+          [--in-flight N] [--config F] [--seed N] [--json F] [--trace F.json]
+          Decodes the input into memory (not timed), processes N frames cycling through it
+          and prints fps, latency percentiles, per-stage medians and the frame floor as JSON.
+)",
+     R"(  --input X          a video file, an image folder, or demo (default): the embedded sequence
+  --frames N         frames to process (default 1000)
+  --mode M           sync: Detector::process on the caller's thread; pipelined (default): the
+                     flow-graph stream, stages A and C of frame t+1 beside D-G of frame t
+  --in-flight N      frames in flight in pipelined mode (default 3)
+  --threads N        worker threads (default: all cores)
+  --json F           also write the JSON to F
+  --trace F.json     Chrome trace events, one span per stage per frame (opens in Perfetto)
+  -h, --help         this help
+)",
+     R"(  trailswarm bench --frames 2000 --mode sync --threads 1 --json out/sync1.json
+  trailswarm bench --input ../shared/data/orfd_sequence --frames 2000 --threads 2
+  trailswarm bench --frames 300 --trace out/trace.json
+)"},
 };
 
 void print_usage(std::ostream& out) {

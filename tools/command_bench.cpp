@@ -1,0 +1,141 @@
+// `trailswarm bench`: throughput and latency of the whole engine on an input decoded into
+// memory first (decoding is not timed), cycled until N frames are processed, with the frame
+// floor (OpenCV BGR->HSV plus a 5-level Gaussian pyramid of the same frame) measured in the
+// same run as the yardstick.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "core/threads.hpp"
+#include "core/trace.hpp"
+#include "kernels/simd.hpp"
+#include "pipeline/stream.hpp"
+#include "tools/cli.hpp"
+#include "tools/demo_sequence.hpp"
+
+namespace trailswarm::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(p / 100.0 * v.size()))];
+}
+
+std::vector<cv::Mat> decode(const std::string& input, int limit) {
+  std::vector<cv::Mat> frames;
+  if (input == "demo") {
+    const demo::DemoSequence sequence(demo::DemoOptions{.frames = std::min(limit, 120)});
+    for (int i = 0; i < sequence.size(); ++i) frames.push_back(sequence.frame(i).bgr);
+    return frames;
+  }
+  auto source = FrameSource::open(input);
+  for (cv::Mat frame; static_cast<int>(frames.size()) < limit && source->next(frame);)
+    frames.push_back(frame.clone());
+  if (frames.empty()) throw SourceError("input '" + input + "' delivered no frames");
+  return frames;
+}
+
+// Median over repetitions of the yardstick on the first frame at processing size.
+double frame_floor_ms(const cv::Mat& frame, cv::Size processing) {
+  cv::Mat resized, hsv;
+  cv::resize(frame, resized, processing, 0, 0, cv::INTER_AREA);
+  std::vector<cv::Mat> pyramid;
+  std::vector<double> times;
+  for (int i = 0; i < 200; ++i) {
+    const auto start = Clock::now();
+    cv::cvtColor(resized, hsv, cv::COLOR_BGR2HSV);
+    cv::buildPyramid(resized, pyramid, 4);  // levels 0..4
+    times.push_back(std::chrono::duration<double, std::milli>(Clock::now() - start).count());
+  }
+  return median(times);
+}
+
+}  // namespace
+
+int command_bench(int argc, char** argv) {
+  const Arguments args = parse(argc, argv,
+                               {"--input", "--frames", "--threads", "--mode", "--json", "--config",
+                                "--seed", "--in-flight", "--trace"},
+                               {});
+  const std::string input = args.get("--input").value_or("demo");
+  const int frames = args.integer("--frames", 1000, 1, 100000000);
+  const int threads = args.integer("--threads", 0, 1, 256);
+  const int in_flight = args.integer("--in-flight", 3, 1, 64);
+  const std::string mode = args.get("--mode").value_or("pipelined");
+  if (mode != "sync" && mode != "pipelined")
+    throw UsageError("--mode expects sync or pipelined, got '" + mode + "'");
+  const Config config = load_config(args);
+  const ThreadLimit limit(threads);
+
+  const std::vector<cv::Mat> decoded = decode(input, 240);
+  const cv::Size processing(config.frame.processing_width, config.frame.processing_height);
+  const double floor_ms = frame_floor_ms(decoded.front(), processing);
+
+  Detector detector(config);
+  Trace trace(static_cast<std::size_t>(frames) * 12 + 16);
+  if (args.get("--trace")) detector.set_trace(&trace);
+  std::vector<double> latency;
+  std::vector<std::vector<double>> stages(7);
+  latency.reserve(frames);
+  for (auto& s : stages) s.reserve(frames);
+  auto record = [&](const FrameResult& r, const cv::Mat&) {
+    latency.push_back(r.times.total);
+    const double* t = &r.times.conspicuity;
+    for (int s = 0; s < 7; ++s) stages[s].push_back(t[s]);
+  };
+  int next = 0;
+  const auto start = Clock::now();
+  if (mode == "sync") {
+    for (; next < frames; ++next) record(detector.process(decoded[next % decoded.size()]), {});
+  } else {
+    run_stream(detector,
+               [&](cv::Mat& bgr) {
+                 if (next >= frames) return false;
+                 bgr = decoded[next++ % decoded.size()];
+                 return true;
+               },
+               record, {.max_in_flight = in_flight});
+  }
+  const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  if (auto path = args.get("--trace")) trace.write_json(*path);
+
+  static const char* kStages[] = {"conspicuity", "appearance", "motion",  "swarm",
+                                  "field",       "output",     "learning"};
+  char buffer[2048];
+  int n = std::snprintf(buffer, sizeof buffer,
+                        "{\"fps\": %.2f, \"latency_ms_p50\": %.4f, \"latency_ms_p99\": %.4f, "
+                        "\"floor_ms\": %.4f, \"frame_over_floor\": %.2f, \"stages_ms\": {",
+                        frames / seconds, percentile(latency, 50), percentile(latency, 99),
+                        floor_ms, (seconds * 1000.0 / frames) / floor_ms);
+  for (int s = 0; s < 7; ++s)
+    n += std::snprintf(buffer + n, sizeof buffer - n, "%s\"%s\": %.4f", s ? ", " : "", kStages[s],
+                       median(stages[s]));
+  std::snprintf(buffer + n, sizeof buffer - n,
+                "}, \"threads\": %d, \"mode\": \"%s\", \"in_flight\": %d, \"frames\": %d, "
+                "\"distinct_frames\": %zu, \"simd\": \"%s\", \"input\": \"%s\"}",
+                threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
+                mode.c_str(), mode == "sync" ? 1 : in_flight, frames, decoded.size(),
+                simd::active_target().name.c_str(), input.c_str());
+  std::cout << buffer << "\n";
+  if (auto path = args.get("--json")) {
+    std::ofstream out(*path);
+    out << buffer << "\n";
+    if (!out) throw std::runtime_error("cannot write '" + *path + "'");
+  }
+  return 0;
+}
+
+}  // namespace trailswarm::cli
