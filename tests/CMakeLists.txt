@@ -15,6 +15,7 @@ set(TRAILSWARM_TESTS
   test_detector
   test_simd
   test_stream
+  test_bench
   test_cli
   test_real_data
   test_eval

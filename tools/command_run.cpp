@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "core/threads.hpp"
+#include "core/trace.hpp"
 #include "pipeline/detector.hpp"
 #include "tools/cli.hpp"
 #include "tools/demo_sequence.hpp"
@@ -93,14 +94,17 @@ std::string config_markdown() {
 
 int command_run(int argc, char** argv) {
   const Arguments args =
-      parse(argc, argv, session_values({"--input", "--max-frames"}), kSessionSwitches);
+      parse(argc, argv, session_values({"--input", "--max-frames", "--trace"}), kSessionSwitches);
   const std::string input = args.require("--input");
   const RunOptions options = run_options(args);
   const Config config = load_config(args);
   const ThreadLimit threads(args.integer("--threads", 0, 1, 256));
   auto source = FrameSource::open(input);
   Detector detector(config);
+  Trace trace;
+  if (args.get("--trace")) detector.set_trace(&trace);
   const RunSummary summary = run_session(detector, *source, options);
+  if (auto path = args.get("--trace")) trace.write_json(*path);
   std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("
             << summary.frames / std::max(1e-9, summary.seconds) << " frames/s); results in "
             << options.out_dir.string() << "\n";

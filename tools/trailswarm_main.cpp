@@ -42,6 +42,8 @@ const std::string kRunDetails =
     std::string(
         R"(  --input X          a video file, a folder of images (read in name order) or camera:N
   --max-frames N     stop after N frames
+  --trace F.json     Chrome trace events, one span per stage per frame on the thread that ran
+                     it (open in Perfetto; docs/profiling.md)
 )") +
     kRunOutputs;
 
@@ -54,7 +56,7 @@ const CommandInfo kCommands[] = {
     {"run", trailswarm::cli::command_run,
      R"(run     --input <video file | image folder | camera:N> --out <dir>
           [--config F] [--seed N] [--threads N] [--max-frames N] [--jsonl F] [--mosaic]
-          [--snapshot F.png [--snapshot-width N]] [--no-video] [--force]
+          [--snapshot F.png [--snapshot-width N]] [--trace F.json] [--no-video] [--force]
           Detects the trail in every frame; writes <dir>/frames.csv and <dir>/overlay.mp4.
 )",
      kRunDetails.c_str(),
