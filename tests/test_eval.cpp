@@ -123,7 +123,7 @@ std::vector<int> keys(const std::vector<SequenceSpec>& specs) {
 
 TEST(Select, SplitsStridesAndErrors) {
   EXPECT_EQ(keys(select(keyed(12), "tune")), (std::vector<int>{0, 5, 10}));
-  EXPECT_EQ(keys(select(keyed(12), "report,stride:3")), (std::vector<int>{1, 4, 7, 11}));
+  EXPECT_EQ(keys(select(keyed(12), "report,stride:3")), (std::vector<int>{1, 4, 8}));
   EXPECT_EQ(keys(select(keyed(12), "every:4:1,first:2")), (std::vector<int>{1, 5}));
   EXPECT_EQ(keys(select(keyed(12), "name:s7")), (std::vector<int>{7}));
   for (const char* bad :
