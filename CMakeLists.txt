@@ -27,7 +27,6 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 # The engine library: core types, stateless kernels and the pipeline stages.
 add_library(trailswarm
   core/config.cpp
-  core/rng.cpp
   core/threads.cpp
   core/trace.cpp
   kernels/map_kernels.cpp

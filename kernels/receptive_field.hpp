@@ -63,12 +63,34 @@ inline Window creation_window(MapView map, int k, int r, int half_width, int hei
           std::max(0, r - height), std::min(map.height - 1, r)};
 }
 
-// v_k: mean over the window, summed row by row, left to right.
+// v_k: mean over the window, summed column by column (each column top to bottom), so a table
+// of column sums gives bit-identical values.
+inline float column_sum(MapView map, int x, int y0, int y1) {
+  float sum = 0;
+  for (int y = y0; y <= y1; ++y) sum += map.at(x, y);
+  return sum;
+}
 inline float window_mean(MapView map, Window w) {
   float sum = 0;
-  for (int y = w.y0; y <= w.y1; ++y)
-    for (int x = w.x0; x <= w.x1; ++x) sum += map.at(x, y);
+  for (int x = w.x0; x <= w.x1; ++x) sum += column_sum(map, x, w.y0, w.y1);
   return sum / static_cast<float>((w.x1 - w.x0 + 1) * (w.y1 - w.y0 + 1));
+}
+
+// field_mean for a p-ant whose 12 field pixels all lie inside the map: same sums, same order,
+// no bounds checks.
+inline bool fields_inside(MapView map, int x, int y, int step) {
+  return x >= 3 * step && x < map.width - 3 * step && y >= 2 * step;
+}
+inline void interior_field_means(MapView map, int x, int y, int step, float out[kActions]) {
+  const float* row = map.row(y);
+  const float* up1 = map.row(y - step);
+  const float* up2 = map.row(y - 2 * step);
+  const int s = step;
+  out[0] = (row[x - s] + row[x - 2 * s] + row[x - 3 * s]) / 3.0f;
+  out[1] = (up1[x - s] + up2[x - 2 * s]) / 2.0f;
+  out[2] = (up1[x] + up2[x]) / 2.0f;
+  out[3] = (up1[x + s] + up2[x + 2 * s]) / 2.0f;
+  out[4] = (row[x + s] + row[x + 2 * s] + row[x + 3 * s]) / 3.0f;
 }
 
 // u_k: max over the window.

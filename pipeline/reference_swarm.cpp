@@ -65,11 +65,13 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
                   x1 = std::min(w - 1, k + plan.window_half_width);
         const int y0 = std::max(0, r - plan.window_height), y1 = std::min(h - 1, r);
         float sum = 0, u = 0;
-        for (int y = y0; y <= y1; ++y) {
-          for (int x = x0; x <= x1; ++x) {
-            sum += C.at(x, y);
+        for (int x = x0; x <= x1; ++x) {  // Eq. 1 summed column by column
+          float column = 0;
+          for (int y = y0; y <= y1; ++y) {
+            column += C.at(x, y);
             u = std::max(u, P.at(x, y));
           }
+          sum += column;
         }
         const float v = sum / static_cast<float>((x1 - x0 + 1) * (y1 - y0 + 1));
         if (z1 < rho * u + (1 - rho) * v) break;

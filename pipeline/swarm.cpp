@@ -55,6 +55,7 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
   const int lanes = plan_.batch_size;
   for (auto& table : creation_mean_)
     table.resize(static_cast<std::size_t>(plan_.creation_rows + 1) * map_width);
+  column_sum_.resize(map_width);
   visit_stamp_.assign(static_cast<std::size_t>(map_width) * map_height, 0);
   x_.resize(lanes);
   y_.resize(lanes);
@@ -67,14 +68,23 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
 }
 
 void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
-  // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row.
+  // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row, from
+  // column sums (the summation order of kernels::window_mean).
   for (int m = 0; m < 2; ++m) {
     const MapView c = frame.conspicuity[m];
-    for (int z = 0; z <= plan_.creation_rows; ++z)
-      for (int k = 0; k < width_; ++k)
-        creation_mean_[m][static_cast<std::size_t>(z) * width_ + k] = kernels::window_mean(
-            c, kernels::creation_window(c, k, height_ - 1 - z, plan_.window_half_width,
-                                        plan_.window_height));
+    for (int z = 0; z <= plan_.creation_rows; ++z) {
+      const int row = height_ - 1 - z;
+      const kernels::Window rows = kernels::creation_window(c, 0, row, 0, plan_.window_height);
+      for (int x = 0; x < width_; ++x) column_sum_[x] = kernels::column_sum(c, x, rows.y0, rows.y1);
+      for (int k = 0; k < width_; ++k) {
+        const kernels::Window w =
+            kernels::creation_window(c, k, row, plan_.window_half_width, plan_.window_height);
+        float sum = 0;
+        for (int x = w.x0; x <= w.x1; ++x) sum += column_sum_[x];
+        creation_mean_[m][static_cast<std::size_t>(z) * width_ + k] =
+            sum / static_cast<float>((w.x1 - w.x0 + 1) * (w.y1 - w.y0 + 1));
+      }
+    }
   }
   for (int round = 0; round < plan_.rounds; round += plan_.batch_size) {
     const int lanes = std::min(plan_.batch_size, plan_.rounds - round);
@@ -129,9 +139,14 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       if (!alive_[lane]) continue;
       const int x = x_[lane], y = y_[lane], prev = prev_action_[lane];
       float c_field[kActions], p_field[kActions];
-      for (int a = 0; a < kActions; ++a) {
-        c_field[a] = kernels::field_mean(c, x, y, plan_.field_step, a);
-        p_field[a] = kernels::field_mean(p, x, y, plan_.field_step, a);
+      if (kernels::fields_inside(c, x, y, plan_.field_step)) {
+        kernels::interior_field_means(c, x, y, plan_.field_step, c_field);
+        kernels::interior_field_means(p, x, y, plan_.field_step, p_field);
+      } else {
+        for (int a = 0; a < kActions; ++a) {
+          c_field[a] = kernels::field_mean(c, x, y, plan_.field_step, a);
+          p_field[a] = kernels::field_mean(p, x, y, plan_.field_step, a);
+        }
       }
       const float c_mean = path_sum_[lane] / static_cast<float>(path_length_[lane]);
       const float boundary = plan_.centre_threshold * c_mean;

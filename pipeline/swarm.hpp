@@ -60,6 +60,7 @@ class Swarm {
   SwarmPlan plan_;
   int width_, height_;
   std::vector<float> creation_mean_[2];     // v_k for every creation row and column, per feature
+  std::vector<float> column_sum_;           // scratch for creation_mean_
   std::vector<std::uint32_t> visit_stamp_;  // per pixel: last p-ant that visited it
   std::uint32_t stamp_ = 0;
   // SoA lane storage (batch_size lanes)
