@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "kernels/map_kernels.hpp"
+#include "pipeline/blob.hpp"
 
 namespace trailswarm {
 
@@ -39,8 +40,8 @@ void AppearanceModel::backproject(const cv::Mat& bgr, cv::Mat& out) {
 
 void AppearanceModel::backproject_bins(const cv::Mat& bins, cv::Mat& out) const {
   out.create(bins.size(), CV_32F);
-  if (empty()) {
-    out.setTo(0);
+  if (empty()) {  // (std::fill, not setTo: setTo allocates)
+    for (int y = 0; y < out.rows; ++y) std::fill_n(out.ptr<float>(y), out.cols, 0.0f);
     return;
   }
   for (int y = 0; y < out.rows; ++y)
@@ -50,7 +51,7 @@ void AppearanceModel::backproject_bins(const cv::Mat& bins, cv::Mat& out) const 
 void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map,
                             float max_field) {
   bin_indices(bgr_processing, hsv_, bins_);
-  cv::resize(blob_mask_map, mask_up_, bgr_processing.size(), 0, 0, cv::INTER_NEAREST);
+  scale_mask_nearest(blob_mask_map, mask_up_, bgr_processing.size());
   std::array<double, kBins> counts{};
   double total = 0;
   for (int y = 0; y < bins_.rows; ++y) {

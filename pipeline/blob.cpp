@@ -1,6 +1,8 @@
 #include "pipeline/blob.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace trailswarm {
@@ -14,7 +16,7 @@ Blob BlobExtractor::extract(const cv::Mat& field, float threshold, cv::Mat& mask
   const int w = field.cols, h = field.rows;
   std::fill(label_.begin(), label_.end(), 0);
   mask.create(field.size(), CV_8U);
-  mask.setTo(0);
+  for (int y = 0; y < h; ++y) std::fill_n(mask.ptr<std::uint8_t>(y), w, 0);
   auto above = [&](int x, int y) { return field.at<float>(y, x) > threshold; };
 
   int best_label = 0, best_area = 0, next_label = 0;
@@ -68,6 +70,18 @@ Blob BlobExtractor::extract(const cv::Mat& field, float threshold, cv::Mat& mask
   blob.mu02 = syy / best_area - blob.cy * blob.cy;
   blob.mu11 = sxy / best_area - blob.cx * blob.cy;
   return blob;
+}
+
+void scale_mask_nearest(const cv::Mat& mask, cv::Mat& out, cv::Size size) {
+  CV_Assert(mask.type() == CV_8UC1);
+  out.create(size, CV_8U);
+  for (int y = 0; y < size.height; ++y) {
+    const std::uint8_t* src = mask.ptr<std::uint8_t>(
+        static_cast<int>(static_cast<std::int64_t>(y) * mask.rows / size.height));
+    std::uint8_t* dst = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < size.width; ++x)
+      dst[x] = src[static_cast<std::int64_t>(x) * mask.cols / size.width];
+  }
 }
 
 double blob_orientation_deg(const Blob& blob, double sx, double sy) {

@@ -27,6 +27,10 @@ class BlobExtractor {
   std::vector<int> stack_;
 };
 
+// Nearest-neighbour rescaling of a CV_8U mask (out pixel x takes source column x * w / W), into
+// out's existing buffer when the size matches: no allocation in steady state.
+void scale_mask_nearest(const cv::Mat& mask, cv::Mat& out, cv::Size size);
+
 // Principal-axis angle in degrees, (-90, 90]: 0 = straight up the image, positive when the upper
 // end leans right. sx, sy scale map pixels to the target frame (non-uniform scaling changes it).
 double blob_orientation_deg(const Blob& blob, double sx, double sy);

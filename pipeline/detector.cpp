@@ -207,7 +207,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
                            ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
                            : cv::Point2d(-1, -1);
     r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
-    cv::resize(r.mask_map, r.mask_input, input, 0, 0, cv::INTER_NEAREST);
+    scale_mask_nearest(r.mask_map, r.mask_input, input);
   }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).

@@ -1,6 +1,6 @@
 #include "pipeline/field.hpp"
 
-#include <opencv2/imgproc.hpp>
+#include <cmath>
 
 #include "core/map.hpp"
 #include "kernels/field_kernels.hpp"
@@ -23,7 +23,30 @@ void NeuralField::reset() {
 
 void NeuralField::warp(const cv::Matx33d& h) {
   if (h == cv::Matx33d::eye()) return;
-  cv::warpPerspective(u_, warped_, h, u_.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  // Bilinear resampling of U at H^-1 (x, y); samples outside the map read 0. Written out (not
+  // cv::warpPerspective) so the hot path allocates nothing and uses full float weights.
+  const cv::Matx33d inv = h.inv();
+  const int w = u_.cols, rows = u_.rows;
+  auto at = [&](int x, int y) {
+    return x >= 0 && x < w && y >= 0 && y < rows ? u_.at<float>(y, x) : 0.0f;
+  };
+  for (int y = 0; y < rows; ++y) {
+    float* out = warped_.ptr<float>(y);
+    for (int x = 0; x < w; ++x) {
+      const double z = inv(2, 0) * x + inv(2, 1) * y + inv(2, 2);
+      const double sx = (inv(0, 0) * x + inv(0, 1) * y + inv(0, 2)) / z;
+      const double sy = (inv(1, 0) * x + inv(1, 1) * y + inv(1, 2)) / z;
+      if (!(sx > -1 && sx < w && sy > -1 && sy < rows)) {
+        out[x] = 0;
+        continue;
+      }
+      const int x0 = static_cast<int>(std::floor(sx)), y0 = static_cast<int>(std::floor(sy));
+      const float fx = static_cast<float>(sx - x0), fy = static_cast<float>(sy - y0);
+      const float top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
+      const float bottom = at(x0, y0 + 1) + fx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+      out[x] = top + fy * (bottom - top);
+    }
+  }
   cv::swap(u_, warped_);
 }
 

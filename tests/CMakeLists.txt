@@ -16,6 +16,7 @@ set(TRAILSWARM_TESTS
   test_simd
   test_stream
   test_bench
+  test_allocations
   test_cli
   test_real_data
   test_eval
