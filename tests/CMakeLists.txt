@@ -21,7 +21,8 @@ set(TRAILSWARM_TESTS
   test_real_data
   test_eval
   test_robustness_inputs
-  test_robustness_scenes)
+  test_robustness_scenes
+  test_robustness_soak)
 
 foreach(name IN LISTS TRAILSWARM_TESTS)
   add_executable(${name} ${name}.cpp)
