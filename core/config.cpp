@@ -265,6 +265,11 @@ const std::vector<Row>& rows() {
                               "k: overall gain of the lateral interaction"));
     t.push_back(number<float>("field.input_gain", TS_FIELD(field.input_gain), 0.0f, 100.0f,
                               kProposed, "g: gain of the saliency input"));
+    t.push_back(enumeration<FieldInput>(
+        "field.input", TS_FIELD(field.input),
+        {{FieldInput::kRaw, "raw"}, {FieldInput::kMaxNormalised, "max-normalised"}}, kProposed,
+        "raw: the field is driven by g S; max-normalised: by g S / max(S) (0 on featureless "
+        "frames)"));
     t.push_back(number<float>("field.resting_level", TS_FIELD(field.resting_level), -10.0f, 10.0f,
                               kProposed, "h_rest: resting potential"));
     t.push_back(number<float>("field.dt_over_tau", TS_FIELD(field.dt_over_tau), 1e-4f, 1.0f,

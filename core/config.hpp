@@ -24,6 +24,9 @@ enum class Normalisation { kItti, kMinMax };
 enum class Opponency { kItti, kContrast };
 enum class ReferenceUpdate { kText, kPrinted };
 enum class BlobThreshold { kAbsolute, kRelative };
+// The field's input: S as it is, or S divided by its maximum (a gain that adapts to how much
+// pheromone the swarm laid this frame).
+enum class FieldInput { kRaw, kMaxNormalised };
 
 struct FrameConfig {
   int processing_width = 640;
@@ -88,8 +91,9 @@ struct FieldConfig {
   float sigma_inhibition = 0.06f;
   float gain_inhibition = 1.5f;
   float coupling = 1.0f;
-  float input_gain = 5.0f;
-  float resting_level = -0.2f;
+  float input_gain = 2.5f;
+  FieldInput input = FieldInput::kMaxNormalised;
+  float resting_level = -0.3f;
   float dt_over_tau = 0.15f;
   int steps = 4;
 };

@@ -182,7 +182,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   // E: the dynamic neural field integrates S.
   {
     const StageScope stage("E field", r.times.field, trace_, frame_index_);
-    field_.update(saliency_);
+    field_.update(saliency_, field_input_scale());
     field_.activation(field_activation_);
   }
 
@@ -221,6 +221,19 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   ++frame_index_;
   r.times.total = elapsed_ms(frame.start);
   return r;
+}
+
+float Detector::field_input_scale() const {
+  if (config_.field.input == FieldInput::kRaw) return 1.0f;
+  // S / max(S), but only on a frame with some structure: on a featureless frame (both
+  // conspicuity maps zero) the p-ants' deposits carry no evidence and must not be amplified
+  // into a blob.
+  double saliency_peak = 0, intensity_peak = 0, colour_peak = 0;
+  cv::minMaxLoc(saliency_, nullptr, &saliency_peak);
+  cv::minMaxLoc(last_conspicuity_[0], nullptr, &intensity_peak);
+  cv::minMaxLoc(last_conspicuity_[1], nullptr, &colour_peak);
+  const bool evidence = intensity_peak > 0 || colour_peak > 0;
+  return evidence && saliency_peak > 0 ? static_cast<float>(1.0 / saliency_peak) : 0.0f;
 }
 
 DebugMaps Detector::debug_maps() const {

@@ -77,6 +77,8 @@ class Detector {
   const AppearanceModel& appearance() const { return appearance_; }
 
  private:
+  float field_input_scale() const;  // stage E's gain on S (field.input)
+
   Config config_;
   cv::Size processing_size_, map_size_;
   ConspicuityStage conspicuity_;

@@ -12,7 +12,7 @@ NeuralField::NeuralField(const Config& config, int map_width, int map_height)
     : params_(config.field),
       excitation_taps_(kernels::gaussian_taps(params_.sigma_excitation * map_width)),
       inhibition_taps_(kernels::gaussian_taps(params_.sigma_inhibition * map_width)) {
-  for (cv::Mat* m : {&u_, &warped_, &f_, &excitation_, &inhibition_, &scratch_})
+  for (cv::Mat* m : {&u_, &warped_, &f_, &excitation_, &inhibition_, &scratch_, &input_})
     m->create(map_height, map_width, CV_32F);
   reset();
 }
@@ -50,7 +50,13 @@ void NeuralField::warp(const cv::Matx33d& h) {
   cv::swap(u_, warped_);
 }
 
-void NeuralField::update(const cv::Mat& s) {
+void NeuralField::update(const cv::Mat& saliency, float input_scale) {
+  const cv::Mat* input = &saliency;
+  if (input_scale != 1.0f) {
+    kernels::scale(view(saliency), input_scale, span(input_));
+    input = &input_;
+  }
+  const cv::Mat& s = *input;
   const kernels::EulerCoefficients k{params_.dt_over_tau,     params_.coupling,
                                      params_.gain_excitation, params_.gain_inhibition,
                                      params_.input_gain,      params_.resting_level};

@@ -18,8 +18,8 @@ class NeuralField {
   // U <- U warped by h (previous -> current frame, map pixels); cells from outside become 0.
   // The identity is an exact copy.
   void warp(const cv::Matx33d& h);
-  // K Euler steps driven by the saliency map s (CV_32F, map size).
-  void update(const cv::Mat& s);
+  // K Euler steps driven by input_scale times the saliency map (CV_32F, map size).
+  void update(const cv::Mat& saliency, float input_scale = 1.0f);
   // F = f(U), CV_32F map size.
   void activation(cv::Mat& f) const;
   const cv::Mat& potential() const { return u_; }
@@ -27,7 +27,7 @@ class NeuralField {
  private:
   FieldConfig params_;
   std::vector<float> excitation_taps_, inhibition_taps_;
-  cv::Mat u_, warped_, f_, excitation_, inhibition_, scratch_;
+  cv::Mat u_, warped_, f_, excitation_, inhibition_, scratch_, input_;
 };
 
 }  // namespace trailswarm

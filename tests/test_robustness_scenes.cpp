@@ -34,7 +34,7 @@ const cv::Size kSize(640, 480);
 struct Degenerate {
   const char* name;
   std::function<cv::Mat(int)> frame;  // frame i of the degenerate run
-  bool featureless;                   // no corners: motion must fail, no trail may be found
+  bool featureless;  // no structure at all (zero conspicuity): no trail may be found
 };
 
 std::vector<Degenerate> degenerate_scenes() {
@@ -48,7 +48,9 @@ std::vector<Degenerate> degenerate_scenes() {
       {"black", constant(cv::Mat(kSize, CV_8UC3, cv::Scalar::all(0))), true},
       {"white", constant(cv::Mat(kSize, CV_8UC3, cv::Scalar::all(255))), true},
       {"uniform", constant(cv::Mat(kSize, CV_8UC3, cv::Scalar(40, 120, 60))), true},
-      {"gradient", constant(gradient), true},
+      // No corners, so motion fails; but a full-range colour gradient has real colour
+      // conspicuity, and the max-normalised field may put a blob on its strongest corner.
+      {"gradient", constant(gradient), false},
       {"noise",
        [](int i) {  // fresh uniform noise every frame: nothing to track between frames
          cv::Mat noise(kSize, CV_8UC3);
