@@ -2,6 +2,7 @@
 // depth; the latest-frame grabber drops stale frames and counts them.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <thread>
 
@@ -61,17 +62,19 @@ TEST(Stream, PipelinedResultsEqualSynchronousResultsAtAnyDepthAndThreadCount) {
 
 TEST(Stream, NeverHoldsMoreThanMaxInFlightFrames) {
   Detector detector{Config{}};
-  int index = 0, delivered = 0;
+  int index = 0;
+  std::atomic<int> delivered = 0;  // read by the input node, written by the delivery node
   const NextFrame source = demo_frames(index, 12);
   run_stream(
       detector,
       [&](cv::Mat& bgr) {
-        EXPECT_LE(index - delivered, 2 + 1) << "input ran ahead of the limiter";  // +1 buffered
+        EXPECT_LE(index - delivered.load(), 2 + 1)
+            << "input ran ahead of the limiter";  // +1 buffered
         return source(bgr);
       },
       [&](const FrameResult& r, const cv::Mat&) { EXPECT_EQ(r.frame_index, delivered++); },
       {.max_in_flight = 2});
-  EXPECT_EQ(delivered, 12);
+  EXPECT_EQ(delivered.load(), 12);
 }
 
 TEST(Stream, ErrorsStopTheStreamAndAreRethrown) {
