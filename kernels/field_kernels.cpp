@@ -5,6 +5,8 @@
 
 #include <hwy/highway.h>
 
+#include "kernels/lanes-inl.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -13,16 +15,6 @@
 HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
-
-template <class Body>
-HWY_INLINE void for_each_lane_block(int begin, int end, const Body& body) {
-  const hn::ScalableTag<float> d;
-  const int lanes = static_cast<int>(hn::Lanes(d));
-  int i = begin;
-  for (; i + lanes <= end; i += lanes) body(d, i);
-  const hn::CappedTag<float, 1> d1;
-  for (; i < end; ++i) body(d1, i);
-}
 
 // Horizontal pass of one row. Taps falling outside the row are skipped; skipping a zero term
 // leaves the sum unchanged, so interior (vector) and border (scalar) pixels agree with a
@@ -105,9 +97,8 @@ void separable_convolve(MapView in, const std::vector<float>& taps, MapSpan scra
 
 void euler_step(MapSpan u, MapView excitation, MapView inhibition, MapView s,
                 const EulerCoefficients& k) {
-  for (int y = 0; y < u.height; ++y)
-    HWY_DYNAMIC_DISPATCH(EulerRow)
-    (u.row(y), excitation.row(y), inhibition.row(y), s.row(y), u.width, k);
+  for (int y = 0; y < u.height; ++y) HWY_DYNAMIC_DISPATCH(EulerRow)
+  (u.row(y), excitation.row(y), inhibition.row(y), s.row(y), u.width, k);
 }
 
 }  // namespace trailswarm::kernels

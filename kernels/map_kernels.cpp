@@ -8,6 +8,8 @@
 
 #include <hwy/highway.h>
 
+#include "kernels/lanes-inl.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -17,20 +19,9 @@ HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Applies body(d, offset) over [0, n): full vectors first, then single lanes.
-template <class Body>
-HWY_INLINE void for_each_lane_block(int n, const Body& body) {
-  const hn::ScalableTag<float> d;
-  const int lanes = static_cast<int>(hn::Lanes(d));
-  int i = 0;
-  for (; i + lanes <= n; i += lanes) body(d, i);
-  const hn::CappedTag<float, 1> d1;
-  for (; i < n; ++i) body(d1, i);
-}
-
 int MaxChannelSum(const std::uint8_t* bgr, int n) {
   int best = 0;
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     const hn::Rebind<std::uint8_t, decltype(d)> d8;
     const hn::Rebind<std::int32_t, decltype(d)> di;
     hn::VFromD<decltype(d8)> b, g, r;
@@ -44,7 +35,7 @@ int MaxChannelSum(const std::uint8_t* bgr, int n) {
 
 void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,
                   float* by) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     const hn::Rebind<std::uint8_t, decltype(d)> d8;
     const hn::Rebind<std::int32_t, decltype(d)> di;
     hn::VFromD<decltype(d8)> b8, g8, r8;
@@ -72,14 +63,14 @@ void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* int
 }
 
 void CentreSurround(const float* centre, const float* surround, float sign, float* out, int n) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     const auto c = hn::LoadU(d, centre + i), s = hn::LoadU(d, surround + i);
     hn::StoreU(hn::Abs(hn::Add(c, hn::Mul(hn::Set(d, sign), s))), d, out + i);
   });
 }
 
 void MinMaxRow(const float* row, int n, float* lo, float* hi) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     const auto v = hn::LoadU(d, row + i);
     *lo = std::min(*lo, hn::GetLane(hn::MinOfLanes(d, v)));
     *hi = std::max(*hi, hn::GetLane(hn::MaxOfLanes(d, v)));
@@ -88,7 +79,7 @@ void MinMaxRow(const float* row, int n, float* lo, float* hi) {
 
 // row = range > 0 ? (row - lo) / range : 0
 void RescaleRow(float* row, int n, float lo, float range, bool constant) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     const auto v = hn::LoadU(d, row + i);
     hn::StoreU(constant ? hn::Zero(d) : hn::Div(hn::Sub(v, hn::Set(d, lo)), hn::Set(d, range)), d,
                row + i);
@@ -96,26 +87,26 @@ void RescaleRow(float* row, int n, float lo, float range, bool constant) {
 }
 
 void AccumulateScaledRow(const float* src, float weight, float* dst, int n) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     hn::StoreU(hn::Add(hn::LoadU(d, dst + i), hn::Mul(hn::Set(d, weight), hn::LoadU(d, src + i))),
                d, dst + i);
   });
 }
 
 void Clamp01Row(const float* src, float* dst, int n) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     hn::StoreU(hn::Min(hn::Max(hn::LoadU(d, src + i), hn::Zero(d)), hn::Set(d, 1.0f)), d, dst + i);
   });
 }
 
 void ScaleRow(const float* src, float a, float* dst, int n) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     hn::StoreU(hn::Mul(hn::Set(d, a), hn::LoadU(d, src + i)), d, dst + i);
   });
 }
 
 void AverageRow(const float* a, const float* b, float* dst, int n) {
-  for_each_lane_block(n, [&](auto d, int i) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
     const auto half = hn::Set(d, 0.5f);
     hn::StoreU(hn::Add(hn::Mul(half, hn::LoadU(d, a + i)), hn::Mul(half, hn::LoadU(d, b + i))), d,
                dst + i);

@@ -21,6 +21,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/config.hpp"
+#include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
 
 namespace trailswarm {
@@ -28,22 +29,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-CliResult cli(const std::string& args) {
-  const std::string command = std::string(TRAILSWARM_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using testing_cli::cli;
+using testing_cli::CliResult;
+using testing_cli::lines;
+using testing_cli::write_text;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -58,17 +47,6 @@ class CliTest : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   fs::path dir_;
 };
-
-std::vector<std::string> lines(const std::string& file) {
-  std::ifstream in(file);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-void write_text(const std::string& file, const std::string& text) {
-  std::ofstream(file) << text;
-}
 
 TEST_F(CliTest, DemoWritesCsvVideoAndReportsSuccess) {
   const CliResult r = cli("demo --frames 60 --out " + path("demo"));

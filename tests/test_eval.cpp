@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/threads.hpp"
+#include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
 #include "tools/eval/dataset.hpp"
 #include "tools/eval/evaluate.hpp"
@@ -273,22 +274,8 @@ TEST(Evaluate, ResultsDoNotDependOnTheThreadCount) {
   fs::remove_all(dir);
 }
 
-struct CliResult {
-  int exit_code;
-  std::string output;
-};
-
-CliResult cli(const std::string& args) {
-  const std::string command = std::string(TRAILSWARM_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using testing_cli::cli;
+using testing_cli::CliResult;
 
 TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
   const fs::path dir = write_seq_dataset("trailswarm_test_eval_cli");

@@ -10,29 +10,16 @@
 #include <string>
 #include <vector>
 
-#include <sys/wait.h>
+#include "tests/test_cli_runner.hpp"
 
 namespace trailswarm::robustness {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code;       // -1 if the tool did not exit normally (crash, signal)
-  std::string output;  // stdout and stderr
-};
-
-// Runs the built trailswarm tool with the arguments (shell syntax) and waits for it.
-inline CliResult cli(const std::string& args) {
-  const std::string command = std::string(TRAILSWARM_CLI) + " " + args + " 2>&1";
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return {-1, "popen failed"};
-  std::string output;
-  std::array<char, 4096> buffer;
-  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe))
-    output.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
-}
+using testing_cli::cli;
+using testing_cli::CliResult;
+using testing_cli::lines;
+using testing_cli::write_text;
 
 // A scratch folder per test, removed afterwards.
 class ScratchTest : public ::testing::Test {
@@ -48,17 +35,6 @@ class ScratchTest : public ::testing::Test {
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
   fs::path dir_;
 };
-
-inline std::vector<std::string> lines(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::string> out;
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
-
-inline void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream(file) << text;
-}
 
 // The regular files in a folder (none if it does not exist), by name.
 inline std::vector<std::string> files_in(const fs::path& folder) {
