@@ -371,8 +371,12 @@ Config Config::parse(const std::string& text, const std::string& format) {
     cv::FileStorage fs(body, cv::FileStorage::READ | cv::FileStorage::MEMORY | fmt);
     if (!fs.isOpened()) throw ConfigError("config: could not parse the " + format + " text");
     for (const auto& node : fs.root()) read_node(node, node.name(), config);
+  } catch (const ConfigError&) {
+    throw;
   } catch (const cv::Exception& e) {
     throw ConfigError("config: malformed " + format + ": " + e.err);
+  } catch (const std::exception& e) {  // the parser also throws e.g. std::length_error
+    throw ConfigError("config: malformed " + format + " (" + e.what() + ")");
   }
   config.validate();
   return config;

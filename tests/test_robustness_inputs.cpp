@@ -307,6 +307,7 @@ TEST_F(RobustnessCli, BadConfigFilesNameTheFileAndTheKey) {
   } cases[] = {
       {"malformed.yaml", "swarm:\n  rounds: [1, 2\n", "malformed yaml"},
       {"malformed.json", R"({"swarm": {"rounds": 3})", "malformed json"},
+      {"length_error.yaml", " b:i\n :", "malformed yaml"},  // found by fuzz_config
       {"unknown.json", R"({"swarm": {"roundz": 3}})", "swarm.roundz"},
       {"unknown_section.yaml", "swarms:\n  rounds: 3\n", "swarms"},
       {"type.yaml", "swarm:\n  iterations: many\n", "swarm.iterations"},
@@ -335,6 +336,12 @@ TEST_F(RobustnessCli, BadConfigFilesNameTheFileAndTheKey) {
     EXPECT_CONTAINS(r.output, path(c.file));
     EXPECT_FALSE(fs::exists(path("o"))) << c.file;
   }
+}
+
+// The YAML parser throws std::length_error for this text (found by fuzz_config): it must reach
+// the caller as a ConfigError, like every other parse failure.
+TEST(RobustnessConfig, ParserExceptionsBecomeConfigErrors) {
+  EXPECT_THROW(Config::parse(" b:i\n :"), ConfigError);
 }
 
 // ---- outputs ---------------------------------------------------------------------------------

@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# The robustness stages of CI (docs/robustness.md), each in its own build folder:
+#   asan  gcc, ASan + UBSan (no recovery, leak check on): the unit tests          -> build-asan
+#   tsan  gcc, TSan, with oneTBB itself rebuilt under TSan: the detector and      -> build-tsan
+#         stream tests (Detector.*, Stream.*, LatestFrameGrabber.*)
+#   fuzz  clang, libFuzzer + ASan + UBSan: each target for FUZZ_SECONDS (60) from -> build-fuzz
+#         the committed corpus
+# Usage: bash .ci/robustness.sh asan|tsan|fuzz
+set -euo pipefail
+cd "$(dirname "$0")/.."
+stage=${1:?usage: robustness.sh asan|tsan|fuzz}
+jobs=$(nproc)
+
+# Debian packages only CI's sanitizer stages need (the build itself needs scripts/install-deps.sh).
+need_packages() {
+  local missing=()
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "robustness: installing ${missing[*]}" >&2
+  local sudo_cmd=()
+  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
+    "${missing[@]}" >/dev/null
+}
+
+# The test executables listed in tests/CMakeLists.txt (so new test files are picked up).
+test_targets() {
+  sed -n '/set(TRAILSWARM_TESTS/,/)/p' tests/CMakeLists.txt | grep -oE 'test_[a-z0-9_]+'
+}
+
+configure() {  # build-dir, sanitizer flags, extra cmake arguments...
+  local dir=$1 flags=$2
+  shift 2
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" -DCMAKE_CXX_FLAGS="$flags -fno-omit-frame-pointer" \
+    -DCMAKE_EXE_LINKER_FLAGS="$flags" -DCMAKE_SHARED_LINKER_FLAGS="$flags" \
+    -DTRAILSWARM_BUILD_BENCH=OFF "$@" >"$dir.configure.log" 2>&1 || {
+    cat "$dir.configure.log"
+    exit 1
+  }
+}
+
+# oneTBB, from Debian's source package of the installed version, built with -fsanitize=thread:
+# TSan cannot see the synchronisation inside an uninstrumented libtbb and would report every
+# hand-over between tasks as a race.
+build_tsan_tbb() {
+  local prefix=$PWD/build-tsan/tbb
+  [ -f "$prefix/lib/cmake/TBB/TBBConfig.cmake" ] && return 0
+  local version
+  version=$(dpkg-query -W -f='${source:Version}' libtbb-dev)
+  if ! apt-get source --print-uris -qq "onetbb=$version" >/dev/null 2>&1; then
+    echo "robustness: adding Debian source lists to fetch onetbb $version" >&2
+    sed -e 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources \
+      >/etc/apt/sources.list.d/trailswarm-deb-src.sources
+    apt-get update -qq
+  fi
+  mkdir -p build-tsan/tbb-src
+  (cd build-tsan/tbb-src && apt-get source -qq --download-only "onetbb=$version" >/dev/null 2>&1 &&
+    tar xf onetbb_*.orig.tar.xz)
+  local src
+  src=$(find build-tsan/tbb-src -maxdepth 1 -type d -name 'oneTBB-*' | head -1)
+  cmake -S "$src" -B build-tsan/tbb-build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DTBB_TEST=OFF -DTBB_EXAMPLES=OFF -DTBBMALLOC_BUILD=OFF -DTBB_STRICT=OFF \
+    -DTBB_SANITIZE=thread -DCMAKE_INSTALL_PREFIX="$prefix" >build-tsan/tbb.log 2>&1 &&
+    cmake --build build-tsan/tbb-build --parallel "$jobs" >>build-tsan/tbb.log 2>&1 &&
+    cmake --install build-tsan/tbb-build >>build-tsan/tbb.log 2>&1 || {
+    cat build-tsan/tbb.log
+    exit 1
+  }
+}
+
+case $stage in
+  asan)
+    echo "== ASan + UBSan: unit tests (build-asan)"
+    configure build-asan "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+    # shellcheck disable=SC2046
+    cmake --build build-asan --parallel "$jobs" --target trailswarm_cli $(test_targets)
+    # Soak and the real-data accuracy runs are long and add no code path; the install and
+    # Python tests need targets this build does not make.
+    ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+      ctest --test-dir build-asan --output-on-failure --parallel "$jobs" \
+      -E '^(Soak|RealData)\.|install_consumer|python'
+    ;;
+  tsan)
+    echo "== TSan: detector and stream tests (build-tsan)"
+    mkdir -p build-tsan
+    build_tsan_tbb
+    configure build-tsan "-fsanitize=thread" -DTBB_DIR="$PWD/build-tsan/tbb/lib/cmake/TBB"
+    cmake --build build-tsan --parallel "$jobs" --target test_detector test_stream
+    # DemoSuccess is the 240-frame accuracy run: the same code path as the shorter tests.
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/.ci/tsan.supp" \
+      ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" \
+      -R '^(Detector|Stream|LatestFrameGrabber)\.' -E 'DemoSuccess'
+    ;;
+  fuzz)
+    echo "== libFuzzer + ASan + UBSan: ${FUZZ_SECONDS:-60} s per target (build-fuzz)"
+    need_packages clang-14 libclang-rt-14-dev
+    cmake -S fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 >build-fuzz.configure.log \
+      2>&1 || {
+      cat build-fuzz.configure.log
+      exit 1
+    }
+    cmake --build build-fuzz --parallel "$jobs"
+    for target in config detector; do
+      # a scratch copy: new inputs found here are not written into the checkout
+      rm -rf "build-fuzz/corpus-$target" && cp -r "fuzz/corpus/$target" "build-fuzz/corpus-$target"
+      ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+        "build-fuzz/fuzz_$target" "build-fuzz/corpus-$target" -max_total_time="${FUZZ_SECONDS:-60}" \
+        -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="build-fuzz/$target-" \
+        2>"build-fuzz/$target.log" || {
+        tail -60 "build-fuzz/$target.log"
+        exit 1
+      }
+      grep -E '^stat::number_of_executed_units|^Done' "build-fuzz/$target.log" | tr '\n' ' '
+      echo "(fuzz_$target)"
+    done
+    ;;
+  *)
+    echo "usage: robustness.sh asan|tsan|fuzz" >&2
+    exit 2
+    ;;
+esac
