@@ -90,10 +90,11 @@ case $stage in
     build_tsan_tbb
     configure build-tsan "-fsanitize=thread" -DTBB_DIR="$PWD/build-tsan/tbb/lib/cmake/TBB"
     cmake --build build-tsan --parallel "$jobs" --target test_detector test_stream
-    # DemoSuccess is the 240-frame accuracy run: the same code path as the shorter tests.
+    # DemoSuccess (240 frames, accuracy) and TwoRunsAreIdentical (determinism) take minutes under
+    # TSan and run no code path the other detector tests do not.
     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/.ci/tsan.supp" \
       ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" \
-      -R '^(Detector|Stream|LatestFrameGrabber)\.' -E 'DemoSuccess'
+      -R '^(Detector|Stream|LatestFrameGrabber)\.' -E 'DemoSuccess|TwoRunsAreIdentical'
     ;;
   fuzz)
     echo "== libFuzzer + ASan + UBSan: ${FUZZ_SECONDS:-60} s per target (build-fuzz)"

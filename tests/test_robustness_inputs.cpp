@@ -381,6 +381,19 @@ void kill_mid_run(const fs::path& out, const std::vector<std::string>& extra) {
   ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the run ended by itself";
 }
 
+TEST_F(RobustnessCli, ExistingJsonlIsNotOverwrittenWithoutForce) {
+  write_text(path("f.jsonl"), "precious");
+  const std::string args =
+      "demo --frames 2 --no-video --out " + path("o") + " --jsonl " + path("f.jsonl");
+  const CliResult refused = cli(args);
+  EXPECT_EQ(refused.exit_code, 1) << refused.output;
+  EXPECT_CONTAINS(refused.output, "--force");
+  EXPECT_EQ(lines(path("f.jsonl")), std::vector<std::string>{"precious"});
+  EXPECT_FALSE(fs::exists(path("o/frames.csv")));
+  ASSERT_EQ(cli(args + " --force").exit_code, 0);
+  EXPECT_EQ(lines(path("f.jsonl")).size(), 2u);
+}
+
 TEST_F(RobustnessCli, KilledRunLeavesNoPartialResult) {
   kill_mid_run(path("o"), {});
   EXPECT_FALSE(fs::exists(path("o/frames.csv")));
