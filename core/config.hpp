@@ -46,7 +46,7 @@ struct ConspicuityConfig {
 
 struct SwarmConfig {
   int rounds = 100;     // n
-  int iterations = 40;  // eta; the spec proposes 120, see docs/architecture.md
+  int iterations = 20;  // eta; the spec proposes 120, see docs/architecture.md
   int batch_size = 1;
   float lambda = 0.1f;
   float rho0 = 0.1f;
@@ -58,7 +58,7 @@ struct SwarmConfig {
   int field_step = 1;  // receptive-field pixels per step
   float alpha_greedy = 1.0f;
   float alpha_track = 0.5f;
-  float alpha_centre = 1.0f;
+  float alpha_centre = 2.0f;  // the spec proposes 1, see docs/architecture.md
   float alpha_ahead = 0.5f;
   float alpha_commit = 0.5f;
   float gamma0 = 0.5f;

@@ -321,35 +321,23 @@ TEST(EvalCli, SweepReportsOneColumnPerValueAndPriorOnce) {
   fs::remove_all(dir);
 }
 
-// CI-sized bench on real data: ten YCOR stills of the report split, sway protocol, one seed.
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.
-std::vector<VariantSummary> ci_subset_summaries() {
-  ProtocolOptions protocol;
-  const auto specs =
-      select(open_dataset("ycor:" + (testing_data::data_dir() / "ycor").string(), protocol),
-             "report,stride:75");
-  EXPECT_EQ(specs.size(), 10u);
+TEST(EvalRealData, AdaptiveBeatsPriorAndMatchesBaseOnTenSwayedStills) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const auto specs = select(
+      open_dataset("ycor:" + (testing_data::data_dir() / "ycor").string(), ProtocolOptions{}),
+      "report,stride:75");
+  ASSERT_EQ(specs.size(), 10u);
   const std::vector<Variant> variants = {{"adaptive", Method::kAdaptive, Config{}},
                                          {"base", Method::kBase, Config{}},
                                          {"prior", Method::kPrior, Config{}}};
   const auto summaries = summarise(evaluate(specs, variants, 1, false));
   std::cout << summary_table(summaries);
-  return summaries;
-}
-
-TEST(EvalRealData, AdaptiveMatchesBaseOnTenSwayedStills) {
-  TRAILSWARM_REQUIRE_DATA("ycor/train");
-  const auto summaries = ci_subset_summaries();
+  const double adaptive = summaries[0].success.mean, base = summaries[1].success.mean,
+               prior = summaries[2].success.mean;
   EXPECT_GT(summaries[0].frames, 500);
-  EXPECT_GE(summaries[0].success.mean, summaries[1].success.mean - 1.0);
-}
-
-// The goal, not met yet: on this subset the adaptive model scores 73% and a fixed
-// bottom-centre blob 76% (docs/results.md). Run with --gtest_also_run_disabled_tests.
-TEST(EvalRealData, DISABLED_AdaptiveBeatsPriorOnTenSwayedStills) {
-  TRAILSWARM_REQUIRE_DATA("ycor/train");
-  const auto summaries = ci_subset_summaries();
-  EXPECT_GT(summaries[0].success.mean, summaries[2].success.mean);
+  EXPECT_GT(adaptive, prior);
+  EXPECT_GE(adaptive, base - 1.0);
 }
 
 }  // namespace
