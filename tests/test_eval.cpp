@@ -277,6 +277,23 @@ TEST(Evaluate, ResultsDoNotDependOnTheThreadCount) {
 using testing_cli::cli;
 using testing_cli::CliResult;
 
+// evaluate() runs the methods without a random swarm once and reports them for every run.
+TEST(Evaluate, OnlyTheSwarmMethodsDependOnTheSeed) {
+  const fs::path dir = write_seq_dataset("trailswarm_test_eval_seeds");
+  const Sequence sequence = open_dataset("seq:" + dir.string(), {Protocol::kRuns, {}})[0].load();
+  auto differing = [&](Method method) {
+    const Variant variant{"v", method, Config{}};
+    const auto a = run_variant(sequence, variant, 0), b = run_variant(sequence, variant, 2);
+    int n = 0;
+    for (std::size_t t = 0; t < a.size(); ++t) n += a[t].cx != b[t].cx || a[t].area != b[t].area;
+    return n;
+  };
+  for (Method m : {Method::kClassic, Method::kOpencvSr, Method::kOpencvFg, Method::kPrior})
+    EXPECT_EQ(differing(m), 0) << method_name(m);
+  EXPECT_GT(differing(Method::kAdaptive), 0);
+  fs::remove_all(dir);
+}
+
 TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
   const fs::path dir = write_seq_dataset("trailswarm_test_eval_cli");
   const std::string seq = " --dataset seq:" + dir.string();

@@ -24,6 +24,11 @@ constexpr std::pair<Method, const char*> kMethods[] = {
     {Method::kClassic, "classic"},    {Method::kOpencvSr, "opencv-sr"},
     {Method::kOpencvFg, "opencv-fg"}, {Method::kPrior, "prior"}};
 
+// Only the swarm draws random numbers: the other methods give the same result for every seed.
+bool uses_seed(Method method) {
+  return method == Method::kAdaptive || method == Method::kBase;
+}
+
 Config method_config(const Variant& variant, int run) {
   Config config = variant.config;
   config.seed = static_cast<int>((static_cast<long long>(config.seed) + run) % 2147483648LL);
@@ -75,17 +80,17 @@ std::vector<FrameOutcome> run_prior(const Sequence& sequence, const FrameObserve
   return outcomes;
 }
 
-// OpenCV's static saliency of the frame at processing size, min-max scaled to [0,1].
+// OpenCV's static saliency of the frame at twice the map size, min-max scaled to [0,1].
 class OpencvSaliency {
  public:
-  OpencvSaliency(Method method, cv::Size processing) : processing_(processing) {
+  OpencvSaliency(Method method, cv::Size size) : size_(size) {
     if (method == Method::kOpencvSr)
       algorithm_ = cv::saliency::StaticSaliencySpectralResidual::create();
     else
       algorithm_ = cv::saliency::StaticSaliencyFineGrained::create();
   }
   const cv::Mat& compute(const cv::Mat& bgr) {
-    cv::resize(bgr, resized_, processing_, 0, 0, cv::INTER_AREA);
+    cv::resize(bgr, resized_, size_, 0, 0, cv::INTER_AREA);
     if (!algorithm_->computeSaliency(resized_, raw_))
       throw std::runtime_error("OpenCV saliency failed on a frame");
     raw_.convertTo(map_, CV_32F);
@@ -94,7 +99,7 @@ class OpencvSaliency {
   }
 
  private:
-  cv::Size processing_;
+  cv::Size size_;
   cv::Ptr<cv::saliency::StaticSaliency> algorithm_;
   cv::Mat resized_, raw_, map_;
 };
@@ -135,7 +140,7 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
   std::optional<OpencvSaliency> saliency;
   if (external)
     saliency.emplace(variant.method,
-                     cv::Size(config.frame.processing_width, config.frame.processing_height));
+                     cv::Size(2 * config.frame.map_width, 2 * config.frame.map_height));
   std::vector<FrameOutcome> outcomes;
   for (std::size_t t = 0; t < sequence.frames.size(); ++t) {
     const cv::Mat& frame = sequence.frames[t];
@@ -160,17 +165,25 @@ Results evaluate(const std::vector<SequenceSpec>& specs, const std::vector<Varia
   results.runs = runs;
   const int per_sequence = static_cast<int>(variants.size()) * runs;
   results.units.resize(specs.size() * per_sequence);
+  // Units to compute: every run of a seeded method, run 0 of the others (copied to every run).
+  std::vector<int> jobs;
+  for (int u = 0; u < per_sequence; ++u)
+    if (u % runs == 0 || uses_seed(variants[u / runs].method)) jobs.push_back(u);
   std::atomic<int> done{0};
   std::mutex report;
   double last_report = 0;
   tbb::parallel_for(0, static_cast<int>(specs.size()), [&](int s) {
     const Sequence sequence = specs[s].load();
+    auto* units = &results.units[s * per_sequence];
     // Isolated: a thread waiting here takes no other sequence, so at most one is loaded per thread.
     tbb::this_task_arena::isolate([&] {
-      tbb::parallel_for(0, per_sequence, [&](int u) {
-        results.units[s * per_sequence + u] = run_variant(sequence, variants[u / runs], u % runs);
+      tbb::parallel_for(0, static_cast<int>(jobs.size()), [&](int j) {
+        const int u = jobs[j];
+        units[u] = run_variant(sequence, variants[u / runs], u % runs);
       });
     });
+    for (int u = 0; u < per_sequence; ++u)
+      if (u % runs != 0 && !uses_seed(variants[u / runs].method)) units[u] = units[u - u % runs];
     const int n = ++done;
     const std::lock_guard lock(report);
     if (progress && (elapsed() - last_report > 10 || n == static_cast<int>(specs.size()))) {

@@ -3,13 +3,16 @@
 //   adaptive   the detector, adaptive model (config.model = adaptive, saliency = swarm)
 //   base       the detector, non-adaptive model (model = base)
 //   classic    the same field fed with S = (C^I + C^C) / 2, no swarm (saliency = conspicuity)
-//   opencv-sr  cv::saliency::StaticSaliencySpectralResidual, min-max scaled to [0,1] per frame
-//              and fed to the same field and blob rule (Detector::process with external saliency)
+//   opencv-sr  cv::saliency::StaticSaliencySpectralResidual on the frame at twice the map size
+//              (320x240), min-max scaled to [0,1] per frame and fed to the same field and blob
+//              rule (Detector::process with an external saliency map)
 //   opencv-fg  the same with cv::saliency::StaticSaliencyFineGrained
 //   prior      a constant blob: the ellipse centred at (0.5 W, 0.75 H) with semi-axes 0.04 W and
 //              0.05 H (0.6% of the frame), where the YCOR labels put the trail most often, above
 //              the vehicle hood (the bottom 10% of the image in a quarter of the stills)
-// Every unit is deterministic: run r uses the detector seed config.seed + r.
+// Every unit is deterministic: run r uses the detector seed config.seed + r. Only the swarm
+// (adaptive, base) draws random numbers; the other methods are run once and their result is
+// reported for every run.
 #pragma once
 
 #include <functional>
