@@ -53,8 +53,12 @@ build_tsan_tbb() {
   version=$(dpkg-query -W -f='${source:Version}' libtbb-dev)
   if ! apt-get source --print-uris -qq "onetbb=$version" >/dev/null 2>&1; then
     echo "robustness: adding Debian source lists to fetch onetbb $version" >&2
-    sed -e 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources \
-      >/etc/apt/sources.list.d/trailswarm-deb-src.sources
+    if [ -f /etc/apt/sources.list.d/debian.sources ]; then
+      sed -e 's/^Types: deb$/Types: deb-src/' /etc/apt/sources.list.d/debian.sources \
+        >/etc/apt/sources.list.d/trailswarm-deb-src.sources
+    else
+      sed -n -e 's/^deb /deb-src /p' /etc/apt/sources.list >/etc/apt/sources.list.d/trailswarm-deb-src.list
+    fi
     apt-get update -qq
   fi
   mkdir -p build-tsan/tbb-src
