@@ -79,7 +79,9 @@ build_tsan_tbb() {
 case $stage in
   asan)
     echo "== ASan + UBSan: unit tests (build-asan)"
-    configure build-asan "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+    # vptr off: oneTBB's flow graph frees its tasks with a downcast after the destructor ran
+    # (_flow_graph_impl.h destruct_and_deallocate), which the vptr check reports.
+    configure build-asan "-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined"
     # shellcheck disable=SC2046
     cmake --build build-asan --parallel "$jobs" --target trailswarm_cli $(test_targets)
     # Soak and the real-data accuracy runs are long and add no code path; the install and
