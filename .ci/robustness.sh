@@ -84,11 +84,11 @@ case $stage in
     configure build-asan "-fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined"
     # shellcheck disable=SC2046
     cmake --build build-asan --parallel "$jobs" --target trailswarm_cli $(test_targets)
-    # Soak and the real-data accuracy runs are long and add no code path; the install and
-    # Python tests need targets this build does not make.
+    # Soak and the accuracy runs (real data, the 240-frame demo) are long and add no code path;
+    # the install and Python tests need targets this build does not make.
     ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build-asan --output-on-failure --parallel "$jobs" \
-      -E '^(Soak|RealData)\.|install_consumer|python'
+      -E '^(Soak|RealData|EvalRealData)\.|DemoSuccess|install_consumer|python'
     ;;
   tsan)
     echo "== TSan: detector and stream tests (build-tsan)"
