@@ -98,11 +98,7 @@ case $stage in
     cmake --build build-tsan --parallel "$jobs" --target test_detector test_stream
     # DemoSuccess (240 frames, accuracy) and TwoRunsAreIdentical (determinism) take minutes under
     # TSan and run no code path the other detector tests do not.
-    # OpenCV runs serially here (OPENCV_FOR_THREADS_NUM=1): libopencv_core drives oneTBB through
-    # header code compiled without TSan, so the hand-overs of its parallel_for_ are invisible to
-    # TSan and it reports the workers' reads of OpenCV's stack-held task_group_context as races.
-    OPENCV_FOR_THREADS_NUM=1 \
-      TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/.ci/tsan.supp" \
+    TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/.ci/tsan.supp" \
       ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" \
       -R '^(Detector|Stream|LatestFrameGrabber)\.' -E 'DemoSuccess|TwoRunsAreIdentical'
     ;;
