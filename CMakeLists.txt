@@ -18,6 +18,7 @@ find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio vi
   saliency)
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 
 # fp-contract=off: no fused multiply-add contraction, so results are bit-identical across
@@ -31,6 +32,7 @@ add_library(trailswarm
   core/trace.cpp
   kernels/map_kernels.cpp
   kernels/field_kernels.cpp
+  kernels/resample_kernels.cpp
   kernels/simd.cpp
   pipeline/conspicuity.cpp
   pipeline/appearance.cpp
@@ -44,6 +46,8 @@ add_library(trailswarm
 target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
   OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)
+# Header-only, fixed-size matrices inside the motion estimator: not part of the interface.
+target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 
 # Helpers shared by the command line, the tests and the benchmarks: input sources, the demo
 # sequence generator, the overlay renderer and the success metric.

@@ -5,6 +5,7 @@
 
 #include <cassert>
 #include <cstddef>
+#include <cstdint>
 
 #include <opencv2/core.hpp>
 
@@ -35,6 +36,18 @@ inline MapView view(const cv::Mat& m) {
 inline MapSpan span(cv::Mat& m) {
   assert(m.type() == CV_32FC1);
   return {m.ptr<float>(), m.cols, m.rows, static_cast<std::ptrdiff_t>(m.step1())};
+}
+
+// 8-bit images (any channel count) as planes of interleaved elements: width = cols * channels.
+inline PlaneView<const std::uint8_t> byte_view(const cv::Mat& m) {
+  assert(m.depth() == CV_8U);
+  return {m.ptr<std::uint8_t>(), m.cols * m.channels(), m.rows,
+          static_cast<std::ptrdiff_t>(m.step1())};
+}
+inline PlaneView<std::uint8_t> byte_span(cv::Mat& m) {
+  assert(m.depth() == CV_8U);
+  return {m.ptr<std::uint8_t>(), m.cols * m.channels(), m.rows,
+          static_cast<std::ptrdiff_t>(m.step1())};
 }
 
 }  // namespace trailswarm

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include <opencv2/imgproc.hpp>
-
 #include "kernels/map_kernels.hpp"
 #include "pipeline/blob.hpp"
 
@@ -19,22 +17,46 @@ void AppearanceModel::reset() {
   lookup_.fill(0);
 }
 
-void AppearanceModel::bin_indices(const cv::Mat& bgr, cv::Mat& hsv, cv::Mat& bins) {
-  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);  // 8-bit: H in [0,180), S in [0,256)
+namespace {
+
+// OpenCV's fixed-point reciprocals for 8-bit BGR -> HSV (RGB2HSV_b, 12 fractional bits).
+constexpr int kHsvShift = 12;
+struct HsvTables {
+  std::array<int, 256> saturation{}, hue{};  // 255 / v and 180 / (6 diff), scaled
+  HsvTables() {
+    for (int i = 1; i < 256; ++i) {
+      saturation[i] = static_cast<int>(std::lrint((255 << kHsvShift) / (1.0 * i)));
+      hue[i] = static_cast<int>(std::lrint((180 << kHsvShift) / (6.0 * i)));
+    }
+  }
+};
+
+}  // namespace
+
+// cvtColor plus a pass over its output allocated (cv::Mat and parallel_for_ bodies); this is
+// the same integer arithmetic per pixel, straight to the bin.
+void AppearanceModel::bin_indices(const cv::Mat& bgr, cv::Mat& bins) {
+  static const HsvTables tables;
+  constexpr int half = 1 << (kHsvShift - 1);
   bins.create(bgr.size(), CV_8U);
-  for (int y = 0; y < hsv.rows; ++y) {
-    const std::uint8_t* p = hsv.ptr<std::uint8_t>(y);
-    std::uint8_t* b = bins.ptr<std::uint8_t>(y);
-    for (int x = 0; x < hsv.cols; ++x) {
-      const int hue = std::min(kHueBins - 1, p[3 * x] * kHueBins / 180);
-      const int saturation = p[3 * x + 1] * kSaturationBins / 256;
-      b[x] = static_cast<std::uint8_t>(hue * kSaturationBins + saturation);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
+    std::uint8_t* out = bins.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x, p += 3) {
+      const int b = p[0], g = p[1], r = p[2];
+      const int v = std::max({b, g, r}), diff = v - std::min({b, g, r});
+      const int s = (diff * tables.saturation[v] + half) >> kHsvShift;
+      int h = v == r ? g - b : v == g ? b - r + 2 * diff : r - g + 4 * diff;
+      h = (h * tables.hue[diff] + half) >> kHsvShift;
+      if (h < 0) h += 180;
+      const int hue = std::min(kHueBins - 1, h * kHueBins / 180);
+      out[x] = static_cast<std::uint8_t>(hue * kSaturationBins + s * kSaturationBins / 256);
     }
   }
 }
 
 void AppearanceModel::backproject(const cv::Mat& bgr, cv::Mat& out) {
-  bin_indices(bgr, map_hsv_, map_bins_);
+  bin_indices(bgr, map_bins_);
   backproject_bins(map_bins_, out);
 }
 
@@ -50,7 +72,7 @@ void AppearanceModel::backproject_bins(const cv::Mat& bins, cv::Mat& out) const 
 
 void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map,
                             float max_field) {
-  bin_indices(bgr_processing, hsv_, bins_);
+  bin_indices(bgr_processing, bins_);
   scale_mask_nearest(blob_mask_map, mask_up_, bgr_processing.size());
   std::array<double, kBins> counts{};
   double total = 0;

@@ -34,16 +34,17 @@ class AppearanceModel {
   // Call only when the learning gate is open.
   void learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map, float max_field);
 
-  // The histogram bin (0..kBins-1) of each pixel of a BGR image.
-  static void bin_indices(const cv::Mat& bgr, cv::Mat& hsv_scratch, cv::Mat& bins);
+  // The histogram bin (0..kBins-1) of each pixel of a BGR image: of its hue and saturation as
+  // cv::cvtColor(COLOR_BGR2HSV) computes them for 8-bit images (H in [0,180], S in [0,255]).
+  static void bin_indices(const cv::Mat& bgr, cv::Mat& bins);
 
  private:
   float kappa_;
   ReferenceUpdate update_;
   Histogram reference_{};
   float reference_max_ = 0;
-  std::array<float, 256> lookup_{};                    // reference / max, indexed by bin
-  cv::Mat hsv_, bins_, mask_up_, map_hsv_, map_bins_;  // scratch
+  std::array<float, 256> lookup_{};    // reference / max, indexed by bin
+  cv::Mat bins_, mask_up_, map_bins_;  // scratch
 };
 
 // The learning gate (paper 4.2): a blob exists and its centroid column lies within

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include <opencv2/imgproc.hpp>
-
 #include "core/map.hpp"
 #include "kernels/map_kernels.hpp"
 
@@ -26,11 +24,21 @@ ConspicuityStage::ConspicuityStage(const Config& config)
   }
   upsampled_.resize(levels_);
   difference_.resize(levels_);
+  centre_to_map_.resize(levels_);
+  auto resampling = [](cv::Size from, cv::Size to) {
+    return kernels::make_resampling(from.width, from.height, to.width, to.height, 1);
+  };
   for (int c : params_.centre_levels) {
-    upsampled_[c].create(intensity_[c].size(), CV_32F);
-    difference_[c].create(intensity_[c].size(), CV_32F);
+    const cv::Size centre = intensity_[c].size();
+    upsampled_[c].create(centre, CV_32F);
+    difference_[c].create(centre, CV_32F);
+    for (int d : params_.surround_deltas)
+      surround_to_centre_.push_back(resampling(intensity_[c + d].size(), centre));
+    centre_to_map_[c] = resampling(centre, map_size_);
   }
+  pyramid_scratch_.create(size.height, (size.width + 1) / 2, CV_32F);
   at_map_size_.create(map_size_, CV_32F);
+  row_scratch_.resize(size.width);
 }
 
 void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& colour) {
@@ -45,13 +53,18 @@ void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& 
                            intensity_[0].ptr<float>(y), red_green_[0].ptr<float>(y),
                            blue_yellow_[0].ptr<float>(y));
   for (auto* pyramid : {&intensity_, &red_green_, &blue_yellow_})
-    for (int l = 1; l < levels_; ++l)
-      cv::pyrDown((*pyramid)[l - 1], (*pyramid)[l], (*pyramid)[l].size());
+    for (int l = 1; l < levels_; ++l) {
+      const MapView src = view((*pyramid)[l - 1]);
+      MapSpan scratch = span(pyramid_scratch_);
+      scratch.height = src.height;
+      scratch.width = (*pyramid)[l].cols;
+      kernels::pyr_down(src, scratch, span((*pyramid)[l]));
+    }
 
   intensity.create(map_size_, CV_32F);
   colour.create(map_size_, CV_32F);
-  intensity.setTo(0);
-  colour.setTo(0);
+  for (cv::Mat* m : {&intensity, &colour})  // (std::fill, not setTo: setTo allocates)
+    for (int y = 0; y < m->rows; ++y) std::fill_n(m->ptr<float>(y), m->cols, 0.0f);
   // I(c,s) = |I(c) - I(s)|; RG(c,s) = |(R-G)(c) - (G-R)(s)| = |RG(c) + RG(s)|, same for BY.
   // Itti's opponent form responds to strongly coloured regions rather than colour contrast;
   // the contrast variant uses |RG(c) - RG(s)|.
@@ -65,10 +78,11 @@ void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& 
 
 void ConspicuityStage::centre_surround_sum(const std::vector<cv::Mat>& pyramid, float sign,
                                            cv::Mat& out) {
+  auto plan = surround_to_centre_.begin();
   for (int c : params_.centre_levels) {
     for (int delta : params_.surround_deltas) {
-      const int s = c + delta;
-      cv::resize(pyramid[s], upsampled_[c], pyramid[c].size(), 0, 0, cv::INTER_LINEAR);
+      kernels::resample(view(pyramid[c + delta]), *plan++, row_scratch_.data(),
+                        span(upsampled_[c]));
       cv::Mat& diff = difference_[c];
       for (int y = 0; y < diff.rows; ++y)
         kernels::centre_surround(pyramid[c].ptr<float>(y), upsampled_[c].ptr<float>(y), sign,
@@ -77,9 +91,10 @@ void ConspicuityStage::centre_surround_sum(const std::vector<cv::Mat>& pyramid, 
       const float weight = params_.normalisation == Normalisation::kItti
                                ? kernels::itti_weight(view(diff), params_.local_max_threshold)
                                : 1.0f;
-      const int interpolation = diff.cols > map_size_.width ? cv::INTER_AREA : cv::INTER_LINEAR;
-      cv::resize(diff, at_map_size_, map_size_, 0, 0, interpolation);
-      kernels::accumulate_scaled(view(at_map_size_), weight, span(out));
+      if (diff.size() != map_size_)
+        kernels::resample(view(diff), centre_to_map_[c], row_scratch_.data(), span(at_map_size_));
+      kernels::accumulate_scaled(view(diff.size() == map_size_ ? diff : at_map_size_), weight,
+                                 span(out));
     }
   }
 }

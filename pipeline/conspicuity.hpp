@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/config.hpp"
+#include "kernels/resample_kernels.hpp"
 
 namespace trailswarm {
 
@@ -26,7 +27,10 @@ class ConspicuityStage {
   int levels_;                                                // pyramid levels 0..levels_-1
   std::vector<cv::Mat> intensity_, red_green_, blue_yellow_;  // Gaussian pyramids
   std::vector<cv::Mat> upsampled_, difference_;               // per centre level scratch
-  cv::Mat at_map_size_;
+  // Surround level s to centre level c, per (c, delta) in loop order; centre level c to map size.
+  std::vector<kernels::Resampling> surround_to_centre_, centre_to_map_;
+  cv::Mat pyramid_scratch_, at_map_size_;
+  std::vector<float> row_scratch_;
 };
 
 }  // namespace trailswarm

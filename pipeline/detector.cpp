@@ -45,15 +45,6 @@ const Config& validated(const Config& config) {
   return config;
 }
 
-void resize_to(const cv::Mat& in, cv::Mat& out, cv::Size size) {
-  if (in.size() == size) {
-    in.copyTo(out);
-    return;
-  }
-  const bool shrinking = in.cols > size.width || in.rows > size.height;
-  cv::resize(in, out, size, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
-}
-
 }  // namespace
 
 Detector::Detector(const Config& config)
@@ -65,7 +56,10 @@ Detector::Detector(const Config& config)
       motion_(config),
       swarm_(config, map_size_.width, map_size_.height),
       field_(config, map_size_.width, map_size_.height),
-      blobs_(map_size_.width, map_size_.height) {
+      blobs_(map_size_.width, map_size_.height),
+      processing_to_map_(kernels::make_resampling(processing_size_.width, processing_size_.height,
+                                                  map_size_.width, map_size_.height, 3)),
+      processing_row_(processing_size_.width * 3) {
   for (cv::Mat* m :
        {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
         &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
@@ -114,7 +108,7 @@ void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
   frame.input_size = bgr.size();
   frame.times = StageTimes{};
   const int index = prepared_frames_++;
-  resize_to(bgr, frame.processing, processing_size_);
+  to_processing_size(bgr, frame.processing);
   // A, the frame-only part of B, and C read only this frame (C also the previous one).
   tbb::parallel_invoke(
       [&] {  // A: conspicuity maps
@@ -124,13 +118,30 @@ void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
       },
       [&] {  // B: histogram bin of every map pixel
         const StageScope stage("B appearance bins", frame.times.appearance, trace_, index);
-        cv::resize(frame.processing, frame.map_bgr, map_size_, 0, 0, cv::INTER_AREA);
-        AppearanceModel::bin_indices(frame.map_bgr, frame.map_hsv, frame.map_bins);
+        frame.map_bgr.create(map_size_, CV_8UC3);
+        kernels::resample(byte_view(frame.processing), processing_to_map_, processing_row_.data(),
+                          byte_span(frame.map_bgr));
+        AppearanceModel::bin_indices(frame.map_bgr, frame.map_bins);
       },
       [&] {  // C: motion estimate H_{t-1 -> t}
         const StageScope stage("C motion", frame.times.motion, trace_, index);
         frame.motion = motion_.estimate(frame.processing);
       });
+}
+
+void Detector::to_processing_size(const cv::Mat& bgr, cv::Mat& processing) {
+  if (bgr.size() == processing_size_) {
+    bgr.copyTo(processing);
+    return;
+  }
+  if (bgr.size() != resampled_input_size_) {
+    resampled_input_size_ = bgr.size();
+    input_to_processing_ = kernels::make_resampling(bgr.cols, bgr.rows, processing_size_.width,
+                                                    processing_size_.height, 3);
+    input_row_.resize(bgr.cols * 3);
+  }
+  processing.create(processing_size_, CV_8UC3);
+  kernels::resample(byte_view(bgr), input_to_processing_, input_row_.data(), byte_span(processing));
 }
 
 const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* external_saliency) {

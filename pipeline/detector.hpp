@@ -15,6 +15,7 @@
 #include "core/config.hpp"
 #include "core/trace.hpp"
 #include "core/types.hpp"
+#include "kernels/resample_kernels.hpp"
 #include "pipeline/appearance.hpp"
 #include "pipeline/blob.hpp"
 #include "pipeline/conspicuity.hpp"
@@ -37,8 +38,8 @@ class InputError : public std::invalid_argument {
 struct PreparedFrame {
   std::chrono::steady_clock::time_point start;  // when prepare() began
   cv::Size input_size;
-  cv::Mat processing;                  // the input at processing size
-  cv::Mat map_bgr, map_hsv, map_bins;  // map-size frame and its histogram bins (stage B)
+  cv::Mat processing;         // the input at processing size
+  cv::Mat map_bgr, map_bins;  // map-size frame and its histogram bins (stage B)
   cv::Mat conspicuity_intensity, conspicuity_colour;
   MotionEstimate motion;
   StageTimes times;  // conspicuity, appearance and motion filled in
@@ -78,6 +79,8 @@ class Detector {
 
  private:
   float field_input_scale() const;  // stage E's gain on S (field.input)
+  // The input frame at processing size (area when shrinking, bilinear when growing, per axis).
+  void to_processing_size(const cv::Mat& bgr, cv::Mat& processing);
 
   Config config_;
   cv::Size processing_size_, map_size_;
@@ -91,7 +94,10 @@ class Detector {
   int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
   Trace* trace_ = nullptr;
 
-  // per-frame buffers, allocated once
+  // per-frame buffers, allocated once (the input resampling again when the input size changes)
+  cv::Size resampled_input_size_;
+  kernels::Resampling input_to_processing_, processing_to_map_;
+  std::vector<float> input_row_, processing_row_;
   PreparedFrame prepared_;  // for process()
   cv::Mat backprojection_;
   std::array<cv::Mat, 2> last_conspicuity_;  // headers of the last finished frame's C^I, C^C

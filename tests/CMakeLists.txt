@@ -14,6 +14,7 @@ set(TRAILSWARM_TESTS
   test_blob
   test_detector
   test_simd
+  test_resample
   test_stream
   test_bench
   test_allocations

@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "pipeline/appearance.hpp"
 
@@ -15,8 +16,8 @@ constexpr int kSatBins = AppearanceModel::kSaturationBins;
 
 int bin_of(cv::Vec3b bgr) {
   const cv::Mat pixel(1, 1, CV_8UC3, cv::Scalar(bgr[0], bgr[1], bgr[2]));
-  cv::Mat hsv, bins;
-  AppearanceModel::bin_indices(pixel, hsv, bins);
+  cv::Mat bins;
+  AppearanceModel::bin_indices(pixel, bins);
   EXPECT_EQ(bins.type(), CV_8U);
   return bins.at<std::uint8_t>(0, 0);
 }
@@ -38,13 +39,32 @@ TEST(AppearanceBins, EveryPixelGetsAValidBin) {
   cv::Mat image(64, 64, CV_8UC3);
   cv::RNG rng(3);
   rng.fill(image, cv::RNG::UNIFORM, 0, 256);
-  cv::Mat hsv, bins;
-  AppearanceModel::bin_indices(image, hsv, bins);
+  cv::Mat bins;
+  AppearanceModel::bin_indices(image, bins);
   ASSERT_EQ(bins.size(), image.size());
   double lo, hi;
   cv::minMaxLoc(bins, &lo, &hi);
   EXPECT_GE(lo, 0);
   EXPECT_LT(hi, AppearanceModel::kBins);
+}
+
+// bin_indices reproduces cv::cvtColor(COLOR_BGR2HSV) exactly, for every 8-bit colour.
+TEST(AppearanceBins, EqualOpenCvHsvForEveryColour) {
+  cv::Mat image(4096, 4096, CV_8UC3);
+  for (int i = 0; i < 1 << 24; ++i)
+    image.at<cv::Vec3b>(i >> 12, i & 4095) = {static_cast<std::uint8_t>(i & 255),
+                                              static_cast<std::uint8_t>(i >> 8 & 255),
+                                              static_cast<std::uint8_t>(i >> 16)};
+  cv::Mat hsv, bins;
+  cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV);
+  AppearanceModel::bin_indices(image, bins);
+  int different = 0;
+  for (int i = 0; i < 1 << 24; ++i) {
+    const cv::Vec3b p = hsv.at<cv::Vec3b>(i >> 12, i & 4095);
+    const int hue = std::min(AppearanceModel::kHueBins - 1, p[0] * AppearanceModel::kHueBins / 180);
+    different += bins.at<std::uint8_t>(i >> 12, i & 4095) != hue * kSatBins + p[1] * kSatBins / 256;
+  }
+  EXPECT_EQ(different, 0);
 }
 
 const cv::Scalar kRed(0, 0, 255), kBlue(255, 0, 0), kGreen(0, 255, 0);

@@ -6,6 +6,7 @@
 
 #include "kernels/field_kernels.hpp"
 #include "kernels/map_kernels.hpp"
+#include "kernels/resample_kernels.hpp"
 #include "kernels/simd.hpp"
 #include "pipeline/detector.hpp"
 #include "tests/test_maps.hpp"
@@ -70,6 +71,29 @@ TEST(Simd, FieldKernelsAreBitIdenticalAcrossTargets) {
     kernels::euler_step(span(u), view(e), view(inh), view(s),
                         {0.15f, 1.0f, 1.2f, 1.5f, 5.0f, -0.2f});
     return std::vector<cv::Mat>{e, inh, u};
+  });
+}
+
+TEST(Simd, ResampleKernelsAreBitIdenticalAcrossTargets) {
+  const cv::Mat f = testing_maps::noise(53, 37, 5);
+  const cv::Mat bgr = testing_maps::textured_bgr(101, 67, 6);
+  expect_same_on_every_target([&] {
+    std::vector<cv::Mat> out;
+    cv::Mat down(19, 27, CV_32F), scratch(37, 27, CV_32F);
+    kernels::pyr_down(view(f), span(scratch), span(down));
+    out.push_back(down);
+    std::vector<float> row(101 * 3);
+    // Shrinking by non-integer factors, growing, and both at once.
+    for (cv::Size to : {cv::Size(20, 15), cv::Size(131, 90), cv::Size(40, 80)}) {
+      cv::Mat plane(to, CV_32F), image(to, CV_8UC3);
+      kernels::resample(view(f), kernels::make_resampling(53, 37, to.width, to.height, 1),
+                        row.data(), span(plane));
+      kernels::resample(byte_view(bgr), kernels::make_resampling(101, 67, to.width, to.height, 3),
+                        row.data(), byte_span(image));
+      out.push_back(plane);
+      out.push_back(image);
+    }
+    return out;
   });
 }
 

@@ -1,0 +1,226 @@
+// Highway resampling kernels; see map_kernels.cpp for the dispatch pattern. Border pixels go
+// through the same vector code on 1-lane vectors, so every target computes the same operations.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/resample_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include "kernels/lanes-inl.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "kernels/resample_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace trailswarm::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// (a + e) + 4 (b + d) + 6 c, unscaled: the 1/256 of both passes is applied once, exactly.
+template <class D, class V>
+HWY_INLINE V Binomial5(D d, V a, V b, V c, V e, V f) {
+  return hn::Add(hn::Add(hn::Add(a, f), hn::Mul(hn::Set(d, 4.0f), hn::Add(b, e))),
+                 hn::Mul(hn::Set(d, 6.0f), c));
+}
+
+// Horizontal pass: dst[x] = Binomial5 of src around 2x.
+void PyrDownRow(const float* src, int w, float* dst, int dw) {
+  auto border = [&](int x) {
+    const hn::CappedTag<float, 1> d1;
+    auto at = [&](int i) { return hn::Set(d1, src[reflect101(2 * x + i, w)]); };
+    hn::StoreU(Binomial5(d1, at(-2), at(-1), at(0), at(1), at(2)), d1, dst + x);
+  };
+  // Interior: the three pair loads read src[2x - 2 .. 2x + 3].
+  const int first = std::min(1, dw), last = std::max(first, (w - 2) / 2);
+  for (int x = 0; x < first; ++x) border(x);
+  for_each_lane_block(first, last, [&](auto d, int x) {
+    hn::VFromD<decltype(d)> a, b, c, e, f, unused;
+    hn::LoadInterleaved2(d, src + 2 * x - 2, a, b);
+    hn::LoadInterleaved2(d, src + 2 * x, c, e);
+    hn::LoadInterleaved2(d, src + 2 * x + 2, f, unused);
+    hn::StoreU(Binomial5(d, a, b, c, e, f), d, dst + x);
+  });
+  for (int x = last; x < dw; ++x) border(x);
+}
+
+// Vertical pass over five horizontally filtered rows, scaled by 1/256.
+void PyrDownColumns(const float* const* rows, float* dst, int w) {
+  for_each_lane_block(0, w, [&](auto d, int x) {
+    auto at = [&](int i) { return hn::LoadU(d, rows[i] + x); };
+    hn::StoreU(hn::Mul(Binomial5(d, at(0), at(1), at(2), at(3), at(4)), hn::Set(d, 1.0f / 256)), d,
+               dst + x);
+  });
+}
+
+template <class D>
+HWY_INLINE hn::VFromD<D> LoadFloat(D d, const float* p) {
+  return hn::LoadU(d, p);
+}
+template <class D>
+HWY_INLINE hn::VFromD<D> LoadFloat(D d, const std::uint8_t* p) {
+  const hn::Rebind<std::uint8_t, D> d8;
+  const hn::Rebind<std::int32_t, D> di;
+  return hn::ConvertTo(d, hn::PromoteTo(di, hn::LoadU(d8, p)));
+}
+
+template <class D>
+HWY_INLINE void StoreFloat(D d, hn::VFromD<D> v, float* p) {
+  hn::StoreU(v, d, p);
+}
+template <class D>
+HWY_INLINE void StoreFloat(D d, hn::VFromD<D> v, std::uint8_t* p) {
+  const hn::Rebind<std::uint8_t, D> d8;
+  const hn::Rebind<std::int32_t, D> di;
+  const auto clamped = hn::Min(hn::Max(v, hn::Zero(d)), hn::Set(d, 255.0f));
+  hn::StoreU(hn::DemoteTo(d8, hn::ConvertTo(di, hn::Add(clamped, hn::Set(d, 0.5f)))), d8, p);
+}
+
+// out[x] = sum over taps of weight * row(index)[x], in tap order (zero-weight taps skipped).
+template <typename T>
+HWY_INLINE void ResampleColumns(const T* in, std::ptrdiff_t stride, const std::int32_t* index,
+                                const float* weight, std::ptrdiff_t tap_step, int taps, float* out,
+                                int w) {
+  for_each_lane_block(0, w, [&](auto d, int x) {
+    auto acc = hn::Zero(d);
+    for (int k = 0; k < taps; ++k) {
+      const float wk = weight[k * tap_step];
+      if (wk == 0) continue;
+      acc = hn::Add(acc,
+                    hn::Mul(hn::Set(d, wk), LoadFloat(d, in + index[k * tap_step] * stride + x)));
+    }
+    hn::StoreU(acc, d, out + x);
+  });
+}
+
+// out[i] = sum over taps of weight[k][i] * in[index[k][i]], in tap order.
+template <typename T>
+HWY_INLINE void ResampleRow(const float* in, const std::int32_t* index, const float* weight,
+                            int taps, T* out, int n) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
+    const hn::RebindToSigned<decltype(d)> di;
+    auto acc = hn::Zero(d);
+    for (int k = 0; k < taps; ++k)
+      acc = hn::Add(acc, hn::Mul(hn::LoadU(d, weight + k * n + i),
+                                 hn::GatherIndex(d, in, hn::LoadU(di, index + k * n + i))));
+    StoreFloat(d, acc, out + i);
+  });
+}
+
+template <typename T>
+HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* row,
+                          PlaneView<T> out) {
+  const ResampleAxis &x = r.x, &y = r.y;
+  for (int j = 0; j < y.out_size; ++j) {
+    ResampleColumns(in.data, in.stride, y.index.data() + j, y.weight.data() + j, y.out_size, y.taps,
+                    row, in.width);
+    ResampleRow(row, x.index.data(), x.weight.data(), x.taps, out.row(j), x.out_size);
+  }
+}
+
+void ResampleFloat(MapView in, const Resampling& r, float* row, MapSpan out) {
+  ResampleT(in, r, row, out);
+}
+void ResampleBytes(PlaneView<const std::uint8_t> in, const Resampling& r, float* row,
+                   PlaneView<std::uint8_t> out) {
+  ResampleT(in, r, row, out);
+}
+
+}  // namespace trailswarm::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace trailswarm::kernels {
+
+HWY_EXPORT(PyrDownRow);
+HWY_EXPORT(PyrDownColumns);
+HWY_EXPORT(ResampleFloat);
+HWY_EXPORT(ResampleBytes);
+
+int reflect101(int i, int n) {
+  if (n == 1) return 0;
+  while (i < 0 || i >= n) i = i < 0 ? -i : 2 * n - i - 2;
+  return i;
+}
+
+void pyr_down(MapView src, MapSpan scratch, MapSpan dst) {
+  for (int y = 0; y < src.height; ++y)
+    HWY_DYNAMIC_DISPATCH(PyrDownRow)(src.row(y), src.width, scratch.row(y), dst.width);
+  for (int y = 0; y < dst.height; ++y) {
+    const float* rows[5];
+    for (int i = 0; i < 5; ++i) rows[i] = scratch.row(reflect101(2 * y + i - 2, src.height));
+    HWY_DYNAMIC_DISPATCH(PyrDownColumns)(rows, dst.row(y), dst.width);
+  }
+}
+
+namespace {
+
+using Taps = std::vector<std::pair<int, double>>;  // (source pixel, weight)
+
+// cv::INTER_AREA (computeResizeAreaTab): the source cells [i s, (i+1) s) covers, by overlap.
+Taps area_taps(int i, int in, double scale) {
+  const double start = i * scale, end = start + scale;
+  const double cell = std::min(scale, in - start);
+  const int last = std::min(static_cast<int>(std::floor(end)), in - 1);
+  const int first = std::min(static_cast<int>(std::ceil(start)), last);
+  Taps taps;
+  if (first - start > 1e-3) taps.emplace_back(first - 1, (first - start) / cell);
+  for (int s = first; s < last; ++s) taps.emplace_back(s, 1 / cell);
+  if (end - last > 1e-3) taps.emplace_back(last, std::min(std::min(end - last, 1.0), cell) / cell);
+  return taps;
+}
+
+// cv::INTER_LINEAR: between the two source pixel centres around (i + 0.5) s - 0.5, clamped.
+Taps linear_taps(int i, int in, double scale) {
+  const float f = static_cast<float>((i + 0.5) * scale - 0.5);
+  int s = static_cast<int>(std::floor(f));
+  float a = f - s;
+  if (s < 0) s = 0, a = 0;
+  if (s >= in - 1) s = in - 1, a = 0;
+  if (a == 0) return {{s, 1.0}};
+  return {{s, 1.0 - a}, {s + 1, a}};
+}
+
+ResampleAxis make_axis(int in, int out, int channels) {
+  std::vector<Taps> taps(out);
+  const double scale = static_cast<double>(in) / out;
+  for (int i = 0; i < out; ++i)
+    taps[i] = in == out  ? Taps{{i, 1.0}}
+              : in > out ? area_taps(i, in, scale)
+                         : linear_taps(i, in, scale);
+  ResampleAxis axis{in * channels, out * channels, 0, {}, {}};
+  for (const Taps& t : taps) axis.taps = std::max(axis.taps, static_cast<int>(t.size()));
+  const int n = axis.out_size;
+  axis.index.resize(static_cast<std::size_t>(axis.taps) * n);
+  axis.weight.resize(axis.index.size());
+  for (int i = 0; i < out; ++i)
+    for (int k = 0; k < axis.taps; ++k)
+      for (int c = 0; c < channels; ++c) {
+        const int e = k * n + i * channels + c;
+        const bool used = k < static_cast<int>(taps[i].size());
+        // Unused taps repeat the last source pixel with weight 0 (adding 0 changes nothing).
+        axis.index[e] = (used ? taps[i][k].first : taps[i].back().first) * channels + c;
+        axis.weight[e] = used ? static_cast<float>(taps[i][k].second) : 0.0f;
+      }
+  return axis;
+}
+
+}  // namespace
+
+Resampling make_resampling(int in_width, int in_height, int out_width, int out_height,
+                           int channels) {
+  return {make_axis(in_width, out_width, channels), make_axis(in_height, out_height, 1)};
+}
+
+void resample(MapView in, const Resampling& r, float* row_scratch, MapSpan out) {
+  HWY_DYNAMIC_DISPATCH(ResampleFloat)(in, r, row_scratch, out);
+}
+
+void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* row_scratch,
+              PlaneView<std::uint8_t> out) {
+  HWY_DYNAMIC_DISPATCH(ResampleBytes)(in, r, row_scratch, out);
+}
+
+}  // namespace trailswarm::kernels
+#endif  // HWY_ONCE

@@ -1,0 +1,164 @@
+// The resampling kernels against plain scalar references written here and, loosely, against the
+// OpenCV calls they replace (cv::pyrDown, cv::resize INTER_AREA / INTER_LINEAR).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "kernels/resample_kernels.hpp"
+#include "tests/test_maps.hpp"
+
+namespace trailswarm {
+namespace {
+
+double max_difference(const cv::Mat& a, const cv::Mat& b) {
+  cv::Mat da, db;
+  a.convertTo(da, CV_64F);
+  b.convertTo(db, CV_64F);
+  return cv::norm(da, db, cv::NORM_INF);
+}
+
+cv::Mat pyr_down(const cv::Mat& src) {
+  cv::Mat dst((src.rows + 1) / 2, (src.cols + 1) / 2, CV_32F), scratch(src.rows, dst.cols, CV_32F);
+  kernels::pyr_down(view(src), span(scratch), span(dst));
+  return dst;
+}
+
+// [1 4 6 4 1] in x, then in y, then / 256, with the kernel's order of operations: equal bits.
+cv::Mat reference_pyr_down(const cv::Mat& src) {
+  auto binomial = [](float a, float b, float c, float d, float e) {
+    return a + e + 4.0f * (b + d) + 6.0f * c;
+  };
+  const int w = src.cols, h = src.rows, dw = (w + 1) / 2, dh = (h + 1) / 2;
+  cv::Mat rows(h, dw, CV_32F), dst(dh, dw, CV_32F);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < dw; ++x) {
+      auto at = [&](int i) {
+        return src.at<float>(y, cv::borderInterpolate(2 * x + i, w, cv::BORDER_REFLECT_101));
+      };
+      rows.at<float>(y, x) = binomial(at(-2), at(-1), at(0), at(1), at(2));
+    }
+  for (int y = 0; y < dh; ++y)
+    for (int x = 0; x < dw; ++x) {
+      auto at = [&](int i) {
+        return rows.at<float>(cv::borderInterpolate(2 * y + i, h, cv::BORDER_REFLECT_101), x);
+      };
+      dst.at<float>(y, x) = binomial(at(-2), at(-1), at(0), at(1), at(2)) * (1.0f / 256);
+    }
+  return dst;
+}
+
+TEST(Resample, Reflect101MatchesOpenCv) {
+  for (int n = 1; n <= 6; ++n)
+    for (int i = -12; i < n + 12; ++i)
+      EXPECT_EQ(kernels::reflect101(i, n), cv::borderInterpolate(i, n, cv::BORDER_REFLECT_101))
+          << i << " in " << n;
+}
+
+TEST(Resample, PyrDownEqualsTheReferenceAndNearlyOpenCv) {
+  for (cv::Size size : {cv::Size(1, 1), cv::Size(2, 3), cv::Size(3, 2), cv::Size(5, 4),
+                        cv::Size(6, 7), cv::Size(37, 23), cv::Size(64, 48), cv::Size(53, 37)}) {
+    const cv::Mat src = testing_maps::noise(size.width, size.height, 7);
+    const cv::Mat ours = pyr_down(src);
+    EXPECT_EQ(testing_maps::count_different_bits(ours, reference_pyr_down(src)), 0) << size;
+    cv::Mat theirs;
+    cv::pyrDown(src, theirs, ours.size());
+    EXPECT_LT(max_difference(ours, theirs), 1e-6) << size;
+  }
+}
+
+// Per axis: the (source pixel, weight) pairs of output pixel i, straight from the definitions
+// (area: the overlap of pixel j with [i s, (i+1) s) over s; bilinear: pixel centres, edges
+// repeated).
+std::vector<std::pair<int, double>> reference_taps(int i, int in, int out) {
+  std::vector<std::pair<int, double>> taps;
+  const double s = static_cast<double>(in) / out;
+  if (in > out) {
+    for (int j = 0; j < in; ++j) {
+      const double overlap = std::min<double>(j + 1, (i + 1) * s) - std::max<double>(j, i * s);
+      if (overlap > 0) taps.emplace_back(j, overlap / s);
+    }
+  } else {
+    const double f = std::clamp((i + 0.5) * s - 0.5, 0.0, in - 1.0);
+    const int j = static_cast<int>(f);
+    taps.emplace_back(j, 1 - (f - j));
+    if (f > j) taps.emplace_back(j + 1, f - j);
+  }
+  return taps;
+}
+
+cv::Mat reference_resample(const cv::Mat& src, cv::Size size) {
+  const int channels = src.channels();
+  cv::Mat d;
+  src.convertTo(d, CV_64F);
+  cv::Mat out(size, CV_64FC(channels), cv::Scalar::all(0));
+  std::vector<std::vector<std::pair<int, double>>> columns;
+  for (int x = 0; x < size.width; ++x) columns.push_back(reference_taps(x, src.cols, size.width));
+  for (int y = 0; y < size.height; ++y)
+    for (const auto& [j, wy] : reference_taps(y, src.rows, size.height))
+      for (int x = 0; x < size.width; ++x)
+        for (const auto& [i, wx] : columns[x])
+          for (int c = 0; c < channels; ++c)
+            out.ptr<double>(y)[x * channels + c] += wy * wx * d.ptr<double>(j)[i * channels + c];
+  return out;
+}
+
+cv::Mat resample(const cv::Mat& src, cv::Size size) {
+  const int channels = src.channels();
+  const kernels::Resampling r =
+      kernels::make_resampling(src.cols, src.rows, size.width, size.height, channels);
+  std::vector<float> row(src.cols * channels);
+  cv::Mat out(size, src.type());
+  if (src.depth() == CV_32F)
+    kernels::resample(view(src), r, row.data(), span(out));
+  else
+    kernels::resample(byte_view(src), r, row.data(), byte_span(out));
+  return out;
+}
+
+struct Case {
+  cv::Size from, to;
+};
+// Integer and non-integer factors, odd and even sizes, growing, shrinking and mixed.
+const Case kCases[] = {{{20, 15}, {160, 120}}, {{21, 15}, {160, 121}}, {{160, 120}, {40, 30}},
+                       {{100, 75}, {40, 30}},  {{37, 23}, {16, 11}},   {{53, 37}, {53, 37}},
+                       {{50, 20}, {31, 45}},   {{3, 2}, {7, 5}}};
+
+TEST(Resample, FloatPlanesMatchTheReference) {
+  for (const Case& c : kCases) {
+    const cv::Mat src = testing_maps::noise(c.from.width, c.from.height, 11);
+    const cv::Mat ours = resample(src, c.to);
+    EXPECT_LT(max_difference(ours, reference_resample(src, c.to)), 2e-6) << c.from << c.to;
+    const bool shrinking = c.from.width >= c.to.width && c.from.height >= c.to.height;
+    const bool growing = c.from.width <= c.to.width && c.from.height <= c.to.height;
+    if (!shrinking && !growing) continue;  // OpenCV has no per-axis choice
+    cv::Mat theirs;
+    cv::resize(src, theirs, c.to, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+    EXPECT_LT(max_difference(ours, theirs), 1e-5) << c.from << c.to;
+  }
+}
+
+TEST(Resample, BgrImagesMatchTheReferenceRounded) {
+  const Case frames[] = {{{1280, 720}, {640, 480}}, {{333, 250}, {160, 120}},
+                         {{640, 480}, {160, 120}},  {{320, 240}, {640, 480}},
+                         {{1000, 300}, {640, 480}}, {{17, 9}, {5, 4}}};
+  for (const Case& c : frames) {
+    const cv::Mat src = testing_maps::textured_bgr(c.from.width, c.from.height, 5);
+    const cv::Mat ours = resample(src, c.to);
+    cv::Mat reference;
+    reference_resample(src, c.to).convertTo(reference, CV_8UC3);  // rounded, saturated
+    EXPECT_LE(max_difference(ours, reference), 1.0) << c.from << c.to;
+    const bool shrinking = c.from.width >= c.to.width && c.from.height >= c.to.height;
+    const bool growing = c.from.width <= c.to.width && c.from.height <= c.to.height;
+    if (!shrinking && !growing) continue;
+    cv::Mat theirs;
+    cv::resize(src, theirs, c.to, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
+    EXPECT_LE(max_difference(ours, theirs), 1.0) << c.from << c.to;
+  }
+}
+
+}  // namespace
+}  // namespace trailswarm
