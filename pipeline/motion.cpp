@@ -1,13 +1,35 @@
 #include "pipeline/motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 
-#include <opencv2/calib3d.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/video/tracking.hpp>
+#include <Eigen/Dense>
+
+#include "core/rng.hpp"
 
 namespace trailswarm {
 namespace {
+
+// Lucas-Kanade: iterations per level, the step (pixels) below which they stop, and the smallest
+// eigenvalue of the window's structure tensor per pixel ((grey levels / pixel)^2) below which the
+// window is too flat to track (OpenCV's minEigThreshold 1e-4 in these units).
+constexpr int kMaxIterations = 20;
+constexpr float kConvergence = 0.01f;
+constexpr float kMinStructure = 0.1f;
+// Corners keep their Lucas-Kanade window inside the image, and so must tracked points: a window
+// over the edge reads the replicated border, which does not move with the scene and pulls the
+// track towards zero motion (on the YCOR sway frames a 2-pixel margin doubled the error).
+constexpr int kCornerMargin = MotionEstimator::kWindowRadius + 1;
+// RANSAC: the probability of drawing one all-inlier sample, the iteration cap, and the seed of
+// its Philox stream (its own, so it never repeats the swarm's draws).
+constexpr double kConfidence = 0.995;
+constexpr int kMaxRansacIterations = 2000;
+constexpr std::uint64_t kRansacSeed = 0x6d6f74696f6eull;  // "motion"
+// Sample triangles with a smaller area (normalised coordinates) are collinear.
+constexpr double kCollinear = 1e-4;
+
+// A window at a point inside the image (or a pyramid tap) never reads past the padding.
+static_assert(PaddedPlane::kBorder >= MotionEstimator::kWindowRadius + 2);
 
 cv::Matx33d scaling(double sx, double sy) {
   // Maps pixel centres: x' + 0.5 = sx (x + 0.5).
@@ -25,62 +47,496 @@ bool plausible(const cv::Matx33d& h, cv::Size size) {
   return perspective < 0.2;
 }
 
+// Area (box) downsampling along one axis, as cv::INTER_AREA: target pixel t averages source
+// [t s, (t + 1) s), s = source / target, each source pixel weighted by its overlap.
+std::vector<AreaTap> area_taps(int source, int target) {
+  std::vector<AreaTap> taps;
+  const double scale = static_cast<double>(source) / target;
+  for (int t = 0; t < target; ++t) {
+    const double begin = t * scale, end = std::min<double>(source, (t + 1) * scale);
+    for (int s = static_cast<int>(begin); s < end; ++s) {
+      const double overlap = std::min<double>(s + 1, end) - std::max<double>(s, begin);
+      if (overlap > 1e-9) taps.push_back({s, t, static_cast<float>(overlap / scale)});
+    }
+  }
+  return taps;
+}
+
+// Sobel derivatives divided by 8, i.e. grey levels per pixel.
+void sobel(MotionEstimator::Level& level) {
+  const PaddedPlane& image = level.image;
+  for (int y = 0; y < image.height(); ++y) {
+    const float *up = image.row(y - 1), *mid = image.row(y), *down = image.row(y + 1);
+    float *dx = level.dx.row(y), *dy = level.dy.row(y);
+    for (int x = 0; x < image.width(); ++x) {
+      dx[x] = 0.125f * ((up[x + 1] - up[x - 1]) + 2.0f * (mid[x + 1] - mid[x - 1]) +
+                        (down[x + 1] - down[x - 1]));
+      dy[x] = 0.125f *
+              ((down[x - 1] - up[x - 1]) + 2.0f * (down[x] - up[x]) + (down[x + 1] - up[x + 1]));
+    }
+  }
+  level.dx.replicate_border();
+  level.dy.replicate_border();
+}
+
+// Halves `source` into `target` with the 5-tap binomial filter [1 4 6 4 1] / 16 (as cv::pyrDown):
+// target pixel x sits on source pixel 2x. `rows` holds the horizontally filtered source rows.
+void reduce(const PaddedPlane& source, PaddedPlane& target, std::vector<float>& rows) {
+  const int w = target.width();
+  for (int y = -2; y < source.height() + 2; ++y) {
+    const float* s = source.row(y);
+    float* r = rows.data() + static_cast<std::ptrdiff_t>(y + 2) * w;
+    for (int x = 0; x < w; ++x) {
+      const float* c = s + 2 * x;
+      r[x] = (c[-2] + c[2]) + 4.0f * (c[-1] + c[1]) + 6.0f * c[0];
+    }
+  }
+  for (int y = 0; y < target.height(); ++y) {
+    const float* r = rows.data() + static_cast<std::ptrdiff_t>(2 * y) * w;  // source row 2y - 2
+    float* t = target.row(y);
+    for (int x = 0; x < w; ++x)
+      t[x] = (1.0f / 256.0f) *
+             ((r[x] + r[x + 4 * w]) + 4.0f * (r[x + w] + r[x + 3 * w]) + 6.0f * r[x + 2 * w]);
+  }
+  target.replicate_border();
+}
+
+// Bilinear weights of a point's fractional part; every pixel of a window at integer offsets from
+// the point shares them.
+struct Bilinear {
+  int x, y;
+  float w00, w10, w01, w11;
+  explicit Bilinear(cv::Point2f p)
+      : x(static_cast<int>(std::floor(p.x))), y(static_cast<int>(std::floor(p.y))) {
+    const float fx = p.x - x, fy = p.y - y;
+    w00 = (1 - fx) * (1 - fy);
+    w10 = fx * (1 - fy);
+    w01 = (1 - fx) * fy;
+    w11 = fx * fy;
+  }
+  // The window row j (offsets -r..r) of `plane` around the point, into out[0, 2r + 1).
+  void sample_row(const PaddedPlane& plane, int j, float* out) const {
+    constexpr int r = MotionEstimator::kWindowRadius;
+    const float* a = plane.row(y + j) + x - r;
+    const float* b = plane.row(y + j + 1) + x - r;
+    for (int i = 0; i < MotionEstimator::kWindowSide; ++i)
+      out[i] = (w00 * a[i] + w10 * a[i + 1]) + (w01 * b[i] + w11 * b[i + 1]);
+  }
+};
+
+bool inside(cv::Point2f p, const PaddedPlane& plane, float margin = 0) {
+  return p.x >= margin && p.y >= margin && p.x <= plane.width() - 1 - margin &&
+         p.y <= plane.height() - 1 - margin;
+}
+
+// Smaller eigenvalue of the symmetric 2x2 matrix [xx xy; xy yy].
+template <typename T>
+T min_eigenvalue(T xx, T xy, T yy) {
+  const T half_difference = T(0.5) * (xx - yy);
+  return T(0.5) * (xx + yy) - std::sqrt(half_difference * half_difference + xy * xy);
+}
+
+// Hartley normalisation: centroid to the origin, mean distance from it sqrt(2).
+struct HartleyNormalisation {
+  cv::Point2d centre;
+  double scale = 1;
+  cv::Matx33d forward() const {
+    return {scale, 0, -scale * centre.x, 0, scale, -scale * centre.y, 0, 0, 1};
+  }
+  cv::Matx33d inverse() const { return {1 / scale, 0, centre.x, 0, 1 / scale, centre.y, 0, 0, 1}; }
+};
+
+HartleyNormalisation normalise(std::span<const cv::Point2f> points, std::vector<cv::Point2d>& out) {
+  HartleyNormalisation n;
+  for (cv::Point2f p : points) n.centre += cv::Point2d(p);
+  n.centre *= 1.0 / points.size();
+  double distance = 0;
+  for (cv::Point2f p : points) distance += cv::norm(cv::Point2d(p) - n.centre);
+  distance /= points.size();
+  if (distance > 1e-9) n.scale = std::sqrt(2.0) / distance;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    out[i] = (cv::Point2d(points[i]) - n.centre) * n.scale;
+  return n;
+}
+
+double cross(cv::Point2d a, cv::Point2d b, cv::Point2d c) {
+  return (b - a).cross(c - a);
+}
+
+// The homography through four pairs, h33 = 1 (the points are normalised, so h33 is far from 0
+// for any plausible motion). False for a degenerate sample: three points collinear, or a triangle
+// whose orientation flips (no camera motion mirrors the image).
+bool minimal_homography(const cv::Point2d* from, const cv::Point2d* to,
+                        const std::array<int, 4>& sample, cv::Matx33d& h) {
+  constexpr int kTriangles[4][3] = {{0, 1, 2}, {0, 1, 3}, {0, 2, 3}, {1, 2, 3}};
+  for (const auto& t : kTriangles) {
+    const double a = cross(from[sample[t[0]]], from[sample[t[1]]], from[sample[t[2]]]);
+    const double b = cross(to[sample[t[0]]], to[sample[t[1]]], to[sample[t[2]]]);
+    if (std::fabs(a) < kCollinear || std::fabs(b) < kCollinear || (a > 0) != (b > 0)) return false;
+  }
+  Eigen::Matrix<double, 8, 8> a;
+  Eigen::Matrix<double, 8, 1> b;
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d p = from[sample[k]], q = to[sample[k]];
+    a.row(2 * k) << p.x, p.y, 1, 0, 0, 0, -q.x * p.x, -q.x * p.y;
+    a.row(2 * k + 1) << 0, 0, 0, p.x, p.y, 1, -q.y * p.x, -q.y * p.y;
+    b(2 * k) = q.x;
+    b(2 * k + 1) = q.y;
+  }
+  const Eigen::Matrix<double, 8, 1> x = a.partialPivLu().solve(b);
+  if (!x.allFinite()) return false;
+  h = {x(0), x(1), x(2), x(3), x(4), x(5), x(6), x(7), 1};
+  return true;
+}
+
+// RANSAC iterations for `confidence` of one all-inlier sample at this inlier ratio.
+int iterations_needed(int inliers, int count) {
+  const double all_inliers = std::pow(static_cast<double>(inliers) / count, 4);
+  if (all_inliers >= 1) return 1;
+  const double needed = std::log(1 - kConfidence) / std::log(1 - all_inliers);
+  return needed < kMaxRansacIterations ? static_cast<int>(std::ceil(needed)) : kMaxRansacIterations;
+}
+
 }  // namespace
 
+PaddedPlane::PaddedPlane(int width, int height)
+    : width_(width),
+      height_(height),
+      stride_(width + 2 * kBorder),
+      pixels_(static_cast<std::size_t>(stride_) * (height + 2 * kBorder), 0.0f) {}
+
+void PaddedPlane::replicate_border() {
+  for (int y = 0; y < height_; ++y) {
+    float* r = row(y);
+    std::fill(r - kBorder, r, r[0]);
+    std::fill(r + width_, r + width_ + kBorder, r[width_ - 1]);
+  }
+  for (int y = 1; y <= kBorder; ++y) {
+    std::copy_n(row(0) - kBorder, stride_, row(-y) - kBorder);
+    std::copy_n(row(height_ - 1) - kBorder, stride_, row(height_ - 1 + y) - kBorder);
+  }
+}
+
 MotionEstimator::MotionEstimator(const Config& config) : params_(config.motion) {
-  const cv::Size processing(config.frame.processing_width, config.frame.processing_height);
-  grey_size_ =
-      cv::Size(std::max(16, static_cast<int>(std::lround(processing.width * params_.scale))),
-               std::max(16, static_cast<int>(std::lround(processing.height * params_.scale))));
-  to_processing_ = {static_cast<double>(processing.width) / grey_size_.width,
-                    static_cast<double>(processing.height) / grey_size_.height};
+  processing_size_ = {config.frame.processing_width, config.frame.processing_height};
+  grey_size_ = cv::Size(
+      std::max(16, static_cast<int>(std::lround(processing_size_.width * params_.scale))),
+      std::max(16, static_cast<int>(std::lround(processing_size_.height * params_.scale))));
+  to_processing_ = {static_cast<double>(processing_size_.width) / grey_size_.width,
+                    static_cast<double>(processing_size_.height) / grey_size_.height};
+  column_taps_ = area_taps(processing_size_.width, grey_size_.width);
+  row_taps_ = area_taps(processing_size_.height, grey_size_.height);
+  row_sum_.resize(3 * processing_size_.width);
+  for (Pyramid& pyramid : pyramids_) pyramid = make_pyramid(grey_size_);
+  half_rows_.resize(static_cast<std::size_t>(grey_size_.height + 4) * ((grey_size_.width + 1) / 2));
+  corner_score_.resize(grey_size_.area());
+  candidates_.resize(grey_size_.area());
+  const std::size_t n = params_.max_corners;
+  for (auto* points : {&corners_, &tracked_, &from_, &to_}) points->resize(n);
+  for (auto* points : {&normalised_from_, &normalised_to_}) points->resize(n);
+  for (auto* mask : {&found_, &inlier_, &best_inlier_}) mask->resize(n);
+}
+
+MotionEstimator::Pyramid MotionEstimator::make_pyramid(cv::Size size) {
+  Pyramid pyramid;
+  for (Level& level : pyramid) {
+    level = {PaddedPlane(size.width, size.height), PaddedPlane(size.width, size.height),
+             PaddedPlane(size.width, size.height)};
+    size = {(size.width + 1) / 2, (size.height + 1) / 2};
+  }
+  return pyramid;
 }
 
 void MotionEstimator::reset() {
   has_previous_ = false;
+  frames_since_reset_ = 0;
 }
 
 MotionEstimate MotionEstimator::estimate(const cv::Mat& bgr) {
-  MotionEstimate result;
-  if (!params_.enabled) return result;
-  cv::resize(bgr, small_, grey_size_, 0, 0, cv::INTER_AREA);
-  cv::cvtColor(small_, grey_, cv::COLOR_BGR2GRAY);
-  if (!has_previous_) {
-    cv::swap(grey_, previous_grey_);
-    has_previous_ = true;
-    return result;
-  }
-  result.ok = false;
-  cv::goodFeaturesToTrack(previous_grey_, corners_, params_.max_corners, params_.corner_quality,
-                          params_.corner_min_distance);
-  if (static_cast<int>(corners_.size()) >= params_.min_inliers) {
-    cv::calcOpticalFlowPyrLK(previous_grey_, grey_, corners_, tracked_, status_, error_);
-    from_.clear();
-    to_.clear();
-    for (std::size_t i = 0; i < corners_.size(); ++i) {
-      if (!status_[i]) continue;
-      from_.push_back(corners_[i]);
-      to_.push_back(tracked_[i]);
+  if (!params_.enabled) return {};
+  const int current = 1 - previous_;
+  build_pyramid(bgr, pyramids_[current]);
+  const MotionEstimate result =
+      has_previous_ ? measure(pyramids_[previous_], pyramids_[current]) : MotionEstimate{};
+  previous_ = current;
+  has_previous_ = true;
+  ++frames_since_reset_;
+  return result;
+}
+
+MotionEstimate MotionEstimator::measure(const Pyramid& previous, const Pyramid& current) {
+  const MotionEstimate failure{cv::Matx33d::eye(), false, 0};
+  const int corners = detect_corners(previous, corners_);
+  if (corners < params_.min_inliers) return failure;
+  track(previous, current, std::span(corners_).first(corners), tracked_, found_);
+  int tracked = 0;
+  for (int i = 0; i < corners; ++i)
+    if (found_[i]) {
+      from_[tracked] = corners_[i];
+      to_[tracked] = tracked_[i];
+      ++tracked;
     }
-    if (static_cast<int>(from_.size()) >= params_.min_inliers) {
-      const double threshold = params_.ransac_threshold / to_processing_.x;
-      const cv::Mat h = cv::findHomography(from_, to_, cv::RANSAC, threshold, status_);
-      int inliers = 0;
-      for (std::uint8_t s : status_) inliers += s != 0;
-      if (!h.empty() && inliers >= params_.min_inliers) {
-        const cv::Point2d k = to_processing_;
-        const cv::Matx33d up = scaling(k.x, k.y), down = scaling(1 / k.x, 1 / k.y);
-        const cv::Matx33d candidate = up * cv::Matx33d(h) * down;
-        if (plausible(candidate, bgr.size())) {
-          result.homography = candidate;
-          result.ok = true;
-          result.inliers = inliers;
+  if (tracked < params_.min_inliers) return failure;
+  cv::Matx33d h;
+  const int inliers =
+      fit_homography(std::span(from_).first(tracked), std::span(to_).first(tracked),
+                     params_.ransac_threshold / to_processing_.x, frames_since_reset_, h, inlier_);
+  if (inliers < params_.min_inliers) return failure;
+  const cv::Point2d k = to_processing_;
+  const cv::Matx33d candidate = scaling(k.x, k.y) * h * scaling(1 / k.x, 1 / k.y);
+  if (!plausible(candidate, processing_size_)) return failure;
+  return {candidate, true, inliers};
+}
+
+void MotionEstimator::build_pyramid(const cv::Mat& bgr, Pyramid& pyramid) {
+  CV_Assert(bgr.type() == CV_8UC3 && bgr.size() == processing_size_ &&
+            pyramid[0].image.width() == grey_size_.width &&
+            pyramid[0].image.height() == grey_size_.height);
+  PaddedPlane& grey = pyramid[0].image;
+  float* sum = row_sum_.data();
+  const int channels = 3 * processing_size_.width;
+  auto tap = row_taps_.begin();
+  for (int y = 0; y < grey.height(); ++y) {
+    // The area sum of the BGR rows under grey row y first (contiguous, vectorises) ...
+    std::fill(sum, sum + channels, 0.0f);
+    for (; tap != row_taps_.end() && tap->target == y; ++tap) {
+      const std::uint8_t* source = bgr.ptr<std::uint8_t>(tap->source);
+      const float weight = tap->weight;
+      for (int i = 0; i < channels; ++i) sum[i] += weight * source[i];
+    }
+    // ... then along the row, converting to grey with cv::COLOR_BGR2GRAY's weights.
+    float* out = grey.row(y);
+    std::fill(out, out + grey.width(), 0.0f);
+    for (const AreaTap& c : column_taps_) {
+      const float* p = sum + 3 * c.source;
+      out[c.target] += c.weight * (0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2]);
+    }
+  }
+  grey.replicate_border();
+  sobel(pyramid[0]);
+  for (int l = 1; l < kLevels; ++l) {
+    reduce(pyramid[l - 1].image, pyramid[l].image, half_rows_);
+    sobel(pyramid[l]);
+  }
+}
+
+int MotionEstimator::detect_corners(const Pyramid& pyramid, std::span<cv::Point2f> corners) {
+  const Level& level = pyramid[0];
+  const int w = level.image.width(), h = level.image.height();
+  // Shi-Tomasi: the smaller eigenvalue of the structure tensor summed over a 3x3 block.
+  float best = 0;
+  for (int y = kCornerMargin; y < h - kCornerMargin; ++y) {
+    float* score = corner_score_.data() + y * w;
+    for (int x = kCornerMargin; x < w - kCornerMargin; ++x) {
+      float xx = 0, xy = 0, yy = 0;
+      for (int j = -1; j <= 1; ++j) {
+        const float *dx = level.dx.row(y + j) + x, *dy = level.dy.row(y + j) + x;
+        for (int i = -1; i <= 1; ++i) {
+          xx += dx[i] * dx[i];
+          xy += dx[i] * dy[i];
+          yy += dy[i] * dy[i];
         }
       }
+      score[x] = min_eigenvalue(xx, xy, yy);
+      best = std::max(best, score[x]);
     }
   }
-  cv::swap(grey_, previous_grey_);
-  return result;
+  // Candidates: 3x3 local maxima above the quality level, relative to the best corner.
+  const float threshold = params_.corner_quality * best;
+  int n = 0;
+  for (int y = kCornerMargin; y < h - kCornerMargin; ++y)
+    for (int x = kCornerMargin; x < w - kCornerMargin; ++x) {
+      const float* s = corner_score_.data() + y * w + x;
+      if (!(*s > threshold)) continue;
+      // The margin's scores stay 0 (from construction): they never beat a candidate.
+      bool maximum = true;
+      for (int j = -1; j <= 1; ++j)
+        for (int i = -1; i <= 1; ++i) maximum = maximum && !(s[j * w + i] > *s);
+      if (maximum) candidates_[n++] = {*s, y * w + x};
+    }
+  // Strongest first; equal scores in raster order, so the selection is deterministic.
+  std::sort(candidates_.begin(), candidates_.begin() + n,
+            [](const Candidate& a, const Candidate& b) {
+              return a.score > b.score || (a.score == b.score && a.index < b.index);
+            });
+  // Greedy minimum distance: a candidate too close to a stronger accepted corner is dropped.
+  const float min_distance2 = params_.corner_min_distance * params_.corner_min_distance;
+  const int capacity = std::min<int>(params_.max_corners, static_cast<int>(corners.size()));
+  int count = 0;
+  for (int c = 0; c < n && count < capacity; ++c) {
+    const cv::Point2f p(static_cast<float>(candidates_[c].index % w),
+                        static_cast<float>(candidates_[c].index / w));
+    bool far = true;
+    for (int k = 0; k < count && far; ++k) {
+      const cv::Point2f d = p - corners[k];
+      far = d.dot(d) >= min_distance2;
+    }
+    if (far) corners[count++] = p;
+  }
+  return count;
+}
+
+void MotionEstimator::track(const Pyramid& from, const Pyramid& to,
+                            std::span<const cv::Point2f> corners, std::span<cv::Point2f> tracked,
+                            std::span<std::uint8_t> found) {
+  for (std::size_t i = 0; i < corners.size(); ++i)
+    found[i] = track_point(from, to, corners[i], tracked[i]);
+}
+
+// Pyramidal Lucas-Kanade (Bouguet): at each level, from the coarsest, Gauss-Newton steps on the
+// displacement d minimise the window's sum of (J(p + d + w) - I(p + w))^2, with the previous
+// frame's gradients standing in for the current frame's; the result seeds the next finer level.
+bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Point2f corner,
+                                  cv::Point2f& tracked) {
+  constexpr int r = kWindowRadius, side = kWindowSide;
+  cv::Point2f d(0, 0);
+  for (int l = kLevels - 1; l >= 0; --l) {
+    if (l < kLevels - 1) d *= 2.0f;
+    const cv::Point2f p = corner * (1.0f / static_cast<float>(1 << l));
+    const Level& template_level = from[l];
+    const PaddedPlane& target = to[l].image;
+    // The template window and its gradients: fixed for the level.
+    const Bilinear at_p(p);
+    float xx = 0, xy = 0, yy = 0;
+    for (int j = -r; j <= r; ++j) {
+      float* t = window_.data() + (j + r) * side;
+      float* tx = window_dx_.data() + (j + r) * side;
+      float* ty = window_dy_.data() + (j + r) * side;
+      at_p.sample_row(template_level.image, j, t);
+      at_p.sample_row(template_level.dx, j, tx);
+      at_p.sample_row(template_level.dy, j, ty);
+      for (int i = 0; i < side; ++i) {
+        xx += tx[i] * tx[i];
+        xy += tx[i] * ty[i];
+        yy += ty[i] * ty[i];
+      }
+    }
+    const float det = xx * yy - xy * xy;
+    // Too little structure to fix both directions: coarse levels keep the guess, the finest
+    // loses the point.
+    if (min_eigenvalue(xx, xy, yy) < kMinStructure * side * side || !(det > 0)) {
+      if (l == 0) return false;
+      continue;
+    }
+    bool converged = false;
+    cv::Point2f previous_step(0, 0);
+    std::array<float, side> row;
+    for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
+      const cv::Point2f q = p + d;
+      if (!inside(q, target)) {
+        if (l == 0) return false;
+        break;
+      }
+      const Bilinear at_q(q);
+      float bx = 0, by = 0;
+      for (int j = -r; j <= r; ++j) {
+        at_q.sample_row(target, j, row.data());
+        const int k = (j + r) * side;
+        for (int i = 0; i < side; ++i) {
+          const float e = window_[k + i] - row[i];
+          bx += e * window_dx_[k + i];
+          by += e * window_dy_[k + i];
+        }
+      }
+      const cv::Point2f step((yy * bx - xy * by) / det, (xx * by - xy * bx) / det);
+      d += step;
+      converged = step.dot(step) < kConvergence * kConvergence;
+      // Oscillating between two positions: settle in the middle.
+      const cv::Point2f swing = step + previous_step;
+      if (!converged && iteration > 0 && swing.dot(swing) < kConvergence * kConvergence) {
+        d -= 0.5f * step;
+        converged = true;
+      }
+      previous_step = step;
+    }
+    if (l == 0) {
+      if (!converged) return false;
+      tracked = corner + d;
+      return inside(tracked, target, r);
+    }
+  }
+  return false;  // not reached: level 0 returns
+}
+
+int MotionEstimator::fit_homography(std::span<const cv::Point2f> from,
+                                    std::span<const cv::Point2f> to, double threshold,
+                                    std::uint32_t sample_stream, cv::Matx33d& homography,
+                                    std::span<std::uint8_t> inlier) {
+  CV_Assert(from.size() == to.size() && from.size() <= normalised_from_.size() &&
+            inlier.size() >= from.size());
+  const int n = static_cast<int>(from.size());
+  if (n < 4) return 0;
+  // Everything below runs on normalised points (well conditioned); the threshold follows the
+  // target points' scale.
+  const HartleyNormalisation from_n = normalise(from, normalised_from_);
+  const HartleyNormalisation to_n = normalise(to, normalised_to_);
+  const double t = threshold * to_n.scale;
+
+  RngStream rng(kRansacSeed, sample_stream, Feature::kIntensity, 0);
+  cv::Matx33d best;
+  int best_count = 0, iterations = kMaxRansacIterations;
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    std::array<int, 4> sample;
+    for (int k = 0; k < 4; ++k) do
+        sample[k] = rng.below(n);
+      while (std::find(sample.begin(), sample.begin() + k, sample[k]) != sample.begin() + k);
+    cv::Matx33d h;
+    if (!minimal_homography(normalised_from_.data(), normalised_to_.data(), sample, h)) continue;
+    const int count = classify(h, n, t, inlier_);
+    if (count > best_count) {
+      best_count = count;
+      best = h;
+      iterations = std::min(iterations, iterations_needed(count, n));
+    }
+  }
+  if (best_count < 4) return 0;
+  // Least-squares refits on the inliers, kept while they do not lose inliers.
+  best_count = classify(best, n, t, best_inlier_);
+  for (int round = 0; round < 2; ++round) {
+    const cv::Matx33d h = refit(n, best_inlier_);
+    const int count = classify(h, n, t, inlier_);
+    if (count < best_count) break;
+    best = h;
+    best_count = count;
+    std::swap(inlier_, best_inlier_);
+  }
+  const cv::Matx33d h = to_n.inverse() * best * from_n.forward();
+  if (!(std::fabs(h(2, 2)) > 1e-12)) return 0;
+  homography = h * (1 / h(2, 2));
+  std::copy_n(best_inlier_.begin(), n, inlier.begin());
+  return best_count;
+}
+
+int MotionEstimator::classify(const cv::Matx33d& h, int count, double threshold,
+                              std::vector<std::uint8_t>& inlier) const {
+  int inliers = 0;
+  for (int i = 0; i < count; ++i) {
+    const cv::Point2d p = normalised_from_[i], q = normalised_to_[i];
+    const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
+    const double u = (h(0, 0) * p.x + h(0, 1) * p.y + h(0, 2)) / w - q.x;
+    const double v = (h(1, 0) * p.x + h(1, 1) * p.y + h(1, 2)) / w - q.y;
+    inlier[i] = u * u + v * v <= threshold * threshold;  // false for w = 0 (NaN)
+    inliers += inlier[i];
+  }
+  return inliers;
+}
+
+// Direct linear transform: the unit vector h minimising |A h| over the pairs' equations, the
+// eigenvector of A^T A with the smallest eigenvalue.
+cv::Matx33d MotionEstimator::refit(int count, const std::vector<std::uint8_t>& inlier) const {
+  Eigen::Matrix<double, 9, 9> normal = Eigen::Matrix<double, 9, 9>::Zero();
+  for (int i = 0; i < count; ++i) {
+    if (!inlier[i]) continue;
+    const cv::Point2d p = normalised_from_[i], q = normalised_to_[i];
+    Eigen::Matrix<double, 9, 1> a, b;
+    a << p.x, p.y, 1, 0, 0, 0, -q.x * p.x, -q.x * p.y, -q.x;
+    b << 0, 0, 0, p.x, p.y, 1, -q.y * p.x, -q.y * p.y, -q.y;
+    normal.noalias() += a * a.transpose();
+    normal.noalias() += b * b.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> solver(normal);
+  const Eigen::Matrix<double, 9, 1> h = solver.eigenvectors().col(0);
+  return {h(0), h(1), h(2), h(3), h(4), h(5), h(6), h(7), h(8)};
 }
 
 cv::Matx33d to_map_coordinates(const cv::Matx33d& h, cv::Size processing, cv::Size map) {

@@ -2,13 +2,80 @@
 // homography, its failure mode, and its conversion to map coordinates.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/motion.hpp"
 #include "tests/test_maps.hpp"
+
+// Counts every heap allocation while `counting` is set: this executable's malloc family
+// replaces glibc's (for the libraries too) and forwards to it. Not under a sanitizer, which
+// brings its own allocator.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TRAILSWARM_COUNTS_ALLOCATIONS 0
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define TRAILSWARM_COUNTS_ALLOCATIONS 0
+#endif
+#endif
+#ifndef TRAILSWARM_COUNTS_ALLOCATIONS
+#define TRAILSWARM_COUNTS_ALLOCATIONS 1
+#endif
+
+namespace {
+std::atomic<bool> counting = false;
+std::atomic<long> allocations = 0;
+void count_allocation() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
+}
+}  // namespace
+
+#if TRAILSWARM_COUNTS_ALLOCATIONS
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+void __libc_free(void* p);
+
+void* malloc(std::size_t size) noexcept {
+  count_allocation();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  count_allocation();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  count_allocation();
+  void* p = __libc_memalign(alignment, size);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void free(void* p) noexcept {
+  __libc_free(p);
+}
+}
+#endif
 
 namespace trailswarm {
 namespace {
@@ -66,7 +133,7 @@ TEST(MotionEstimator, RecoversASubpixelTranslation) {
   const MotionEstimate m = estimate_pair(frame, moved(frame, truth));
   ASSERT_TRUE(m.ok);
   EXPECT_GE(m.inliers, Config{}.motion.min_inliers);
-  EXPECT_LT(max_grid_error(m.homography, truth), 0.5) << cv::Mat(m.homography);
+  EXPECT_LT(max_grid_error(m.homography, truth), 0.2) << cv::Mat(m.homography);
 }
 
 TEST(MotionEstimator, RecoversARotationAboutTheCentrePlusAShift) {
@@ -74,7 +141,7 @@ TEST(MotionEstimator, RecoversARotationAboutTheCentrePlusAShift) {
   const cv::Matx33d truth = rotation_about_centre(2.0, 5.0, 3.0);
   const MotionEstimate m = estimate_pair(frame, moved(frame, truth));
   ASSERT_TRUE(m.ok);
-  EXPECT_LT(max_grid_error(m.homography, truth), 0.5) << cv::Mat(m.homography);
+  EXPECT_LT(max_grid_error(m.homography, truth), 0.3) << cv::Mat(m.homography);
   // Not the identity: the estimate really moved points.
   EXPECT_GT(max_grid_error(m.homography, cv::Matx33d::eye()), 5.0);
 }
@@ -88,7 +155,7 @@ TEST(MotionEstimator, FirstFrameAfterResetIsTheIdentity) {
   EXPECT_EQ(m.homography, cv::Matx33d::eye());
   m = estimator.estimate(next);
   ASSERT_TRUE(m.ok);
-  EXPECT_NEAR(m.homography(0, 2), 6.0, 0.5);
+  EXPECT_NEAR(m.homography(0, 2), 6.0, 0.1);
   estimator.reset();
   m = estimator.estimate(next);
   EXPECT_TRUE(m.ok);
@@ -96,7 +163,7 @@ TEST(MotionEstimator, FirstFrameAfterResetIsTheIdentity) {
   // And the frame after that is measured against `next`, not against `frame`.
   m = estimator.estimate(moved(next, translation(0, 5)));
   ASSERT_TRUE(m.ok);
-  EXPECT_LT(max_grid_error(m.homography, translation(0, 5)), 0.5);
+  EXPECT_LT(max_grid_error(m.homography, translation(0, 5)), 0.2);
 }
 
 TEST(MotionEstimator, FeaturelessFramesReportFailureAndTheIdentity) {
@@ -118,6 +185,205 @@ TEST(MotionEstimator, DisabledAlwaysReportsTheIdentity) {
   const MotionEstimate m = estimator.estimate(moved(frame, translation(9, 9)));
   EXPECT_TRUE(m.ok);
   EXPECT_EQ(m.homography, cv::Matx33d::eye());
+}
+
+TEST(MotionEstimator, RecoversALargeShiftThroughThePyramid) {
+  const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 25);
+  const cv::Matx33d truth = translation(-38.0, 26.5);  // about 10 grey pixels per axis
+  const MotionEstimate m = estimate_pair(frame, moved(frame, truth));
+  ASSERT_TRUE(m.ok);
+  EXPECT_LT(max_grid_error(m.homography, truth), 0.2) << cv::Mat(m.homography);
+}
+
+TEST(MotionEstimator, IsDeterministic) {
+  const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 26);
+  const cv::Mat next = moved(frame, rotation_about_centre(-1.5, 3.0, -2.0));
+  const MotionEstimate a = estimate_pair(frame, next), b = estimate_pair(frame, next);
+  EXPECT_EQ(a.homography, b.homography);
+  EXPECT_EQ(a.inliers, b.inliers);
+}
+
+TEST(MotionEstimator, EstimateDoesNotAllocateInSteadyState) {
+  if (!TRAILSWARM_COUNTS_ALLOCATIONS) GTEST_SKIP() << "the sanitizer owns malloc";
+  const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 27);
+  const cv::Mat next = moved(frame, rotation_about_centre(1.0, 4.0, 2.0));
+  const cv::Mat flat(kH, kW, CV_8UC3, cv::Scalar(90, 120, 150));
+  MotionEstimator estimator{Config{}};
+  estimator.estimate(frame);
+  estimator.estimate(next);
+  allocations = 0;
+  counting = true;
+  int ok = 0;
+  for (const cv::Mat* f : {&frame, &next, &frame, &flat, &next, &frame})
+    ok += estimator.estimate(*f).ok;
+  counting = false;
+  EXPECT_EQ(allocations.load(), 0);
+  // The counter sees OpenCV's allocations, for one.
+  counting = true;
+  const cv::Mat probe(8, 8, CV_8U);
+  counting = false;
+  EXPECT_GT(allocations.load(), 0);
+  EXPECT_EQ(ok, 4);  // the flat frame fails, and so does the frame after it
+}
+
+// Grey-frame corners of white squares on black, every corner of a square on a multiple of 4
+// processing pixels so that the quarter-scale grey image has them on whole pixels, and all of
+// them far enough from the edge for a Lucas-Kanade window.
+struct Squares {
+  cv::Mat bgr = cv::Mat(kH, kW, CV_8UC3, cv::Scalar::all(0));
+  std::vector<cv::Point2f> corners;  // grey pixels: the pixel just inside each corner
+  Squares() {
+    for (int gy = 12; gy + 20 < kH / 4; gy += 30)
+      for (int gx = 12; gx + 20 < kW / 4; gx += 30) {
+        cv::rectangle(bgr, cv::Rect(4 * gx, 4 * gy, 40, 40), cv::Scalar::all(255), cv::FILLED);
+        for (int dy : {0, 9})
+          for (int dx : {0, 9}) corners.emplace_back(float(gx + dx), float(gy + dy));
+      }
+  }
+};
+
+double nearest(cv::Point2f p, const std::vector<cv::Point2f>& points) {
+  double best = 1e9;
+  for (cv::Point2f q : points) best = std::min(best, cv::norm(p - q));
+  return best;
+}
+
+TEST(MotionCorners, FindsTheCornersOfSquaresAndKeepsTheirDistance) {
+  const Squares squares;
+  Config config;
+  config.motion.max_corners = 200;
+  MotionEstimator estimator(config);
+  MotionEstimator::Pyramid pyramid = MotionEstimator::make_pyramid(estimator.grey_size());
+  estimator.build_pyramid(squares.bgr, pyramid);
+  std::vector<cv::Point2f> corners(200);
+  const int n = estimator.detect_corners(pyramid, corners);
+  corners.resize(n);
+  // Every square corner is found (squares are 10 grey pixels wide, the minimum distance 8) ...
+  ASSERT_EQ(n, static_cast<int>(squares.corners.size()));
+  for (cv::Point2f c : squares.corners) EXPECT_LE(nearest(c, corners), 1.0) << c;
+  // ... nothing else is, and no two corners are closer than the minimum distance.
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LE(nearest(corners[i], squares.corners), 1.0) << corners[i];
+    for (int j = 0; j < i; ++j)
+      EXPECT_GE(cv::norm(corners[i] - corners[j]), config.motion.corner_min_distance);
+  }
+}
+
+TEST(MotionCorners, KeepsTheStrongestUpToMaxCornersDeterministically) {
+  const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 28);
+  Config config;
+  config.motion.max_corners = 12;
+  MotionEstimator estimator(config);
+  MotionEstimator::Pyramid pyramid = MotionEstimator::make_pyramid(estimator.grey_size());
+  estimator.build_pyramid(frame, pyramid);
+  std::vector<cv::Point2f> few(100), again(100);
+  EXPECT_EQ(estimator.detect_corners(pyramid, few), 12);
+  EXPECT_EQ(estimator.detect_corners(pyramid, again), 12);
+  EXPECT_TRUE(std::equal(few.begin(), few.begin() + 12, again.begin()));
+  // The 12 best are the first 12 of a longer list.
+  MotionEstimator more{Config{}};
+  std::vector<cv::Point2f> many(100);
+  EXPECT_EQ(more.detect_corners(pyramid, many), 100);
+  EXPECT_TRUE(std::equal(few.begin(), few.begin() + 12, many.begin()));
+}
+
+TEST(MotionCorners, FlatFrameHasNone) {
+  MotionEstimator estimator{Config{}};
+  MotionEstimator::Pyramid pyramid = MotionEstimator::make_pyramid(estimator.grey_size());
+  estimator.build_pyramid(cv::Mat(kH, kW, CV_8UC3, cv::Scalar(10, 200, 30)), pyramid);
+  std::vector<cv::Point2f> corners(100);
+  EXPECT_EQ(estimator.detect_corners(pyramid, corners), 0);
+}
+
+// Lucas-Kanade alone: corners of one frame tracked into a shifted copy (grey pixels).
+void expect_tracks_shift(cv::Point2d shift) {
+  const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 29);
+  // In processing pixels, pixel centres aligned: a grey shift s is a processing shift 4 s.
+  const cv::Mat next = moved(frame, translation(4 * shift.x, 4 * shift.y));
+  MotionEstimator estimator{Config{}};
+  MotionEstimator::Pyramid a = MotionEstimator::make_pyramid(estimator.grey_size()), b = a;
+  estimator.build_pyramid(frame, a);
+  estimator.build_pyramid(next, b);
+  std::vector<cv::Point2f> corners(100), tracked(100);
+  std::vector<std::uint8_t> found(100);
+  const int n = estimator.detect_corners(a, corners);
+  ASSERT_EQ(n, 100);
+  estimator.track(a, b, corners, tracked, found);
+  int good = 0, inside = 0;
+  for (int i = 0; i < n; ++i) {
+    const cv::Point2d expected = cv::Point2d(corners[i]) + shift;
+    // Windows that reach the frame's edge see different borders (the warp reflects, the
+    // tracker replicates): those corners may be lost.
+    const auto interior = [](cv::Point2d p) {
+      constexpr int m = MotionEstimator::kWindowRadius + 1;
+      return p.x >= m && p.y >= m && p.x <= kW / 4 - 1 - m && p.y <= kH / 4 - 1 - m;
+    };
+    if (!interior(corners[i]) || !interior(expected)) continue;
+    ++inside;
+    good += found[i] && cv::norm(cv::Point2d(tracked[i]) - expected) < 0.1;
+  }
+  // A few may lock onto a similar patch nearby: RANSAC is there for those.
+  EXPECT_GE(good, inside * 95 / 100) << good << " of " << inside << " tracked within 0.1 px";
+}
+
+TEST(MotionTracking, FollowsASubpixelShift) {
+  expect_tracks_shift({1.3, -0.6});
+}
+
+TEST(MotionTracking, FollowsAShiftOfTenPixels) {
+  expect_tracks_shift({-9.75, 7.25});
+}
+
+TEST(MotionTracking, LosesCornersOnAFlatFrame) {
+  const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 30);
+  MotionEstimator estimator{Config{}};
+  MotionEstimator::Pyramid a = MotionEstimator::make_pyramid(estimator.grey_size()), b = a;
+  estimator.build_pyramid(frame, a);
+  estimator.build_pyramid(cv::Mat(kH, kW, CV_8UC3, cv::Scalar::all(128)), b);
+  std::vector<cv::Point2f> corners(100), tracked(100);
+  std::vector<std::uint8_t> found(100);
+  const int n = estimator.detect_corners(a, corners);
+  estimator.track(a, b, std::span(corners).first(n), tracked, found);
+  // Flat target: the error is a constant, the step pushes the window somewhere arbitrary; the
+  // result must at least not claim the untouched positions.
+  int kept = 0;
+  for (int i = 0; i < n; ++i) kept += found[i] && cv::norm(tracked[i] - corners[i]) < 0.1;
+  EXPECT_LT(kept, n / 4);
+}
+
+// RANSAC alone: 80 exact pairs of a known homography and 20 gross outliers.
+TEST(MotionRansac, RecoversTheHomographyAndFlagsTheOutliers) {
+  const cv::Matx33d truth(1.02, 0.03, 2.5, -0.025, 0.99, -1.5, 1e-4, -5e-5, 1);
+  std::vector<cv::Point2f> from, to;
+  cv::RNG rng(31);
+  for (int i = 0; i < 100; ++i) {
+    const cv::Point2d p(rng.uniform(5.0, 155.0), rng.uniform(5.0, 115.0));
+    cv::Point2d q = apply(truth, p);
+    if (i % 5 == 0) q += cv::Point2d(rng.uniform(6.0, 30.0), rng.uniform(-30.0, -6.0));
+    from.emplace_back(p);
+    to.emplace_back(q);
+  }
+  MotionEstimator estimator{Config{}};
+  cv::Matx33d h;
+  std::vector<std::uint8_t> inlier(100);
+  EXPECT_EQ(estimator.fit_homography(from, to, 0.75, 7, h, inlier), 80);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(inlier[i], i % 5 != 0) << i;
+  for (int i = 0; i < 100; ++i) {
+    const cv::Point2d e = apply(h, from[i]) - apply(truth, from[i]);
+    EXPECT_LT(std::hypot(e.x, e.y), 1e-3);
+  }
+  // Same stream, same answer.
+  cv::Matx33d again;
+  estimator.fit_homography(from, to, 0.75, 7, again, inlier);
+  EXPECT_EQ(h, again);
+}
+
+TEST(MotionRansac, TooFewPairsFindNothing) {
+  MotionEstimator estimator{Config{}};
+  const std::vector<cv::Point2f> three{{0, 0}, {10, 0}, {0, 10}};
+  cv::Matx33d h;
+  std::vector<std::uint8_t> inlier(3);
+  EXPECT_EQ(estimator.fit_homography(three, three, 0.75, 0, h, inlier), 0);
 }
 
 TEST(ToMapCoordinates, IdentityStaysIdentity) {
