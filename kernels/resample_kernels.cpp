@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 #include "kernels/resample_kernels.hpp"
@@ -25,12 +26,22 @@ HWY_INLINE V Binomial5(D d, V a, V b, V c, V e, V f) {
                  hn::Mul(hn::Set(d, 6.0f), c));
 }
 
-// Horizontal pass: dst[x] = Binomial5 of src around 2x.
+// Vertical pass first (contiguous rows, full source width), so the costlier strided horizontal
+// pass runs on half as many rows.
+void PyrDownColumns(const float* const* rows, float* dst, int w) {
+  for_each_lane_block(0, w, [&](auto d, int x) {
+    auto at = [&](int i) { return hn::LoadU(d, rows[i] + x); };
+    hn::StoreU(Binomial5(d, at(0), at(1), at(2), at(3), at(4)), d, dst + x);
+  });
+}
+
+// dst[x] = Binomial5 of src around 2x, scaled by 1/256.
 void PyrDownRow(const float* src, int w, float* dst, int dw) {
+  auto scaled = [](auto d, auto v) { return hn::Mul(v, hn::Set(d, 1.0f / 256)); };
   auto border = [&](int x) {
     const hn::CappedTag<float, 1> d1;
     auto at = [&](int i) { return hn::Set(d1, src[reflect101(2 * x + i, w)]); };
-    hn::StoreU(Binomial5(d1, at(-2), at(-1), at(0), at(1), at(2)), d1, dst + x);
+    hn::StoreU(scaled(d1, Binomial5(d1, at(-2), at(-1), at(0), at(1), at(2))), d1, dst + x);
   };
   // Interior: the three pair loads read src[2x - 2 .. 2x + 3].
   const int first = std::min(1, dw), last = std::max(first, (w - 2) / 2);
@@ -40,18 +51,9 @@ void PyrDownRow(const float* src, int w, float* dst, int dw) {
     hn::LoadInterleaved2(d, src + 2 * x - 2, a, b);
     hn::LoadInterleaved2(d, src + 2 * x, c, e);
     hn::LoadInterleaved2(d, src + 2 * x + 2, f, unused);
-    hn::StoreU(Binomial5(d, a, b, c, e, f), d, dst + x);
+    hn::StoreU(scaled(d, Binomial5(d, a, b, c, e, f)), d, dst + x);
   });
   for (int x = last; x < dw; ++x) border(x);
-}
-
-// Vertical pass over five horizontally filtered rows, scaled by 1/256.
-void PyrDownColumns(const float* const* rows, float* dst, int w) {
-  for_each_lane_block(0, w, [&](auto d, int x) {
-    auto at = [&](int i) { return hn::LoadU(d, rows[i] + x); };
-    hn::StoreU(hn::Mul(Binomial5(d, at(0), at(1), at(2), at(3), at(4)), hn::Set(d, 1.0f / 256)), d,
-               dst + x);
-  });
 }
 
 template <class D>
@@ -78,9 +80,9 @@ HWY_INLINE void StoreFloat(D d, hn::VFromD<D> v, std::uint8_t* p) {
 }
 
 // out[x] = sum over taps of weight * row(index)[x], in tap order (zero-weight taps skipped).
-template <typename T>
-HWY_INLINE void ResampleColumns(const T* in, std::ptrdiff_t stride, const std::int32_t* index,
-                                const float* weight, std::ptrdiff_t tap_step, int taps, float* out,
+template <typename In, typename Out>
+HWY_INLINE void ResampleColumns(const In* in, std::ptrdiff_t stride, const std::int32_t* index,
+                                const float* weight, std::ptrdiff_t tap_step, int taps, Out* out,
                                 int w) {
   for_each_lane_block(0, w, [&](auto d, int x) {
     auto acc = hn::Zero(d);
@@ -90,7 +92,7 @@ HWY_INLINE void ResampleColumns(const T* in, std::ptrdiff_t stride, const std::i
       acc = hn::Add(acc,
                     hn::Mul(hn::Set(d, wk), LoadFloat(d, in + index[k * tap_step] * stride + x)));
     }
-    hn::StoreU(acc, d, out + x);
+    StoreFloat(d, acc, out + x);
   });
 }
 
@@ -109,13 +111,35 @@ HWY_INLINE void ResampleRow(const float* in, const std::int32_t* index, const fl
 }
 
 template <typename T>
-HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* row,
+HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* scratch,
                           PlaneView<T> out) {
   const ResampleAxis &x = r.x, &y = r.y;
+  if (r.horizontal_first()) {
+    // Each source row once (the gathers are the costly part), into rows at output width;
+    // 8-bit rows are converted to float first, after those rows.
+    float* rows = scratch;
+    for (int j = 0; j < y.in_size; ++j) {
+      const float* src;
+      if constexpr (std::is_same_v<T, float>) {
+        src = in.row(j);
+      } else {
+        float* converted = scratch + static_cast<std::ptrdiff_t>(y.in_size) * x.out_size;
+        for_each_lane_block(0, x.in_size, [&](auto d, int i) {
+          hn::StoreU(LoadFloat(d, in.row(j) + i), d, converted + i);
+        });
+        src = converted;
+      }
+      ResampleRow(src, x.index.data(), x.weight.data(), x.taps, rows + j * x.out_size, x.out_size);
+    }
+    for (int j = 0; j < y.out_size; ++j)
+      ResampleColumns(static_cast<const float*>(rows), x.out_size, y.index.data() + j,
+                      y.weight.data() + j, y.out_size, y.taps, out.row(j), x.out_size);
+    return;
+  }
   for (int j = 0; j < y.out_size; ++j) {
     ResampleColumns(in.data, in.stride, y.index.data() + j, y.weight.data() + j, y.out_size, y.taps,
-                    row, in.width);
-    ResampleRow(row, x.index.data(), x.weight.data(), x.taps, out.row(j), x.out_size);
+                    scratch, in.width);
+    ResampleRow(scratch, x.index.data(), x.weight.data(), x.taps, out.row(j), x.out_size);
   }
 }
 
@@ -144,13 +168,12 @@ int reflect101(int i, int n) {
   return i;
 }
 
-void pyr_down(MapView src, MapSpan scratch, MapSpan dst) {
-  for (int y = 0; y < src.height; ++y)
-    HWY_DYNAMIC_DISPATCH(PyrDownRow)(src.row(y), src.width, scratch.row(y), dst.width);
+void pyr_down(MapView src, float* row_scratch, MapSpan dst) {
   for (int y = 0; y < dst.height; ++y) {
     const float* rows[5];
-    for (int i = 0; i < 5; ++i) rows[i] = scratch.row(reflect101(2 * y + i - 2, src.height));
-    HWY_DYNAMIC_DISPATCH(PyrDownColumns)(rows, dst.row(y), dst.width);
+    for (int i = 0; i < 5; ++i) rows[i] = src.row(reflect101(2 * y + i - 2, src.height));
+    HWY_DYNAMIC_DISPATCH(PyrDownColumns)(rows, row_scratch, src.width);
+    HWY_DYNAMIC_DISPATCH(PyrDownRow)(row_scratch, src.width, dst.row(y), dst.width);
   }
 }
 
@@ -213,13 +236,13 @@ Resampling make_resampling(int in_width, int in_height, int out_width, int out_h
   return {make_axis(in_width, out_width, channels), make_axis(in_height, out_height, 1)};
 }
 
-void resample(MapView in, const Resampling& r, float* row_scratch, MapSpan out) {
-  HWY_DYNAMIC_DISPATCH(ResampleFloat)(in, r, row_scratch, out);
+void resample(MapView in, const Resampling& r, float* scratch, MapSpan out) {
+  HWY_DYNAMIC_DISPATCH(ResampleFloat)(in, r, scratch, out);
 }
 
-void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* row_scratch,
+void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* scratch,
               PlaneView<std::uint8_t> out) {
-  HWY_DYNAMIC_DISPATCH(ResampleBytes)(in, r, row_scratch, out);
+  HWY_DYNAMIC_DISPATCH(ResampleBytes)(in, r, scratch, out);
 }
 
 }  // namespace trailswarm::kernels

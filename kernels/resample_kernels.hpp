@@ -4,6 +4,7 @@
 // is built once and kept by its stage.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -14,9 +15,9 @@ namespace trailswarm::kernels {
 // Reflect-101 border index (OpenCV's BORDER_REFLECT_101: ... 2 1 | 0 1 2 ... n-1 | n-2 ...).
 int reflect101(int i, int n);
 
-// dst = [1 4 6 4 1]/16 in x and y, sampled at the even source pixels, reflect-101 borders
-// (cv::pyrDown). dst: ((w+1)/2) x ((h+1)/2); scratch: src.height rows of dst.width.
-void pyr_down(MapView src, MapSpan scratch, MapSpan dst);
+// dst = [1 4 6 4 1]/16 in y and x, sampled at the even source pixels, reflect-101 borders
+// (cv::pyrDown). dst: ((w+1)/2) x ((h+1)/2); row_scratch: src.width floats.
+void pyr_down(MapView src, float* row_scratch, MapSpan dst);
 
 // One axis of a separable resampling, tap-major: out[i] = sum over k < taps of
 // weight[k * out_size + i] * in[index[k * out_size + i]]; unused taps have weight 0.
@@ -30,14 +31,23 @@ struct ResampleAxis {
 // pixel centres where it grows (cv::INTER_LINEAR, edge pixels repeated), the identity where equal.
 struct Resampling {
   ResampleAxis x, y;  // x counts interleaved elements (pixels * channels)
+
+  // Growing vertically, each source row is resampled horizontally once and the results are
+  // combined; otherwise each output row combines source rows, then is resampled horizontally.
+  bool horizontal_first() const { return y.out_size > y.in_size; }
+  // Floats of scratch resample() needs.
+  std::size_t scratch_size() const {
+    return horizontal_first() ? static_cast<std::size_t>(y.in_size) * x.out_size + x.in_size
+                              : static_cast<std::size_t>(x.in_size);
+  }
 };
 Resampling make_resampling(int in_width, int in_height, int out_width, int out_height,
                            int channels);
 
-// out = the resampling of in (widths in elements); row_scratch: in.width floats.
-void resample(MapView in, const Resampling& r, float* row_scratch, MapSpan out);
+// out = the resampling of in (widths in elements); scratch: r.scratch_size() floats.
+void resample(MapView in, const Resampling& r, float* scratch, MapSpan out);
 // The same for 8-bit images, rounded to nearest (halves up) and saturated.
-void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* row_scratch,
+void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* scratch,
               PlaneView<std::uint8_t> out);
 
 }  // namespace trailswarm::kernels

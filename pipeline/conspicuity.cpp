@@ -36,9 +36,11 @@ ConspicuityStage::ConspicuityStage(const Config& config)
       surround_to_centre_.push_back(resampling(intensity_[c + d].size(), centre));
     centre_to_map_[c] = resampling(centre, map_size_);
   }
-  pyramid_scratch_.create(size.height, (size.width + 1) / 2, CV_32F);
   at_map_size_.create(map_size_, CV_32F);
-  row_scratch_.resize(size.width);
+  std::size_t scratch = size.width;  // a level-0 row, for pyr_down
+  for (const auto* plans : {&surround_to_centre_, &centre_to_map_})
+    for (const kernels::Resampling& r : *plans) scratch = std::max(scratch, r.scratch_size());
+  scratch_.resize(scratch);
 }
 
 void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& colour) {
@@ -53,13 +55,8 @@ void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& 
                            intensity_[0].ptr<float>(y), red_green_[0].ptr<float>(y),
                            blue_yellow_[0].ptr<float>(y));
   for (auto* pyramid : {&intensity_, &red_green_, &blue_yellow_})
-    for (int l = 1; l < levels_; ++l) {
-      const MapView src = view((*pyramid)[l - 1]);
-      MapSpan scratch = span(pyramid_scratch_);
-      scratch.height = src.height;
-      scratch.width = (*pyramid)[l].cols;
-      kernels::pyr_down(src, scratch, span((*pyramid)[l]));
-    }
+    for (int l = 1; l < levels_; ++l)
+      kernels::pyr_down(view((*pyramid)[l - 1]), scratch_.data(), span((*pyramid)[l]));
 
   intensity.create(map_size_, CV_32F);
   colour.create(map_size_, CV_32F);
@@ -81,8 +78,7 @@ void ConspicuityStage::centre_surround_sum(const std::vector<cv::Mat>& pyramid, 
   auto plan = surround_to_centre_.begin();
   for (int c : params_.centre_levels) {
     for (int delta : params_.surround_deltas) {
-      kernels::resample(view(pyramid[c + delta]), *plan++, row_scratch_.data(),
-                        span(upsampled_[c]));
+      kernels::resample(view(pyramid[c + delta]), *plan++, scratch_.data(), span(upsampled_[c]));
       cv::Mat& diff = difference_[c];
       for (int y = 0; y < diff.rows; ++y)
         kernels::centre_surround(pyramid[c].ptr<float>(y), upsampled_[c].ptr<float>(y), sign,
@@ -92,7 +88,7 @@ void ConspicuityStage::centre_surround_sum(const std::vector<cv::Mat>& pyramid, 
                                ? kernels::itti_weight(view(diff), params_.local_max_threshold)
                                : 1.0f;
       if (diff.size() != map_size_)
-        kernels::resample(view(diff), centre_to_map_[c], row_scratch_.data(), span(at_map_size_));
+        kernels::resample(view(diff), centre_to_map_[c], scratch_.data(), span(at_map_size_));
       kernels::accumulate_scaled(view(diff.size() == map_size_ ? diff : at_map_size_), weight,
                                  span(out));
     }

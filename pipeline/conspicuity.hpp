@@ -29,8 +29,8 @@ class ConspicuityStage {
   std::vector<cv::Mat> upsampled_, difference_;               // per centre level scratch
   // Surround level s to centre level c, per (c, delta) in loop order; centre level c to map size.
   std::vector<kernels::Resampling> surround_to_centre_, centre_to_map_;
-  cv::Mat pyramid_scratch_, at_map_size_;
-  std::vector<float> row_scratch_;
+  cv::Mat at_map_size_;
+  std::vector<float> scratch_;  // for pyr_down and resample
 };
 
 }  // namespace trailswarm

@@ -59,7 +59,7 @@ Detector::Detector(const Config& config)
       blobs_(map_size_.width, map_size_.height),
       processing_to_map_(kernels::make_resampling(processing_size_.width, processing_size_.height,
                                                   map_size_.width, map_size_.height, 3)),
-      processing_row_(processing_size_.width * 3) {
+      processing_scratch_(processing_to_map_.scratch_size()) {
   for (cv::Mat* m :
        {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
         &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
@@ -119,8 +119,8 @@ void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
       [&] {  // B: histogram bin of every map pixel
         const StageScope stage("B appearance bins", frame.times.appearance, trace_, index);
         frame.map_bgr.create(map_size_, CV_8UC3);
-        kernels::resample(byte_view(frame.processing), processing_to_map_, processing_row_.data(),
-                          byte_span(frame.map_bgr));
+        kernels::resample(byte_view(frame.processing), processing_to_map_,
+                          processing_scratch_.data(), byte_span(frame.map_bgr));
         AppearanceModel::bin_indices(frame.map_bgr, frame.map_bins);
       },
       [&] {  // C: motion estimate H_{t-1 -> t}
@@ -138,10 +138,11 @@ void Detector::to_processing_size(const cv::Mat& bgr, cv::Mat& processing) {
     resampled_input_size_ = bgr.size();
     input_to_processing_ = kernels::make_resampling(bgr.cols, bgr.rows, processing_size_.width,
                                                     processing_size_.height, 3);
-    input_row_.resize(bgr.cols * 3);
+    input_scratch_.resize(input_to_processing_.scratch_size());
   }
   processing.create(processing_size_, CV_8UC3);
-  kernels::resample(byte_view(bgr), input_to_processing_, input_row_.data(), byte_span(processing));
+  kernels::resample(byte_view(bgr), input_to_processing_, input_scratch_.data(),
+                    byte_span(processing));
 }
 
 const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* external_saliency) {

@@ -22,30 +22,28 @@ double max_difference(const cv::Mat& a, const cv::Mat& b) {
 }
 
 cv::Mat pyr_down(const cv::Mat& src) {
-  cv::Mat dst((src.rows + 1) / 2, (src.cols + 1) / 2, CV_32F), scratch(src.rows, dst.cols, CV_32F);
-  kernels::pyr_down(view(src), span(scratch), span(dst));
+  cv::Mat dst((src.rows + 1) / 2, (src.cols + 1) / 2, CV_32F);
+  std::vector<float> scratch(src.cols);
+  kernels::pyr_down(view(src), scratch.data(), span(dst));
   return dst;
 }
 
-// [1 4 6 4 1] in x, then in y, then / 256, with the kernel's order of operations: equal bits.
+// [1 4 6 4 1] in y, then in x, then / 256, with the kernel's order of operations: equal bits.
 cv::Mat reference_pyr_down(const cv::Mat& src) {
   auto binomial = [](float a, float b, float c, float d, float e) {
     return a + e + 4.0f * (b + d) + 6.0f * c;
   };
+  auto reflect = [](int i, int n) { return cv::borderInterpolate(i, n, cv::BORDER_REFLECT_101); };
   const int w = src.cols, h = src.rows, dw = (w + 1) / 2, dh = (h + 1) / 2;
-  cv::Mat rows(h, dw, CV_32F), dst(dh, dw, CV_32F);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < dw; ++x) {
-      auto at = [&](int i) {
-        return src.at<float>(y, cv::borderInterpolate(2 * x + i, w, cv::BORDER_REFLECT_101));
-      };
-      rows.at<float>(y, x) = binomial(at(-2), at(-1), at(0), at(1), at(2));
+  cv::Mat columns(dh, w, CV_32F), dst(dh, dw, CV_32F);
+  for (int y = 0; y < dh; ++y)
+    for (int x = 0; x < w; ++x) {
+      auto at = [&](int i) { return src.at<float>(reflect(2 * y + i, h), x); };
+      columns.at<float>(y, x) = binomial(at(-2), at(-1), at(0), at(1), at(2));
     }
   for (int y = 0; y < dh; ++y)
     for (int x = 0; x < dw; ++x) {
-      auto at = [&](int i) {
-        return rows.at<float>(cv::borderInterpolate(2 * y + i, h, cv::BORDER_REFLECT_101), x);
-      };
+      auto at = [&](int i) { return columns.at<float>(y, reflect(2 * x + i, w)); };
       dst.at<float>(y, x) = binomial(at(-2), at(-1), at(0), at(1), at(2)) * (1.0f / 256);
     }
   return dst;
@@ -110,12 +108,12 @@ cv::Mat resample(const cv::Mat& src, cv::Size size) {
   const int channels = src.channels();
   const kernels::Resampling r =
       kernels::make_resampling(src.cols, src.rows, size.width, size.height, channels);
-  std::vector<float> row(src.cols * channels);
+  std::vector<float> scratch(r.scratch_size());
   cv::Mat out(size, src.type());
   if (src.depth() == CV_32F)
-    kernels::resample(view(src), r, row.data(), span(out));
+    kernels::resample(view(src), r, scratch.data(), span(out));
   else
-    kernels::resample(byte_view(src), r, row.data(), byte_span(out));
+    kernels::resample(byte_view(src), r, scratch.data(), byte_span(out));
   return out;
 }
 

@@ -79,17 +79,18 @@ TEST(Simd, ResampleKernelsAreBitIdenticalAcrossTargets) {
   const cv::Mat bgr = testing_maps::textured_bgr(101, 67, 6);
   expect_same_on_every_target([&] {
     std::vector<cv::Mat> out;
-    cv::Mat down(19, 27, CV_32F), scratch(37, 27, CV_32F);
-    kernels::pyr_down(view(f), span(scratch), span(down));
+    cv::Mat down(19, 27, CV_32F);
+    std::vector<float> scratch(53);
+    kernels::pyr_down(view(f), scratch.data(), span(down));
     out.push_back(down);
-    std::vector<float> row(101 * 3);
     // Shrinking by non-integer factors, growing, and both at once.
     for (cv::Size to : {cv::Size(20, 15), cv::Size(131, 90), cv::Size(40, 80)}) {
       cv::Mat plane(to, CV_32F), image(to, CV_8UC3);
-      kernels::resample(view(f), kernels::make_resampling(53, 37, to.width, to.height, 1),
-                        row.data(), span(plane));
-      kernels::resample(byte_view(bgr), kernels::make_resampling(101, 67, to.width, to.height, 3),
-                        row.data(), byte_span(image));
+      const auto planes = kernels::make_resampling(53, 37, to.width, to.height, 1);
+      const auto images = kernels::make_resampling(101, 67, to.width, to.height, 3);
+      scratch.resize(std::max(planes.scratch_size(), images.scratch_size()));
+      kernels::resample(view(f), planes, scratch.data(), span(plane));
+      kernels::resample(byte_view(bgr), images, scratch.data(), byte_span(image));
       out.push_back(plane);
       out.push_back(image);
     }
