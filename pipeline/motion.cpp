@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 
 #include <Eigen/Dense>
 
@@ -268,7 +269,7 @@ MotionEstimate MotionEstimator::measure(const Pyramid& previous, const Pyramid& 
   const MotionEstimate failure{cv::Matx33d::eye(), false, 0};
   const int corners = detect_corners(previous, corners_);
   if (corners < params_.min_inliers) return failure;
-  track(previous, current, std::span(corners_).first(corners), tracked_, found_);
+  track(previous, current, corners_, corners, tracked_, found_);
   int tracked = 0;
   for (int i = 0; i < corners; ++i)
     if (found_[i]) {
@@ -279,8 +280,8 @@ MotionEstimate MotionEstimator::measure(const Pyramid& previous, const Pyramid& 
   if (tracked < params_.min_inliers) return failure;
   cv::Matx33d h;
   const int inliers =
-      fit_homography(std::span(from_).first(tracked), std::span(to_).first(tracked),
-                     params_.ransac_threshold / to_processing_.x, frames_since_reset_, h, inlier_);
+      fit_homography(from_, to_, tracked, params_.ransac_threshold / to_processing_.x,
+                     frames_since_reset_, h, inlier_);
   if (inliers < params_.min_inliers) return failure;
   const cv::Point2d k = to_processing_;
   const cv::Matx33d candidate = scaling(k.x, k.y) * h * scaling(1 / k.x, 1 / k.y);
@@ -320,7 +321,7 @@ void MotionEstimator::build_pyramid(const cv::Mat& bgr, Pyramid& pyramid) {
   }
 }
 
-int MotionEstimator::detect_corners(const Pyramid& pyramid, std::span<cv::Point2f> corners) {
+int MotionEstimator::detect_corners(const Pyramid& pyramid, std::vector<cv::Point2f>& corners) {
   const Level& level = pyramid[0];
   const int w = level.image.width(), h = level.image.height();
   // Shi-Tomasi: the smaller eigenvalue of the structure tensor summed over a 3x3 block.
@@ -377,10 +378,9 @@ int MotionEstimator::detect_corners(const Pyramid& pyramid, std::span<cv::Point2
 }
 
 void MotionEstimator::track(const Pyramid& from, const Pyramid& to,
-                            std::span<const cv::Point2f> corners, std::span<cv::Point2f> tracked,
-                            std::span<std::uint8_t> found) {
-  for (std::size_t i = 0; i < corners.size(); ++i)
-    found[i] = track_point(from, to, corners[i], tracked[i]);
+                            const std::vector<cv::Point2f>& corners, int count,
+                            std::vector<cv::Point2f>& tracked, std::vector<std::uint8_t>& found) {
+  for (int i = 0; i < count; ++i) found[i] = track_point(from, to, corners[i], tracked[i]);
 }
 
 // Pyramidal Lucas-Kanade (Bouguet): at each level, from the coarsest, Gauss-Newton steps on the
@@ -458,18 +458,19 @@ bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Po
   return false;  // not reached: level 0 returns
 }
 
-int MotionEstimator::fit_homography(std::span<const cv::Point2f> from,
-                                    std::span<const cv::Point2f> to, double threshold,
+int MotionEstimator::fit_homography(const std::vector<cv::Point2f>& from,
+                                    const std::vector<cv::Point2f>& to, int pairs, double threshold,
                                     std::uint32_t sample_stream, cv::Matx33d& homography,
-                                    std::span<std::uint8_t> inlier) {
-  CV_Assert(from.size() == to.size() && from.size() <= normalised_from_.size() &&
-            inlier.size() >= from.size());
-  const int n = static_cast<int>(from.size());
+                                    std::vector<std::uint8_t>& inlier) {
+  const std::size_t size = pairs;
+  CV_Assert(size <= from.size() && size <= to.size() && size <= inlier.size() &&
+            size <= normalised_from_.size());
+  const int n = pairs;
   if (n < 4) return 0;
   // Everything below runs on normalised points (well conditioned); the threshold follows the
   // target points' scale.
-  const HartleyNormalisation from_n = normalise(from, normalised_from_);
-  const HartleyNormalisation to_n = normalise(to, normalised_to_);
+  const HartleyNormalisation from_n = normalise(std::span(from).first(size), normalised_from_);
+  const HartleyNormalisation to_n = normalise(std::span(to).first(size), normalised_to_);
   const double t = threshold * to_n.scale;
 
   RngStream rng(kRansacSeed, sample_stream, Feature::kIntensity, 0);

@@ -8,7 +8,6 @@
 
 #include <array>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -75,17 +74,17 @@ class MotionEstimator {
   // area-downsampled to the grey size.
   void build_pyramid(const cv::Mat& bgr, Pyramid& pyramid);
   // Shi-Tomasi corners of level 0, best first; returns how many (at most motion.max_corners
-  // and corners.size()).
-  int detect_corners(const Pyramid& pyramid, std::span<cv::Point2f> corners);
-  // Tracks every corner from `from` into `to`; tracked[i] is valid where found[i] is 1.
-  void track(const Pyramid& from, const Pyramid& to, std::span<const cv::Point2f> corners,
-             std::span<cv::Point2f> tracked, std::span<std::uint8_t> found);
-  // RANSAC homography from[i] -> to[i] (at most motion.max_corners pairs) refitted on its
+  // and corners.size()). (No std::span in this header: it is installed for C++17 users too.)
+  int detect_corners(const Pyramid& pyramid, std::vector<cv::Point2f>& corners);
+  // Tracks corners[0, count) from `from` into `to`; tracked[i] is valid where found[i] is 1.
+  void track(const Pyramid& from, const Pyramid& to, const std::vector<cv::Point2f>& corners,
+             int count, std::vector<cv::Point2f>& tracked, std::vector<std::uint8_t>& found);
+  // RANSAC homography from[i] -> to[i], i < pairs <= motion.max_corners, refitted on its
   // inliers, which it marks in `inlier`; `threshold` is the inlier distance in pixels and
   // `sample_stream` keys the sampler. Returns the inlier count, 0 when no model was found.
-  int fit_homography(std::span<const cv::Point2f> from, std::span<const cv::Point2f> to,
-                     double threshold, std::uint32_t sample_stream, cv::Matx33d& homography,
-                     std::span<std::uint8_t> inlier);
+  int fit_homography(const std::vector<cv::Point2f>& from, const std::vector<cv::Point2f>& to,
+                     int pairs, double threshold, std::uint32_t sample_stream,
+                     cv::Matx33d& homography, std::vector<std::uint8_t>& inlier);
   cv::Size grey_size() const { return grey_size_; }
 
  private:

@@ -308,7 +308,7 @@ void expect_tracks_shift(cv::Point2d shift) {
   std::vector<std::uint8_t> found(100);
   const int n = estimator.detect_corners(a, corners);
   ASSERT_EQ(n, 100);
-  estimator.track(a, b, corners, tracked, found);
+  estimator.track(a, b, corners, n, tracked, found);
   int good = 0, inside = 0;
   for (int i = 0; i < n; ++i) {
     const cv::Point2d expected = cv::Point2d(corners[i]) + shift;
@@ -343,7 +343,7 @@ TEST(MotionTracking, LosesCornersOnAFlatFrame) {
   std::vector<cv::Point2f> corners(100), tracked(100);
   std::vector<std::uint8_t> found(100);
   const int n = estimator.detect_corners(a, corners);
-  estimator.track(a, b, std::span(corners).first(n), tracked, found);
+  estimator.track(a, b, corners, n, tracked, found);
   // Flat target: the error is a constant, the step pushes the window somewhere arbitrary; the
   // result must at least not claim the untouched positions.
   int kept = 0;
@@ -366,7 +366,7 @@ TEST(MotionRansac, RecoversTheHomographyAndFlagsTheOutliers) {
   MotionEstimator estimator{Config{}};
   cv::Matx33d h;
   std::vector<std::uint8_t> inlier(100);
-  EXPECT_EQ(estimator.fit_homography(from, to, 0.75, 7, h, inlier), 80);
+  EXPECT_EQ(estimator.fit_homography(from, to, 100, 0.75, 7, h, inlier), 80);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(inlier[i], i % 5 != 0) << i;
   for (int i = 0; i < 100; ++i) {
     const cv::Point2d e = apply(h, from[i]) - apply(truth, from[i]);
@@ -374,7 +374,7 @@ TEST(MotionRansac, RecoversTheHomographyAndFlagsTheOutliers) {
   }
   // Same stream, same answer.
   cv::Matx33d again;
-  estimator.fit_homography(from, to, 0.75, 7, again, inlier);
+  estimator.fit_homography(from, to, 100, 0.75, 7, again, inlier);
   EXPECT_EQ(h, again);
 }
 
@@ -383,7 +383,7 @@ TEST(MotionRansac, TooFewPairsFindNothing) {
   const std::vector<cv::Point2f> three{{0, 0}, {10, 0}, {0, 10}};
   cv::Matx33d h;
   std::vector<std::uint8_t> inlier(3);
-  EXPECT_EQ(estimator.fit_homography(three, three, 0.75, 0, h, inlier), 0);
+  EXPECT_EQ(estimator.fit_homography(three, three, 3, 0.75, 0, h, inlier), 0);
 }
 
 TEST(ToMapCoordinates, IdentityStaysIdentity) {
