@@ -3,8 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
@@ -12,70 +10,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/motion.hpp"
+#include "tests/allocation_counter.hpp"
 #include "tests/test_maps.hpp"
-
-// Counts every heap allocation while `counting` is set: this executable's malloc family
-// replaces glibc's (for the libraries too) and forwards to it. Not under a sanitizer, which
-// brings its own allocator.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define TRAILSWARM_COUNTS_ALLOCATIONS 0
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-#define TRAILSWARM_COUNTS_ALLOCATIONS 0
-#endif
-#endif
-#ifndef TRAILSWARM_COUNTS_ALLOCATIONS
-#define TRAILSWARM_COUNTS_ALLOCATIONS 1
-#endif
-
-namespace {
-std::atomic<bool> counting = false;
-std::atomic<long> allocations = 0;
-void count_allocation() {
-  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1);
-}
-}  // namespace
-
-#if TRAILSWARM_COUNTS_ALLOCATIONS
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void __libc_free(void* p);
-
-void* malloc(std::size_t size) noexcept {
-  count_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_realloc(p, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
-  count_allocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
-  count_allocation();
-  void* p = __libc_memalign(alignment, size);
-  if (!p) return ENOMEM;
-  *out = p;
-  return 0;
-}
-void free(void* p) noexcept {
-  __libc_free(p);
-}
-}
-#endif
 
 namespace trailswarm {
 namespace {
@@ -204,25 +140,21 @@ TEST(MotionEstimator, IsDeterministic) {
 }
 
 TEST(MotionEstimator, EstimateDoesNotAllocateInSteadyState) {
-  if (!TRAILSWARM_COUNTS_ALLOCATIONS) GTEST_SKIP() << "the sanitizer owns malloc";
+  if (!allocation_counter::kCountsAllocations) GTEST_SKIP() << "the sanitizer owns malloc";
   const cv::Mat frame = testing_maps::textured_bgr(kW, kH, 27);
   const cv::Mat next = moved(frame, rotation_about_centre(1.0, 4.0, 2.0));
   const cv::Mat flat(kH, kW, CV_8UC3, cv::Scalar(90, 120, 150));
   MotionEstimator estimator{Config{}};
   estimator.estimate(frame);
   estimator.estimate(next);
-  allocations = 0;
-  counting = true;
   int ok = 0;
-  for (const cv::Mat* f : {&frame, &next, &frame, &flat, &next, &frame})
-    ok += estimator.estimate(*f).ok;
-  counting = false;
-  EXPECT_EQ(allocations.load(), 0);
+  EXPECT_EQ(allocation_counter::allocations_in([&] {
+              for (const cv::Mat* f : {&frame, &next, &frame, &flat, &next, &frame})
+                ok += estimator.estimate(*f).ok;
+            }),
+            0);
   // The counter sees OpenCV's allocations, for one.
-  counting = true;
-  const cv::Mat probe(8, 8, CV_8U);
-  counting = false;
-  EXPECT_GT(allocations.load(), 0);
+  EXPECT_GT(allocation_counter::allocations_in([] { const cv::Mat probe(8, 8, CV_8U); }), 0);
   EXPECT_EQ(ok, 4);  // the flat frame fails, and so does the frame after it
 }
 
