@@ -75,12 +75,24 @@ Blob BlobExtractor::extract(const cv::Mat& field, float threshold, cv::Mat& mask
 void scale_mask_nearest(const cv::Mat& mask, cv::Mat& out, cv::Size size) {
   CV_Assert(mask.type() == CV_8UC1);
   out.create(size, CV_8U);
+  // Output pixel (x, y) takes source (x * cols / width, y * rows / height), rounded down. The
+  // column is stepped incrementally (no division per pixel), and an output row whose source row
+  // is the previous row's is a copy of it.
+  int previous_source_row = -1;
   for (int y = 0; y < size.height; ++y) {
-    const std::uint8_t* src = mask.ptr<std::uint8_t>(
-        static_cast<int>(static_cast<std::int64_t>(y) * mask.rows / size.height));
+    const int source_row = static_cast<int>(static_cast<std::int64_t>(y) * mask.rows / size.height);
     std::uint8_t* dst = out.ptr<std::uint8_t>(y);
-    for (int x = 0; x < size.width; ++x)
-      dst[x] = src[static_cast<std::int64_t>(x) * mask.cols / size.width];
+    if (source_row == previous_source_row) {
+      std::copy_n(out.ptr<std::uint8_t>(y - 1), size.width, dst);
+      continue;
+    }
+    previous_source_row = source_row;
+    const std::uint8_t* src = mask.ptr<std::uint8_t>(source_row);
+    int column = 0, remainder = 0;  // x * cols = column * width + remainder
+    for (int x = 0; x < size.width; ++x) {
+      dst[x] = src[column];
+      for (remainder += mask.cols; remainder >= size.width; remainder -= size.width) ++column;
+    }
   }
 }
 

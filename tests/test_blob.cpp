@@ -154,5 +154,32 @@ TEST(BlobOrientation, NonUniformScalingChangesTheAngle) {
   EXPECT_NEAR(blob_orientation_deg(blob, 1, 2), std::atan2(1.0, 2.0) * 180 / CV_PI, 1e-6);
 }
 
+// Nearest-neighbour scaling: output (x, y) is source (x * cols / width, y * rows / height),
+// rounded down, for growing, shrinking and mixed, even and odd sizes.
+TEST(ScaleMaskNearest, TakesTheSourcePixelOfTheDefinition) {
+  cv::RNG rng(7);
+  for (const auto& [source, target] :
+       std::initializer_list<std::pair<cv::Size, cv::Size>>{{{160, 120}, {640, 480}},
+                                                            {{160, 120}, {1024, 544}},
+                                                            {{7, 5}, {23, 11}},
+                                                            {{40, 30}, {17, 9}},
+                                                            {{33, 20}, {50, 7}},
+                                                            {{16, 16}, {16, 16}},
+                                                            {{5, 3}, {1, 1}}}) {
+    cv::Mat mask(source, CV_8U);
+    rng.fill(mask, cv::RNG::UNIFORM, 0, 256);
+    cv::Mat scaled;
+    scale_mask_nearest(mask, scaled, target);
+    ASSERT_EQ(scaled.size(), target);
+    int wrong = 0;
+    for (int y = 0; y < target.height; ++y)
+      for (int x = 0; x < target.width; ++x)
+        wrong += scaled.at<std::uint8_t>(y, x) !=
+                 mask.at<std::uint8_t>(y * source.height / target.height,
+                                       x * source.width / target.width);
+    EXPECT_EQ(wrong, 0) << source << " -> " << target;
+  }
+}
+
 }  // namespace
 }  // namespace trailswarm
