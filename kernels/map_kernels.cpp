@@ -113,6 +113,24 @@ void AverageRow(const float* a, const float* b, float* dst, int n) {
   });
 }
 
+// flag[i] = 1 where row[i] (interior: row[-1], row[n], above and below exist) is above the
+// threshold and a local maximum in Itti's sense: strictly above the neighbours before it in
+// raster order, at least equal to those after it (a plateau counts once); else 0.
+void InteriorMaximaRow(const float* above, const float* row, const float* below, int n,
+                       float threshold, float* flag) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
+    const auto v = hn::LoadU(d, row + i);
+    auto is_max = hn::Gt(v, hn::Set(d, threshold));
+    for (int dx = -1; dx <= 1; ++dx) {
+      is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, above + i + dx)));
+      is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, below + i + dx)));
+    }
+    is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, row + i - 1)));
+    is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, row + i + 1)));
+    hn::StoreU(hn::IfThenElseZero(is_max, hn::Set(d, 1.0f)), d, flag + i);
+  });
+}
+
 }  // namespace trailswarm::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -128,6 +146,7 @@ HWY_EXPORT(AccumulateScaledRow);
 HWY_EXPORT(Clamp01Row);
 HWY_EXPORT(ScaleRow);
 HWY_EXPORT(AverageRow);
+HWY_EXPORT(InteriorMaximaRow);
 
 int max_channel_sum(const std::uint8_t* bgr, int n) {
   return HWY_DYNAMIC_DISPATCH(MaxChannelSum)(bgr, n);
@@ -155,36 +174,53 @@ void minmax_normalise(MapSpan map) {
 }
 
 float itti_weight(MapView map, float threshold) {
+  // A plateau counts once: strictly above the neighbours before it in raster order, at least
+  // equal to those after it. Interior pixels are tested by the SIMD row kernel, a chunk of
+  // columns at a time; border pixels here.
+  auto border_maximum = [&](int x, int y) {
+    const float v = map.at(x, y);
+    if (!(v > threshold)) return false;
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((!dx && !dy) || !map.contains(x + dx, y + dy)) continue;
+        const float n = map.at(x + dx, y + dy);
+        const bool before = dy < 0 || (dy == 0 && dx < 0);
+        if (before ? n >= v : n > v) return false;
+      }
+    return true;
+  };
+  constexpr int kChunk = 256;
+  float flag[kChunk];
   int gx = 0, gy = 0;
   float global = -1;
   double sum = 0;
   int count = 0;
-  for (int y = 0; y < map.height; ++y) {
-    for (int x = 0; x < map.width; ++x) {
-      const float v = map.at(x, y);
-      if (v <= threshold) continue;
-      // A plateau counts once: strictly above the neighbours before it in raster order, at
-      // least equal to those after it.
-      bool is_max = true;
-      for (int dy = -1; dy <= 1 && is_max; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if ((!dx && !dy) || !map.contains(x + dx, y + dy)) continue;
-          const float n = map.at(x + dx, y + dy);
-          const bool before = dy < 0 || (dy == 0 && dx < 0);
-          if (before ? n >= v : n > v) {
-            is_max = false;
-            break;
-          }
-        }
-      if (!is_max) continue;
-      sum += v;
-      ++count;
-      if (v > global) {
-        global = v;
-        gx = x;
-        gy = y;
-      }
+  auto add = [&](int x, int y) {  // in raster order, so the sum is the same on every target
+    const float v = map.at(x, y);
+    sum += v;
+    ++count;
+    if (v > global) {
+      global = v;
+      gx = x;
+      gy = y;
     }
+  };
+  for (int y = 0; y < map.height; ++y) {
+    const bool interior_row = y > 0 && y < map.height - 1;
+    if (!interior_row || map.width < 3) {
+      for (int x = 0; x < map.width; ++x)
+        if (border_maximum(x, y)) add(x, y);
+      continue;
+    }
+    if (border_maximum(0, y)) add(0, y);
+    for (int x0 = 1; x0 < map.width - 1; x0 += kChunk) {
+      const int n = std::min(kChunk, map.width - 1 - x0);
+      HWY_DYNAMIC_DISPATCH(InteriorMaximaRow)
+      (map.row(y - 1) + x0, map.row(y) + x0, map.row(y + 1) + x0, n, threshold, flag);
+      for (int i = 0; i < n; ++i)
+        if (flag[i] != 0) add(x0 + i, y);
+    }
+    if (border_maximum(map.width - 1, y)) add(map.width - 1, y);
   }
   if (count <= 1) return 1.0f;
   const double mean_others = (sum - map.at(gx, gy)) / (count - 1);

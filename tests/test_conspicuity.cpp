@@ -174,6 +174,48 @@ TEST(MapKernels, IttiWeightUsesTheMeanOfTheOtherMaxima) {
   EXPECT_NEAR(kernels::itti_weight(view(m), 0.1f), 0.36f, 1e-6);
 }
 
+// Itti's N(.) weight exactly as the spec words it, pixel by pixel: the oracle for the kernel.
+float reference_itti_weight(const cv::Mat& map, float threshold) {
+  double sum = 0, global = -1;
+  int count = 0;
+  for (int y = 0; y < map.rows; ++y)
+    for (int x = 0; x < map.cols; ++x) {
+      const float v = map.at<float>(y, x);
+      bool is_max = v > threshold;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          if ((!dx && !dy) || nx < 0 || ny < 0 || nx >= map.cols || ny >= map.rows) continue;
+          const float n = map.at<float>(ny, nx);
+          const bool before = dy < 0 || (dy == 0 && dx < 0);
+          if (before ? n >= v : n > v) is_max = false;
+        }
+      if (!is_max) continue;
+      sum += v;
+      ++count;
+      global = std::max(global, static_cast<double>(v));
+    }
+  if (count <= 1) return 1.0f;
+  const double mean_others = (sum - global) / (count - 1);
+  return static_cast<float>((1.0 - mean_others) * (1.0 - mean_others));
+}
+
+// Bit-identical to the oracle on quantised random maps (plateaus and ties everywhere), at
+// sizes with no interior, one interior column, and rows longer than the kernel's chunk.
+TEST(MapKernels, IttiWeightMatchesThePlainDefinition) {
+  cv::RNG rng(11);
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(2, 5), cv::Size(3, 3), cv::Size(7, 4),
+                              cv::Size(300, 6), cv::Size(160, 120), cv::Size(517, 9)}) {
+    for (int levels : {4, 16, 1000}) {
+      cv::Mat quantised(size, CV_32S), map;
+      rng.fill(quantised, cv::RNG::UNIFORM, 0, levels);
+      quantised.convertTo(map, CV_32F, 1.0 / (levels - 1));
+      EXPECT_EQ(kernels::itti_weight(view(map), 0.1f), reference_itti_weight(map, 0.1f))
+          << size << ", " << levels << " levels";
+    }
+  }
+}
+
 TEST(MapKernels, CentreSurround) {
   const std::array<float, 3> centre = {0.5f, 0.2f, 0.0f};
   const std::array<float, 3> surround = {0.3f, 0.6f, -0.4f};

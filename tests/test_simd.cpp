@@ -58,7 +58,8 @@ TEST(Simd, MapKernelsAreBitIdenticalAcrossTargets) {
     kernels::average(view(a), view(b), span(avg));
     cv::Mat sums(1, 1, CV_32F,
                  cv::Scalar(kernels::max_channel_sum(bgr.ptr<std::uint8_t>(), 37 * 53)));
-    return std::vector<cv::Mat>{i, rg, by, cs, norm, acc, clamp, avg, sums};
+    cv::Mat weight(1, 1, CV_32F, cv::Scalar(kernels::itti_weight(view(norm), 0.1f)));
+    return std::vector<cv::Mat>{i, rg, by, cs, norm, acc, clamp, avg, sums, weight};
   });
 }
 
