@@ -26,7 +26,7 @@ set(TRAILSWARM_TESTS
   test_robustness_soak)
 
 foreach(name IN LISTS TRAILSWARM_TESTS)
-  add_executable(${name} ${name}.cpp)
+  add_executable(${name} ${name}.cpp opencv_serial_under_tsan.cpp)
   target_link_libraries(${name} PRIVATE trailswarm_tools GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     TRAILSWARM_DATA_DIR="${TRAILSWARM_DATA_DIR}"
