@@ -361,6 +361,35 @@ void Config::validate() const {
         "-pixel processing frame");
 }
 
+namespace {
+
+// OpenCV 4.6's YAML reader loops forever on some text whose lines dedent below the first key's
+// indentation (found by fuzz_config: " s: 0" then "- x--" and a blank line). That is never
+// valid YAML, so such text is rejected before it reaches the reader.
+void reject_dedent_below_first_key(const std::string& yaml) {
+  std::istringstream lines(yaml);
+  std::string line;
+  int number = 0, first_indent = -1, first_line = 0;
+  while (std::getline(lines, line)) {
+    ++number;
+    const std::size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string::npos || line.find_first_not_of(" \t\r") == std::string::npos ||
+        line[indent] == '#' || line[0] == '%' || line.rfind("---", 0) == 0 ||
+        line.rfind("...", 0) == 0)
+      continue;
+    if (first_indent < 0) {
+      first_indent = static_cast<int>(indent);
+      first_line = number;
+    } else if (static_cast<int>(indent) < first_indent) {
+      throw ConfigError("config: malformed yaml: line " + std::to_string(number) +
+                        " is indented less than the first key (line " + std::to_string(first_line) +
+                        ")");
+    }
+  }
+}
+
+}  // namespace
+
 Config Config::parse(const std::string& text, const std::string& format) {
   Config config;
   try {
@@ -368,6 +397,7 @@ Config Config::parse(const std::string& text, const std::string& format) {
     std::string body = text;
     if (fmt == cv::FileStorage::FORMAT_YAML && body.rfind("%YAML", 0) != 0)
       body = "%YAML:1.0\n---\n" + body;
+    if (fmt == cv::FileStorage::FORMAT_YAML) reject_dedent_below_first_key(text);
     cv::FileStorage fs(body, cv::FileStorage::READ | cv::FileStorage::MEMORY | fmt);
     if (!fs.isOpened()) throw ConfigError("config: could not parse the " + format + " text");
     for (const auto& node : fs.root()) read_node(node, node.name(), config);

@@ -328,6 +328,15 @@ TEST(ConfigRejects, MalformedYaml) {
   parse_error("swarm:\n  rounds: 3\n   x: : :\n");
 }
 
+// OpenCV's YAML reader never returns on these (found by fuzz_config); they must be rejected
+// before it sees them, with the line that dedents.
+TEST(ConfigRejects, LinesIndentedLessThanTheFirstKeyWithoutHanging) {
+  EXPECT_NE(parse_error("%YAML:1.0\n s: 0\n- x--\n\n").find("line 3 is indented less"),
+            std::string::npos);
+  EXPECT_NE(parse_error(" swarm:\n   rounds: 3\n-1--\n\n").find("line 3"), std::string::npos);
+  EXPECT_EQ(Config::parse("   # comment\n\nswarm:\n  rounds: 7\n").swarm.rounds, 7);
+}
+
 TEST(ConfigRejects, MalformedJson) {
   parse_error(R"({"swarm": {"rounds": 3})", "json");
 }
