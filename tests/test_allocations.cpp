@@ -2,7 +2,6 @@
 // (tests/allocation_counter.hpp).
 #include <gtest/gtest.h>
 
-
 #include "pipeline/detector.hpp"
 #include "tests/allocation_counter.hpp"
 #include "tools/demo_sequence.hpp"
