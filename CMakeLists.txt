@@ -28,6 +28,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 # The engine library: core types, stateless kernels and the pipeline stages.
 add_library(trailswarm
   core/config.cpp
+  core/config_text.cpp
   core/threads.cpp
   core/trace.cpp
   kernels/map_kernels.cpp

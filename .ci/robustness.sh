@@ -111,12 +111,14 @@ case $stage in
       exit 1
     }
     cmake --build build-fuzz --parallel "$jobs"
+    # A fixed seed makes a red run reproducible here; exploratory runs use random seeds
+    # (FUZZ_SEED=0) and their findings go into the corpus (docs/robustness.md).
     for target in config detector; do
       # a scratch copy: new inputs found here are not written into the checkout
       rm -rf "build-fuzz/corpus-$target" && cp -r "fuzz/corpus/$target" "build-fuzz/corpus-$target"
       ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
         "build-fuzz/fuzz_$target" "build-fuzz/corpus-$target" -max_total_time="${FUZZ_SECONDS:-60}" \
-        -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="build-fuzz/$target-" \
+        -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="build-fuzz/$target-" \
         2>"build-fuzz/$target.log" || {
         tail -60 "build-fuzz/$target.log"
         exit 1

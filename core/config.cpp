@@ -4,10 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 
-#include <opencv2/core.hpp>
+#include "core/config_text.hpp"
 
 namespace trailswarm {
 namespace {
@@ -15,8 +17,8 @@ namespace {
 // A row of the table, with the two operations the public ParamInfo does not expose.
 struct Row {
   ParamInfo info;
-  std::function<void(const cv::FileNode&, Config&)> read;  // type-checks, then stores
-  std::function<void(const Config&)> check;                // range check, throws
+  std::function<void(const TextNode&, Config&)> read;  // type-checks, then stores
+  std::function<void(const Config&)> check;            // range check, throws
 };
 
 [[noreturn]] void fail(const std::string& key, const std::string& what) {
@@ -36,33 +38,82 @@ std::string format_number(T v) {
   }
 }
 
+bool is_plain_scalar(const TextNode& n) {
+  return n.kind == TextNode::Kind::kScalar && !n.quoted;
+}
+
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+// An unquoted YAML 1.2 core-schema (or JSON) number, .inf and .nan included; nullopt otherwise.
+std::optional<double> real_value(const TextNode& n, const std::string& key) {
+  if (!is_plain_scalar(n)) return std::nullopt;
+  std::string_view t = n.text;
+  const bool negative = !t.empty() && t[0] == '-';
+  const bool signed_text = !t.empty() && (t[0] == '-' || t[0] == '+');
+  if (signed_text) t.remove_prefix(1);
+  if (t == ".inf" || t == ".Inf" || t == ".INF")
+    return negative ? -std::numeric_limits<double>::infinity()
+                    : std::numeric_limits<double>::infinity();
+  if (!signed_text && (t == ".nan" || t == ".NaN" || t == ".NAN"))
+    return std::numeric_limits<double>::quiet_NaN();
+  std::size_t i = 0, digits = 0;
+  for (; i < t.size() && is_digit(t[i]); ++i) ++digits;
+  if (i < t.size() && t[i] == '.')
+    for (++i; i < t.size() && is_digit(t[i]); ++i) ++digits;
+  if (digits == 0) return std::nullopt;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    if (++i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    const std::size_t from = i;
+    for (; i < t.size() && is_digit(t[i]); ++i) {
+    }
+    if (i == from) return std::nullopt;
+  }
+  if (i != t.size()) return std::nullopt;
+  double v = 0;
+  const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+  if (ec == std::errc::result_out_of_range) fail(key, "number '" + n.text + "' out of range");
+  if (ec != std::errc() || end != t.data() + t.size()) return std::nullopt;
+  return negative ? -v : v;
+}
+
 template <typename T>
-T read_number(const cv::FileNode& node, const std::string& key) {
+T read_number(const TextNode& node, const std::string& key) {
   if constexpr (std::is_floating_point_v<T>) {
-    if (!node.isInt() && !node.isReal()) fail(key, "expected a number");
-    const double v = static_cast<double>(node);
-    if (!std::isfinite(v)) fail(key, "must be finite (got NaN or infinity)");
-    return static_cast<T>(v);
+    const std::optional<double> v = real_value(node, key);
+    if (!v) fail(key, "expected a number");
+    if (!std::isfinite(*v)) fail(key, "must be finite (got NaN or infinity)");
+    return static_cast<T>(*v);
   } else {
-    if (!node.isInt()) fail(key, "expected an integer");
-    return static_cast<T>(static_cast<int>(node));
+    std::string_view t = node.text;
+    if (!t.empty() && t[0] == '+') t.remove_prefix(1);
+    long long v = 0;
+    const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (!is_plain_scalar(node) || t.empty() || ec == std::errc::invalid_argument ||
+        end != t.data() + t.size())
+      fail(key, "expected an integer");
+    if (ec == std::errc::result_out_of_range || v < std::numeric_limits<T>::min() ||
+        v > std::numeric_limits<T>::max())
+      fail(key, "integer " + node.text + " out of range");
+    return static_cast<T>(v);
   }
 }
 
 template <typename T, typename Access>
 Row number(std::string key, Access access, T lo, T hi, const char* tag, const char* desc) {
   const std::string range = "[" + format_number(lo) + ", " + format_number(hi) + "]";
-  return Row{
-      {key, std::is_floating_point_v<T> ? "float" : "int", range, tag, desc,
-       [access](const Config& c) { return format_number(access(const_cast<Config&>(c))); }},
-      [key, access](const cv::FileNode& n, Config& c) { access(c) = read_number<T>(n, key); },
-      [key, access, lo, hi, range](const Config& c) {
-        const T v = access(const_cast<Config&>(c));
-        if constexpr (std::is_floating_point_v<T>) {
-          if (!std::isfinite(v)) fail(key, "must be finite (got NaN or infinity)");
-        }
-        if (!(v >= lo && v <= hi)) fail(key, "value " + format_number(v) + " outside " + range);
-      }};
+  return Row{{key, std::is_floating_point_v<T> ? "float" : "int", range, tag, desc,
+              [access](const Config& c) { return format_number(access(const_cast<Config&>(c))); }},
+             [key, access](const TextNode& n, Config& c) { access(c) = read_number<T>(n, key); },
+             [key, access, lo, hi, range](const Config& c) {
+               const T v = access(const_cast<Config&>(c));
+               if constexpr (std::is_floating_point_v<T>) {
+                 if (!std::isfinite(v)) fail(key, "must be finite (got NaN or infinity)");
+               }
+               if (!(v >= lo && v <= hi))
+                 fail(key, "value " + format_number(v) + " outside " + range);
+             }};
 }
 
 template <typename E, typename Access>
@@ -76,9 +127,9 @@ Row enumeration(std::string key, Access access, std::vector<std::pair<E, std::st
                   if (value == access(const_cast<Config&>(c))) return name;
                 return std::string("?");
               }},
-             [key, access, names, choices](const cv::FileNode& n, Config& c) {
-               if (!n.isString()) fail(key, "expected one of " + choices);
-               const std::string s = static_cast<std::string>(n);
+             [key, access, names, choices](const TextNode& n, Config& c) {
+               if (n.kind != TextNode::Kind::kScalar) fail(key, "expected one of " + choices);
+               const std::string& s = n.text;
                for (const auto& [value, name] : names) {
                  if (name == s) {
                    access(c) = value;
@@ -96,14 +147,12 @@ Row boolean(std::string key, Access access, const char* tag, const char* desc) {
               [access](const Config& c) {
                 return std::string(access(const_cast<Config&>(c)) ? "true" : "false");
               }},
-             [key, access](const cv::FileNode& n, Config& c) {
-               if (n.isInt() && (static_cast<int>(n) == 0 || static_cast<int>(n) == 1)) {
-                 access(c) = static_cast<int>(n) == 1;
-                 return;
-               }
-               const std::string s = n.isString() ? static_cast<std::string>(n) : "";
-               if (s != "true" && s != "false") fail(key, "expected true or false");
-               access(c) = s == "true";
+             [key, access](const TextNode& n, Config& c) {
+               const std::string s = is_plain_scalar(n) ? n.text : "";
+               const bool yes = s == "true" || s == "True" || s == "TRUE" || s == "1";
+               const bool no = s == "false" || s == "False" || s == "FALSE" || s == "0";
+               if (!yes && !no) fail(key, "expected true or false");
+               access(c) = yes;
              },
              [](const Config&) {}};
 }
@@ -119,10 +168,10 @@ Row int_list(std::string key, Access access, int lo, int hi, const char* tag, co
                   s += (s.size() > 1 ? ", " : " ") + std::to_string(v);
                 return s + " ]";
               }},
-             [key, access, range](const cv::FileNode& n, Config& c) {
-               if (!n.isSeq()) fail(key, "expected a list of " + range);
+             [key, access, range](const TextNode& n, Config& c) {
+               if (n.kind != TextNode::Kind::kList) fail(key, "expected a list of " + range);
                std::vector<int> values;
-               for (const auto& item : n) values.push_back(read_number<int>(item, key));
+               for (const auto& item : n.items) values.push_back(read_number<int>(item, key));
                access(c) = values;
              },
              [key, access, lo, hi, range](const Config& c) {
@@ -314,19 +363,25 @@ std::string known_sections() {
   return s;
 }
 
-void read_node(const cv::FileNode& node, const std::string& key, Config& config) {
+// Keys are applied in file order, so a key given twice takes its later value.
+void read_node(const TextNode& node, const std::string& key, Config& config) {
   if (const Row* row = find_row(key)) {
-    row->read(node, config);
+    try {
+      row->read(node, config);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (line " + std::to_string(node.line) + ")");
+    }
     return;
   }
-  if (node.isMap()) {
-    bool section = false;
-    for (const auto& row : rows()) section |= row.info.key.rfind(key + ".", 0) == 0;
-    if (section) {
-      for (const auto& child : node) read_node(child, key + "." + child.name(), config);
-      return;
-    }
+  bool section = false;
+  for (const auto& row : rows()) section |= row.info.key.rfind(key + ".", 0) == 0;
+  if (section && node.kind == TextNode::Kind::kMap) {
+    for (const auto& [name, child] : node.entries) read_node(child, key + "." + name, config);
+    return;
   }
+  if (section)
+    fail(key, "is a section: expected its keys indented beneath it (line " +
+                  std::to_string(node.line) + ")");
   fail(key, "unknown key (sections: " + known_sections() + ")");
 }
 
@@ -361,53 +416,15 @@ void Config::validate() const {
         "-pixel processing frame");
 }
 
-namespace {
-
-// OpenCV 4.6's YAML reader loops forever on some text whose lines dedent below the first key's
-// indentation (found by fuzz_config: " s: 0" then "- x--" and a blank line). That is never
-// valid YAML, so such text is rejected before it reaches the reader.
-void reject_dedent_below_first_key(const std::string& yaml) {
-  std::istringstream lines(yaml);
-  std::string line;
-  int number = 0, first_indent = -1, first_line = 0;
-  while (std::getline(lines, line)) {
-    ++number;
-    const std::size_t indent = line.find_first_not_of(' ');
-    if (indent == std::string::npos || line.find_first_not_of(" \t\r") == std::string::npos ||
-        line[indent] == '#' || line[0] == '%' || line.rfind("---", 0) == 0 ||
-        line.rfind("...", 0) == 0)
-      continue;
-    if (first_indent < 0) {
-      first_indent = static_cast<int>(indent);
-      first_line = number;
-    } else if (static_cast<int>(indent) < first_indent) {
-      throw ConfigError("config: malformed yaml: line " + std::to_string(number) +
-                        " is indented less than the first key (line " + std::to_string(first_line) +
-                        ")");
-    }
-  }
-}
-
-}  // namespace
-
 Config Config::parse(const std::string& text, const std::string& format) {
+  if (format != "yaml" && format != "json")
+    throw ConfigError("config: unknown format '" + format + "' (expected yaml or json)");
+  const TextNode root = format == "json" ? parse_json_text(text) : parse_yaml_text(text);
+  if (root.kind != TextNode::Kind::kMap)
+    throw ConfigError("config: malformed yaml, line " + std::to_string(root.line) +
+                      ": expected 'key: value' lines at the top level, not a list");
   Config config;
-  try {
-    const int fmt = format == "json" ? cv::FileStorage::FORMAT_JSON : cv::FileStorage::FORMAT_YAML;
-    std::string body = text;
-    if (fmt == cv::FileStorage::FORMAT_YAML && body.rfind("%YAML", 0) != 0)
-      body = "%YAML:1.0\n---\n" + body;
-    if (fmt == cv::FileStorage::FORMAT_YAML) reject_dedent_below_first_key(text);
-    cv::FileStorage fs(body, cv::FileStorage::READ | cv::FileStorage::MEMORY | fmt);
-    if (!fs.isOpened()) throw ConfigError("config: could not parse the " + format + " text");
-    for (const auto& node : fs.root()) read_node(node, node.name(), config);
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const cv::Exception& e) {
-    throw ConfigError("config: malformed " + format + ": " + e.err);
-  } catch (const std::exception& e) {  // the parser also throws e.g. std::length_error
-    throw ConfigError("config: malformed " + format + " (" + e.what() + ")");
-  }
+  for (const auto& [name, child] : root.entries) read_node(child, name, config);
   config.validate();
   return config;
 }

@@ -127,7 +127,8 @@ struct Config {
   // Throws ConfigError if any value is out of range or the combination is inconsistent.
   void validate() const;
 
-  // Reads YAML or JSON (by extension, as cv::FileStorage does). Keys absent from the file keep
+  // Reads YAML (the subset `dump()` writes: nested blocks, lists, comments, quoted or plain
+  // scalars) or JSON, by extension; a key given twice takes its later value. Keys absent keep
   // their defaults; unknown keys, wrong types, NaN/inf and out-of-range values throw ConfigError.
   static Config load(const std::string& path);
   static Config parse(const std::string& text, const std::string& format = "yaml");

@@ -100,10 +100,8 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
   return out;
 }
 
-// Python values as JSON, which Config::parse reads; booleans become "true"/"false" strings,
-// the spelling the configuration accepts.
+// Python values as JSON, which Config::parse reads.
 std::string to_json(const py::handle& value) {
-  if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "\"true\"" : "\"false\"";
   if (py::isinstance<py::dict>(value)) {
     std::string s;
     for (const auto& [key, item] : value.cast<py::dict>())

@@ -215,6 +215,92 @@ TEST_F(ConfigFiles, DumpWrittenToAFileLoadsBack) {
   EXPECT_EQ(Config::load(path).dump(), config.dump());
 }
 
+// ---- the YAML subset and JSON reader (core/config_text.cpp) ----------------------------------
+
+TEST(ConfigText, YamlFormsUsersWrite) {
+  const Config c = Config::parse(
+      "%YAML 1.2\n---\n"
+      "model: 'base'          # quoted enum, trailing comment\n"
+      "swarm:   # a section\n"
+      "    rounds: +17\n"
+      "    lambda: 2.5e-1\n"
+      "conspicuity:\n"
+      "  centre_levels:\n"
+      "  - 1\n"
+      "  - 2\n"
+      "  surround_deltas:\n"
+      "      - 3\n"
+      "motion:\r\n"
+      "  enabled: False\r\n"
+      "field.input_gain: .75\n"
+      "...\n");
+  EXPECT_EQ(c.model, Model::kBase);
+  EXPECT_EQ(c.swarm.rounds, 17);
+  EXPECT_EQ(c.swarm.lambda, 0.25f);
+  EXPECT_EQ(c.conspicuity.centre_levels, (std::vector<int>{1, 2}));
+  EXPECT_EQ(c.conspicuity.surround_deltas, (std::vector<int>{3}));
+  EXPECT_FALSE(c.motion.enabled);
+  EXPECT_EQ(c.field.input_gain, 0.75f);
+}
+
+TEST(ConfigText, ALaterKeyOverridesAnEarlierOne) {
+  EXPECT_EQ(Config::parse("swarm:\n  rounds: 5\nswarm.rounds: 9\n").swarm.rounds, 9);
+  EXPECT_EQ(Config::parse(R"({"seed": 4, "seed": 8})", "json").seed, 8);
+}
+
+TEST(ConfigText, YamlErrorsNameTheLine) {
+  EXPECT_MENTIONS(parse_error("seed: 3\nswarm:\n\trounds: 3\n"), "line 3: tab");
+  EXPECT_MENTIONS(parse_error("swarm:\n    rounds: 3\n  lambda: 0.5\n"), "line 3");
+  EXPECT_MENTIONS(parse_error("seed: 3\n  rounds: 3\n"), "line 2: unexpected indentation");
+  EXPECT_MENTIONS(parse_error("seed 3\n"), "line 1: expected 'key: value'");
+  EXPECT_MENTIONS(parse_error("seed: 3\n---\nseed: 4\n"), "second document");
+  EXPECT_MENTIONS(parse_error("seed: &a 3\n"), "anchors");
+  EXPECT_MENTIONS(parse_error("model: \"base\n"), "unterminated");
+  EXPECT_MENTIONS(parse_error("seed: 3 4: 5\n"), "unexpected ':'");
+  EXPECT_MENTIONS(parse_error("conspicuity:\n  centre_levels: [1, , 2]\n"), "empty list item");
+  EXPECT_MENTIONS(parse_error("conspicuity:\n  centre_levels: [1, [2]]\n"), "nested lists");
+  EXPECT_MENTIONS(parse_error("- 1\n- 2\n"), "not a list");
+  EXPECT_MENTIONS(parse_error(std::string("seed: 3\0\n", 9)), "control character");
+}
+
+TEST(ConfigText, TypeErrorsNameTheKeyAndLine) {
+  const std::string e = parse_error("seed: 3\nswarm:\n  rounds: \"7\"\n");
+  EXPECT_MENTIONS(e, "swarm.rounds");
+  EXPECT_MENTIONS(e, "integer");
+  EXPECT_MENTIONS(e, "(line 3)");
+  EXPECT_MENTIONS(parse_error("swarm: 3\n"), "is a section");
+  EXPECT_MENTIONS(parse_error("seed: 99999999999999999999\n"), "out of range");
+  EXPECT_MENTIONS(parse_error("swarm:\n  lambda: 1e999\n"), "out of range");
+  EXPECT_MENTIONS(parse_error("swarm:\n  lambda: inf\n"), "expected a number");
+  EXPECT_MENTIONS(parse_error("swarm:\n  lambda:\n"), "expected a number");
+}
+
+TEST(ConfigText, JsonEscapesAndErrors) {
+  EXPECT_EQ(Config::parse(R"({"model": "\u0062ase"})", "json").model, Model::kBase);
+  EXPECT_EQ(Config::parse(R"({"model": "b\u0061se", "swarm": {}})", "json").model, Model::kBase);
+  EXPECT_MENTIONS(parse_error("{\n\"seed\": 01}", "json"), "line 2");
+  EXPECT_MENTIONS(parse_error(R"({"seed": 3} x)", "json"), "after the closing");
+  EXPECT_MENTIONS(parse_error(R"([1, 2])", "json"), "JSON object");
+  EXPECT_MENTIONS(parse_error(R"({"model": "\ud800"})", "json"), "surrogate");
+  EXPECT_MENTIONS(parse_error(R"({"seed": 1.})", "json"), "malformed number");
+  EXPECT_MENTIONS(parse_error(R"({"seed": tru})", "json"), "unexpected character");
+  EXPECT_MENTIONS(parse_error(R"({"swarm": {"rounds": "3"}})", "json"), "integer");
+  EXPECT_MENTIONS(parse_error(R"({"motion": {"enabled": null}})", "json"), "true or false");
+}
+
+// Deep nesting is refused with a message, not a stack overflow.
+TEST(ConfigText, DeepNestingIsRejected) {
+  EXPECT_MENTIONS(parse_error("{\"a\": " + std::string(100000, '[') + "}", "json"),
+                  "nested too deeply");
+  std::string yaml;
+  for (int depth = 0; depth < 40; ++depth) yaml += std::string(depth, ' ') + "k:\n";
+  EXPECT_MENTIONS(parse_error(yaml + std::string(40, ' ') + "x: 1\n"), "nested too deeply");
+}
+
+TEST(ConfigText, UnknownFormatIsRejected) {
+  EXPECT_MENTIONS(parse_error("seed: 3\n", "toml"), "unknown format");
+}
+
 TEST(ConfigRejects, UnknownTopLevelKey) {
   const std::string e = parse_error("colour_space: hsv\n");
   EXPECT_MENTIONS(e, "colour_space");
@@ -254,8 +340,7 @@ TEST(ConfigRejects, BadBoolean) {
   EXPECT_MENTIONS(parse_error("motion:\n  enabled: maybe\n"), "motion.enabled");
 }
 
-// cv::FileStorage reads YAML's .nan / .inf / -.inf as real NaN and infinities (checked: the
-// nodes are isReal() with non-finite values), so they reach the finite check.
+// YAML's .nan / .inf / -.inf are numbers, so they reach the finite check.
 TEST(ConfigRejects, YamlNaN) {
   const std::string e = parse_error("field:\n  input_gain: .nan\n");
   EXPECT_MENTIONS(e, "field.input_gain");
@@ -328,12 +413,12 @@ TEST(ConfigRejects, MalformedYaml) {
   parse_error("swarm:\n  rounds: 3\n   x: : :\n");
 }
 
-// OpenCV's YAML reader never returns on these (found by fuzz_config); they must be rejected
-// before it sees them, with the line that dedents.
+// OpenCV's YAML reader, used before config_text.cpp, never returned on these (found by
+// fuzz_config); they are rejected with the line that dedents.
 TEST(ConfigRejects, LinesIndentedLessThanTheFirstKeyWithoutHanging) {
-  EXPECT_NE(parse_error("%YAML:1.0\n s: 0\n- x--\n\n").find("line 3 is indented less"),
-            std::string::npos);
-  EXPECT_NE(parse_error(" swarm:\n   rounds: 3\n-1--\n\n").find("line 3"), std::string::npos);
+  const std::string e = parse_error("%YAML:1.0\n s: 0\n- x--\n\n");
+  EXPECT_MENTIONS(e, "line 3: indented less than the first key (line 2)");
+  EXPECT_MENTIONS(parse_error(" swarm:\n   rounds: 3\n-1--\n\n"), "line 3");
   EXPECT_EQ(Config::parse("   # comment\n\nswarm:\n  rounds: 7\n").swarm.rounds, 7);
 }
 

@@ -95,8 +95,12 @@ TEST(RobustnessScenes, DegenerateFramesFromAColdStartReportNoMotionAndNoTrail) {
       const FrameResult& r = detector.process(scene.frame(i));
       expect_sane(r, detector);
       // frame 0 has no previous frame: the identity, reported as ok
-      if (i > 0) EXPECT_FALSE(r.motion_ok) << "frame " << i;
-      if (scene.featureless) EXPECT_FALSE(r.found) << "frame " << i;
+      if (i > 0) {
+        EXPECT_FALSE(r.motion_ok) << "frame " << i;
+      }
+      if (scene.featureless) {
+        EXPECT_FALSE(r.found) << "frame " << i;
+      }
     }
   }
 }
@@ -112,7 +116,9 @@ TEST(RobustnessScenes, StreakOfDegenerateFramesThenTrailRecovers) {
         const FrameResult& r = detector.process(scene.frame(i));
         expect_sane(r, detector);
         motion_failures += !r.motion_ok;
-        if (scene.featureless && i >= kFieldMemoryFrames) EXPECT_FALSE(r.found) << "frame " << i;
+        if (scene.featureless && i >= kFieldMemoryFrames) {
+          EXPECT_FALSE(r.found) << "frame " << i;
+        }
       }
       // every frame of the streak fails motion estimation (a cold start's first is the identity)
       EXPECT_EQ(motion_failures, warm_up == 0 ? kStreak - 1 : kStreak);

@@ -53,7 +53,7 @@ std::vector<std::pair<std::string, Config>> sweep_configs(const std::string& swe
   std::vector<std::pair<std::string, Config>> configs;
   std::stringstream values(sweep.substr(eq + 1));
   for (std::string value; std::getline(values, value, ',');) {
-    // Keys given later override the dump's nested ones (cv::FileStorage keeps file order).
+    // Keys given later override the dump's nested ones (keys apply in file order).
     const Config config = Config::parse(base.dump() + "\n" + key + ": " + value + "\n");
     configs.emplace_back(key + "=" + value, config);
   }
