@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "kernels/field_kernels.hpp"
 
@@ -16,35 +17,46 @@ HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Horizontal pass of one row. Taps falling outside the row are skipped; skipping a zero term
-// leaves the sum unchanged, so interior (vector) and border (scalar) pixels agree with a
-// zero-padded convolution.
-void ConvolveRow(const float* src, const float* taps, int radius, float* dst, int w) {
-  auto border = [&](int x) {
-    const int lo = std::max(-radius, -x), hi = std::min(radius, w - 1 - x);
-    float acc = 0;
-    for (int i = lo; i <= hi; ++i) acc += taps[i + radius] * src[x + i];
-    dst[x] = acc;
-  };
-  const int first = std::min(radius, w), last = std::max(first, w - radius);
-  for (int x = 0; x < first; ++x) border(x);
-  for_each_lane_block(first, last, [&](auto d, int x) {
-    auto acc = hn::Zero(d);
-    for (int i = -radius; i <= radius; ++i)
-      acc = hn::Add(acc, hn::Mul(hn::Set(d, taps[i + radius]), hn::LoadU(d, src + x + i)));
-    hn::StoreU(acc, d, dst + x);
-  });
-  for (int x = last; x < w; ++x) border(x);
+// t_0 p[0] + sum_i t_i (p[-i] + p[+i]) for a symmetric kernel (t points at the centre tap;
+// samples `step` apart): half the multiplies of the plain sum.
+template <class D>
+HWY_INLINE hn::Vec<D> SymmetricSum(D d, const float* p, std::ptrdiff_t step, const float* t,
+                                   int radius) {
+  auto acc = hn::Mul(hn::Set(d, t[0]), hn::LoadU(d, p));
+  for (int i = 1; i <= radius; ++i)
+    acc = hn::Add(acc, hn::Mul(hn::Set(d, t[i]),
+                               hn::Add(hn::LoadU(d, p - i * step), hn::LoadU(d, p + i * step))));
+  return acc;
 }
 
-// dst = sum over the rows' taps, accumulated in tap order (rows outside the map are skipped).
-void ConvolveColumns(const float* first_row, std::ptrdiff_t stride, const float* taps, int count,
-                     float* dst, int w) {
-  for_each_lane_block(0, w, [&](auto d, int x) {
-    auto acc = hn::Zero(d);
-    for (int i = 0; i < count; ++i)
-      acc = hn::Add(acc, hn::Mul(hn::Set(d, taps[i]), hn::LoadU(d, first_row + i * stride + x)));
-    hn::StoreU(acc, d, dst + x);
+// dst[x] = SymmetricSum at p + x for x in [0, count). Four vectors at a time with independent
+// accumulators hide the add latency; every lane still sees exactly SymmetricSum's operations.
+void ConvolveSymmetric(const float* p, std::ptrdiff_t step, const float* t, int radius, float* dst,
+                       int count) {
+  const hn::ScalableTag<float> d;
+  const int n = static_cast<int>(hn::Lanes(d));
+  int x = 0;
+  for (; x + 4 * n <= count; x += 4 * n) {
+    const float* q = p + x;
+    const auto t0 = hn::Set(d, t[0]);
+    auto a0 = hn::Mul(t0, hn::LoadU(d, q)), a1 = hn::Mul(t0, hn::LoadU(d, q + n));
+    auto a2 = hn::Mul(t0, hn::LoadU(d, q + 2 * n)), a3 = hn::Mul(t0, hn::LoadU(d, q + 3 * n));
+    for (int i = 1; i <= radius; ++i) {
+      const auto ti = hn::Set(d, t[i]);
+      const float* lo = q - i * step;
+      const float* hi = q + i * step;
+      a0 = hn::Add(a0, hn::Mul(ti, hn::Add(hn::LoadU(d, lo), hn::LoadU(d, hi))));
+      a1 = hn::Add(a1, hn::Mul(ti, hn::Add(hn::LoadU(d, lo + n), hn::LoadU(d, hi + n))));
+      a2 = hn::Add(a2, hn::Mul(ti, hn::Add(hn::LoadU(d, lo + 2 * n), hn::LoadU(d, hi + 2 * n))));
+      a3 = hn::Add(a3, hn::Mul(ti, hn::Add(hn::LoadU(d, lo + 3 * n), hn::LoadU(d, hi + 3 * n))));
+    }
+    hn::StoreU(a0, d, dst + x);
+    hn::StoreU(a1, d, dst + x + n);
+    hn::StoreU(a2, d, dst + x + 2 * n);
+    hn::StoreU(a3, d, dst + x + 3 * n);
+  }
+  for_each_lane_block(x, count, [&](auto d, int x) {
+    hn::StoreU(SymmetricSum(d, p + x, step, t, radius), d, dst + x);
   });
 }
 
@@ -69,8 +81,7 @@ HWY_AFTER_NAMESPACE();
 #if HWY_ONCE
 namespace trailswarm::kernels {
 
-HWY_EXPORT(ConvolveRow);
-HWY_EXPORT(ConvolveColumns);
+HWY_EXPORT(ConvolveSymmetric);
 HWY_EXPORT(EulerRow);
 
 std::vector<float> gaussian_taps(float sigma) {
@@ -83,16 +94,35 @@ std::vector<float> gaussian_taps(float sigma) {
   return taps;
 }
 
-void separable_convolve(MapView in, const std::vector<float>& taps, MapSpan scratch, MapSpan out) {
+ConvolutionScratch::ConvolutionScratch(int width, int height, int max_radius)
+    : width(width),
+      height(height),
+      max_radius(max_radius),
+      row(static_cast<std::size_t>(width + 2 * max_radius)),
+      rows(static_cast<std::size_t>(height + 2 * max_radius) * width) {}
+
+void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
+                        MapSpan out) {
   const int radius = static_cast<int>(taps.size() / 2);
   const int w = in.width, h = in.height;
-  for (int y = 0; y < h; ++y)
-    HWY_DYNAMIC_DISPATCH(ConvolveRow)(in.row(y), taps.data(), radius, scratch.row(y), w);
+  if (w > scratch.width || h > scratch.height || radius > scratch.max_radius)
+    throw std::invalid_argument("separable_convolve: scratch too small for the map or taps");
+  const float* centre_tap = taps.data() + radius;
+  // The input row between `radius` zeros on either side.
+  float* row = scratch.row.data();
+  std::fill(row, row + radius, 0.0f);
+  std::fill(row + radius + w, row + 2 * radius + w, 0.0f);
+  // The row pass's output, dense rows of w, between `radius` zero rows above and below.
+  float* rows = scratch.rows.data();
+  std::fill(rows, rows + std::size_t(radius) * w, 0.0f);
+  std::fill(rows + std::size_t(radius + h) * w, rows + std::size_t(2 * radius + h) * w, 0.0f);
   for (int y = 0; y < h; ++y) {
-    const int lo = std::max(-radius, -y), hi = std::min(radius, h - 1 - y);
-    HWY_DYNAMIC_DISPATCH(ConvolveColumns)
-    (scratch.row(y + lo), scratch.stride, taps.data() + lo + radius, hi - lo + 1, out.row(y), w);
+    std::copy_n(in.row(y), w, row + radius);
+    HWY_DYNAMIC_DISPATCH(ConvolveSymmetric)
+    (row + radius, 1, centre_tap, radius, rows + std::size_t(radius + y) * w, w);
   }
+  for (int y = 0; y < h; ++y) HWY_DYNAMIC_DISPATCH(ConvolveSymmetric)
+  (rows + std::size_t(radius + y) * w, w, centre_tap, radius, out.row(y), w);
 }
 
 void euler_step(MapSpan u, MapView excitation, MapView inhibition, MapView s,

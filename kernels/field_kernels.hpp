@@ -11,8 +11,19 @@ namespace trailswarm::kernels {
 // Normalised Gaussian taps (sum 1), radius ceil(3 sigma).
 std::vector<float> gaussian_taps(float sigma);
 
-// out = taps (x) taps * in, zero outside the map. scratch: same size as in.
-void separable_convolve(MapView in, const std::vector<float>& taps, MapSpan scratch, MapSpan out);
+// Working memory of separable_convolve for maps up to width x height and taps up to max_radius:
+// a zero-padded copy of one input row, and the row pass's output between zero rows, so that
+// every output pixel runs the same vector code (zero padding by data, not by branches).
+struct ConvolutionScratch {
+  ConvolutionScratch(int width, int height, int max_radius);
+  int width, height, max_radius;
+  std::vector<float> row, rows;
+};
+
+// out = taps (x) taps * in with symmetric taps, zero outside the map. Throws
+// std::invalid_argument if the scratch is too small.
+void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
+                        MapSpan out);
 
 // u += dt * (-u + coupling * (ke * excitation - ki * inhibition) + g * s + h_rest)
 struct EulerCoefficients {

@@ -1,5 +1,6 @@
 #include "pipeline/field.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/map.hpp"
@@ -11,8 +12,10 @@ namespace trailswarm {
 NeuralField::NeuralField(const Config& config, int map_width, int map_height)
     : params_(config.field),
       excitation_taps_(kernels::gaussian_taps(params_.sigma_excitation * map_width)),
-      inhibition_taps_(kernels::gaussian_taps(params_.sigma_inhibition * map_width)) {
-  for (cv::Mat* m : {&u_, &warped_, &f_, &excitation_, &inhibition_, &scratch_, &input_})
+      inhibition_taps_(kernels::gaussian_taps(params_.sigma_inhibition * map_width)),
+      scratch_(map_width, map_height,
+               static_cast<int>(std::max(excitation_taps_.size(), inhibition_taps_.size()) / 2)) {
+  for (cv::Mat* m : {&u_, &warped_, &f_, &excitation_, &inhibition_, &input_})
     m->create(map_height, map_width, CV_32F);
   reset();
 }
@@ -62,8 +65,8 @@ void NeuralField::update(const cv::Mat& saliency, float input_scale) {
                                      params_.input_gain,      params_.resting_level};
   for (int step = 0; step < params_.steps; ++step) {
     kernels::clamp01(view(u_), span(f_));
-    kernels::separable_convolve(view(f_), excitation_taps_, span(scratch_), span(excitation_));
-    kernels::separable_convolve(view(f_), inhibition_taps_, span(scratch_), span(inhibition_));
+    kernels::separable_convolve(view(f_), excitation_taps_, scratch_, span(excitation_));
+    kernels::separable_convolve(view(f_), inhibition_taps_, scratch_, span(inhibition_));
     kernels::euler_step(span(u_), view(excitation_), view(inhibition_), view(s), k);
   }
 }

@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include "core/config.hpp"
+#include "kernels/field_kernels.hpp"
 
 namespace trailswarm {
 
@@ -27,7 +28,8 @@ class NeuralField {
  private:
   FieldConfig params_;
   std::vector<float> excitation_taps_, inhibition_taps_;
-  cv::Mat u_, warped_, f_, excitation_, inhibition_, scratch_, input_;
+  kernels::ConvolutionScratch scratch_;
+  cv::Mat u_, warped_, f_, excitation_, inhibition_, input_;
 };
 
 }  // namespace trailswarm

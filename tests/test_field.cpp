@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <stdexcept>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -56,25 +57,38 @@ TEST(SeparableConvolve, MatchesDirectConvolutionWithZeroPadding) {
   // falls outside).
   for (float sigma : {1.0f, 2.5f, 9.6f}) {
     const std::vector<float> taps = kernels::gaussian_taps(sigma);
-    cv::Mat scratch(in.size(), CV_32F), out(in.size(), CV_32F);
-    kernels::separable_convolve(view(in), taps, span(scratch), span(out));
+    kernels::ConvolutionScratch scratch(in.cols, in.rows, static_cast<int>(taps.size() / 2));
+    cv::Mat out(in.size(), CV_32F);
+    kernels::separable_convolve(view(in), taps, scratch, span(out));
     const cv::Mat expected = direct_convolution(in, taps);
     EXPECT_LT(cv::norm(out, expected, cv::NORM_INF), 1e-4) << "sigma " << sigma;
     // Zero padding: a corner gets less than the interior on a constant map.
     cv::Mat ones(in.size(), CV_32F, cv::Scalar(1));
-    kernels::separable_convolve(view(ones), taps, span(scratch), span(out));
+    kernels::separable_convolve(view(ones), taps, scratch, span(out));
     EXPECT_LT(out.at<float>(0, 0), 0.6f) << sigma;
   }
+}
+
+TEST(SeparableConvolve, RefusesAScratchTooSmallForTheMapOrTaps) {
+  const cv::Mat in = testing_maps::noise(40, 30, 9);
+  cv::Mat out(in.size(), CV_32F);
+  const std::vector<float> taps = kernels::gaussian_taps(2.0f);  // radius 6
+  kernels::ConvolutionScratch narrow(39, 30, 6), shallow(40, 29, 6), short_taps(40, 30, 5);
+  for (auto* scratch : {&narrow, &shallow, &short_taps})
+    EXPECT_THROW(kernels::separable_convolve(view(in), taps, *scratch, span(out)),
+                 std::invalid_argument);
+  kernels::ConvolutionScratch enough(40, 30, 6);
+  EXPECT_NO_THROW(kernels::separable_convolve(view(in), taps, enough, span(out)));
 }
 
 TEST(SeparableConvolve, WorksOnRoiViewsWithAStride) {
   const cv::Mat big = testing_maps::noise(60, 50, 8);
   const cv::Mat roi = big(cv::Rect(5, 7, 30, 25));
   const std::vector<float> taps = kernels::gaussian_taps(2.0f);
-  cv::Mat scratch(roi.size(), CV_32F);
+  kernels::ConvolutionScratch scratch(roi.cols, roi.rows, static_cast<int>(taps.size() / 2));
   cv::Mat out_big = cv::Mat::zeros(50, 60, CV_32F);
   cv::Mat out = out_big(cv::Rect(10, 3, 30, 25));
-  kernels::separable_convolve(view(roi), taps, span(scratch), span(out));
+  kernels::separable_convolve(view(roi), taps, scratch, span(out));
   EXPECT_LT(cv::norm(out, direct_convolution(roi.clone(), taps), cv::NORM_INF), 1e-4);
 }
 

@@ -64,11 +64,14 @@ TEST(Simd, MapKernelsAreBitIdenticalAcrossTargets) {
 }
 
 TEST(Simd, FieldKernelsAreBitIdenticalAcrossTargets) {
-  const cv::Mat f = testing_maps::noise(61, 45, 3), s = testing_maps::noise(61, 45, 4);
+  // 133 columns: the convolution's four-vector blocks, single vectors and single lanes all run,
+  // on every vector width up to 16 lanes.
+  const cv::Mat f = testing_maps::noise(133, 45, 3), s = testing_maps::noise(133, 45, 4);
   expect_same_on_every_target([&] {
-    cv::Mat scratch(45, 61, CV_32F), e(45, 61, CV_32F), inh(45, 61, CV_32F), u = f.clone();
-    kernels::separable_convolve(view(f), kernels::gaussian_taps(2.5f), span(scratch), span(e));
-    kernels::separable_convolve(view(f), kernels::gaussian_taps(9.0f), span(scratch), span(inh));
+    kernels::ConvolutionScratch scratch(133, 45, 27);
+    cv::Mat e(45, 133, CV_32F), inh(45, 133, CV_32F), u = f.clone();
+    kernels::separable_convolve(view(f), kernels::gaussian_taps(2.5f), scratch, span(e));
+    kernels::separable_convolve(view(f), kernels::gaussian_taps(9.0f), scratch, span(inh));
     kernels::euler_step(span(u), view(e), view(inh), view(s),
                         {0.15f, 1.0f, 1.2f, 1.5f, 5.0f, -0.2f});
     return std::vector<cv::Mat>{e, inh, u};
