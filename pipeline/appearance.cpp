@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "kernels/map_kernels.hpp"
-#include "pipeline/blob.hpp"
 
 namespace trailswarm {
 
@@ -30,28 +30,31 @@ struct HsvTables {
     }
   }
 };
+const HsvTables kHsvTables;
+
+// The histogram bin of one BGR pixel (see bin_indices).
+inline int hsv_bin(const std::uint8_t* p) {
+  constexpr int half = 1 << (kHsvShift - 1);
+  const int b = p[0], g = p[1], r = p[2];
+  const int v = std::max({b, g, r}), diff = v - std::min({b, g, r});
+  const int s = (diff * kHsvTables.saturation[v] + half) >> kHsvShift;
+  int h = v == r ? g - b : v == g ? b - r + 2 * diff : r - g + 4 * diff;
+  h = (h * kHsvTables.hue[diff] + half) >> kHsvShift;
+  if (h < 0) h += 180;
+  const int hue = std::min(AppearanceModel::kHueBins - 1, h * AppearanceModel::kHueBins / 180);
+  return hue * AppearanceModel::kSaturationBins + s * AppearanceModel::kSaturationBins / 256;
+}
 
 }  // namespace
 
 // cvtColor plus a pass over its output allocated (cv::Mat and parallel_for_ bodies); this is
 // the same integer arithmetic per pixel, straight to the bin.
 void AppearanceModel::bin_indices(const cv::Mat& bgr, cv::Mat& bins) {
-  static const HsvTables tables;
-  constexpr int half = 1 << (kHsvShift - 1);
   bins.create(bgr.size(), CV_8U);
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
     std::uint8_t* out = bins.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; ++x, p += 3) {
-      const int b = p[0], g = p[1], r = p[2];
-      const int v = std::max({b, g, r}), diff = v - std::min({b, g, r});
-      const int s = (diff * tables.saturation[v] + half) >> kHsvShift;
-      int h = v == r ? g - b : v == g ? b - r + 2 * diff : r - g + 4 * diff;
-      h = (h * tables.hue[diff] + half) >> kHsvShift;
-      if (h < 0) h += 180;
-      const int hue = std::min(kHueBins - 1, h * kHueBins / 180);
-      out[x] = static_cast<std::uint8_t>(hue * kSaturationBins + s * kSaturationBins / 256);
-    }
+    for (int x = 0; x < bgr.cols; ++x) out[x] = static_cast<std::uint8_t>(hsv_bin(p + 3 * x));
   }
 }
 
@@ -72,18 +75,25 @@ void AppearanceModel::backproject_bins(const cv::Mat& bins, cv::Mat& out) const 
 
 void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map,
                             float max_field) {
-  bin_indices(bgr_processing, bins_);
-  scale_mask_nearest(blob_mask_map, mask_up_, bgr_processing.size());
-  std::array<double, kBins> counts{};
-  double total = 0;
-  for (int y = 0; y < bins_.rows; ++y) {
-    const std::uint8_t* b = bins_.ptr<std::uint8_t>(y);
-    const std::uint8_t* m = mask_up_.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bins_.cols; ++x)
-      if (m[x]) {
-        counts[b[x]] += 1;
-        total += 1;
-      }
+  // Processing pixel (x, y) lies under map pixel (x w / W, y h / H), rounded down, as in
+  // scale_mask_nearest; so map column c covers processing columns [ceil(c W / w),
+  // ceil((c + 1) W / w)). Only the pixels under the blob are converted to HSV.
+  const int w = blob_mask_map.cols, h = blob_mask_map.rows;
+  const int width = bgr_processing.cols, height = bgr_processing.rows;
+  column_start_.resize(w + 1);
+  for (int c = 0; c <= w; ++c)
+    column_start_[c] = static_cast<int>((static_cast<std::int64_t>(c) * width + w - 1) / w);
+  std::array<int, kBins> counts{};
+  int total = 0;
+  for (int y = 0; y < height; ++y) {
+    const std::uint8_t* m = blob_mask_map.ptr<std::uint8_t>(
+        static_cast<int>(static_cast<std::int64_t>(y) * h / height));
+    const std::uint8_t* p = bgr_processing.ptr<std::uint8_t>(y);
+    for (int c = 0; c < w; ++c) {
+      if (!m[c]) continue;
+      for (int x = column_start_[c]; x < column_start_[c + 1]; ++x) ++counts[hsv_bin(p + 3 * x)];
+      total += column_start_[c + 1] - column_start_[c];
+    }
   }
   if (total == 0) return;
   const float theta = kappa_ * max_field;
@@ -92,8 +102,8 @@ void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_m
   const float keep = update_ == ReferenceUpdate::kText ? 1 - theta : theta;
   reference_max_ = 0;
   for (int i = 0; i < kBins; ++i) {
-    const float h = static_cast<float>(counts[i] / total);
-    reference_[i] = keep * reference_[i] + (1 - keep) * h;
+    const float share = static_cast<float>(static_cast<double>(counts[i]) / total);
+    reference_[i] = keep * reference_[i] + (1 - keep) * share;
     reference_max_ = std::max(reference_max_, reference_[i]);
   }
   for (int i = 0; i < kBins; ++i)

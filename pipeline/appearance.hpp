@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -43,8 +44,9 @@ class AppearanceModel {
   ReferenceUpdate update_;
   Histogram reference_{};
   float reference_max_ = 0;
-  std::array<float, 256> lookup_{};    // reference / max, indexed by bin
-  cv::Mat bins_, mask_up_, map_bins_;  // scratch
+  std::array<float, 256> lookup_{};  // reference / max, indexed by bin
+  cv::Mat map_bins_;                 // scratch
+  std::vector<int> column_start_;    // learn(): first processing column of each map column
 };
 
 // The learning gate (paper 4.2): a blob exists and its centroid column lies within

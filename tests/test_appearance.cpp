@@ -2,12 +2,14 @@
 // learning gate (spec section 6).
 #include <gtest/gtest.h>
 
+#include <array>
 #include <numeric>
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "pipeline/appearance.hpp"
+#include "pipeline/blob.hpp"
 
 namespace trailswarm {
 namespace {
@@ -124,6 +126,34 @@ TEST(AppearanceModel, MaskIsScaledUpToTheProcessingFrame) {
   EXPECT_NEAR(h[7], 0.5 * 0.001, 0.5e-7);                 // red
   EXPECT_NEAR(h[8 * kSatBins + 7], 0.5 * 0.001, 0.5e-7);  // blue
   EXPECT_NEAR(sum(h), 0.001, 1e-7);
+}
+
+// learn() bins only the pixels under the blob; the histogram must be that of the mask scaled
+// up with scale_mask_nearest, also when the frame is not a whole multiple of the map.
+TEST(AppearanceModel, HistogramIsThatOfTheNearestScaledMask) {
+  cv::Mat frame(67, 101, CV_8UC3), mask(12, 16, CV_8U);
+  cv::RNG rng(5);
+  rng.fill(frame, cv::RNG::UNIFORM, 0, 256);
+  rng.fill(mask, cv::RNG::UNIFORM, 0, 2);
+  mask *= 255;
+  AppearanceModel model{Config{}};
+  const float max_field = 0.7f;
+  model.learn(frame, mask, max_field);
+
+  cv::Mat bins, mask_up;
+  AppearanceModel::bin_indices(frame, bins);
+  scale_mask_nearest(mask, mask_up, frame.size());
+  std::array<int, AppearanceModel::kBins> counts{};
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x)
+      if (mask_up.at<std::uint8_t>(y, x)) ++counts[bins.at<std::uint8_t>(y, x)];
+  const int total = cv::countNonZero(mask_up);
+  ASSERT_GT(total, 0);
+  const float theta = Config{}.appearance.kappa * max_field;  // h_ref = Theta h from zero
+  for (int i = 0; i < AppearanceModel::kBins; ++i)
+    EXPECT_EQ(model.reference()[i],
+              (1 - (1 - theta)) * static_cast<float>(static_cast<double>(counts[i]) / total))
+        << "bin " << i;
 }
 
 TEST(AppearanceModel, EmptyMaskLeavesTheModelUntouched) {
