@@ -60,6 +60,28 @@ void ConvolveSymmetric(const float* p, std::ptrdiff_t step, const float* t, int 
   });
 }
 
+// Source coordinates of row y under the 3x3 map h (row-major): for each x,
+// sx = ((h0 x + h1 y) + h2) / z and sy likewise, z = (h6 x + h7 y) + h8, in double.
+void ProjectRow(const double* h, int y, int w, double* sx, double* sy) {
+  const hn::ScalableTag<double> dd;
+  const hn::CappedTag<double, 1> d1;
+  const double fy = y;
+  auto block = [&](auto d, int x) {
+    const auto xs = hn::Iota(d, static_cast<double>(x));
+    auto affine = [&](int row) {
+      return hn::Add(hn::Add(hn::Mul(hn::Set(d, h[3 * row]), xs), hn::Set(d, h[3 * row + 1] * fy)),
+                     hn::Set(d, h[3 * row + 2]));
+    };
+    const auto z = affine(2);
+    hn::StoreU(hn::Div(affine(0), z), d, sx + x);
+    hn::StoreU(hn::Div(affine(1), z), d, sy + x);
+  };
+  const int lanes = static_cast<int>(hn::Lanes(dd));
+  int x = 0;
+  for (; x + lanes <= w; x += lanes) block(dd, x);
+  for (; x < w; ++x) block(d1, x);
+}
+
 void EulerRow(float* u, const float* e, const float* inh, const float* s, int w,
               const EulerCoefficients& k) {
   for_each_lane_block(0, w, [&](auto d, int x) {
@@ -82,6 +104,7 @@ HWY_AFTER_NAMESPACE();
 namespace trailswarm::kernels {
 
 HWY_EXPORT(ConvolveSymmetric);
+HWY_EXPORT(ProjectRow);
 HWY_EXPORT(EulerRow);
 
 std::vector<float> gaussian_taps(float sigma) {
@@ -123,6 +146,10 @@ void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionS
   }
   for (int y = 0; y < h; ++y) HWY_DYNAMIC_DISPATCH(ConvolveSymmetric)
   (rows + std::size_t(radius + y) * w, w, centre_tap, radius, out.row(y), w);
+}
+
+void project_row(const cv::Matx33d& h, int y, int w, double* sx, double* sy) {
+  HWY_DYNAMIC_DISPATCH(ProjectRow)(h.val, y, w, sx, sy);
 }
 
 void euler_step(MapSpan u, MapView excitation, MapView inhibition, MapView s,

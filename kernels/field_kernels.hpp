@@ -4,6 +4,8 @@
 
 #include <vector>
 
+#include <opencv2/core/matx.hpp>
+
 #include "core/map.hpp"
 
 namespace trailswarm::kernels {
@@ -24,6 +26,10 @@ struct ConvolutionScratch {
 // std::invalid_argument if the scratch is too small.
 void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
                         MapSpan out);
+
+// The source coordinates (sx[x], sy[x]) = h (x, y) of map row y, x in [0, w), dehomogenised:
+// x' = (h00 x + h01 y + h02) / (h20 x + h21 y + h22), in double, summed left to right.
+void project_row(const cv::Matx33d& h, int y, int w, double* sx, double* sy);
 
 // u += dt * (-u + coupling * (ke * excitation - ki * inhibition) + g * s + h_rest)
 struct EulerCoefficients {

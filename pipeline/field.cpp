@@ -15,6 +15,8 @@ NeuralField::NeuralField(const Config& config, int map_width, int map_height)
       inhibition_taps_(kernels::gaussian_taps(params_.sigma_inhibition * map_width)),
       scratch_(map_width, map_height,
                static_cast<int>(std::max(excitation_taps_.size(), inhibition_taps_.size()) / 2)) {
+  source_x_.resize(map_width);
+  source_y_.resize(map_width);
   for (cv::Mat* m : {&u_, &warped_, &f_, &excitation_, &inhibition_, &input_})
     m->create(map_height, map_width, CV_32F);
   reset();
@@ -35,10 +37,9 @@ void NeuralField::warp(const cv::Matx33d& h) {
   };
   for (int y = 0; y < rows; ++y) {
     float* out = warped_.ptr<float>(y);
+    kernels::project_row(inv, y, w, source_x_.data(), source_y_.data());
     for (int x = 0; x < w; ++x) {
-      const double z = inv(2, 0) * x + inv(2, 1) * y + inv(2, 2);
-      const double sx = (inv(0, 0) * x + inv(0, 1) * y + inv(0, 2)) / z;
-      const double sy = (inv(1, 0) * x + inv(1, 1) * y + inv(1, 2)) / z;
+      const double sx = source_x_[x], sy = source_y_[x];
       if (!(sx > -1 && sx < w && sy > -1 && sy < rows)) {
         out[x] = 0;
         continue;

@@ -30,6 +30,7 @@ class NeuralField {
   std::vector<float> excitation_taps_, inhibition_taps_;
   kernels::ConvolutionScratch scratch_;
   cv::Mat u_, warped_, f_, excitation_, inhibition_, input_;
+  std::vector<double> source_x_, source_y_;  // warp(): one row's source coordinates
 };
 
 }  // namespace trailswarm

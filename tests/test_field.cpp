@@ -192,6 +192,20 @@ cv::Point peak(const cv::Mat& m) {
   return at;
 }
 
+// The vectorised coordinates are exactly the scalar formula, summed in the same order.
+TEST(ProjectRow, EqualsThePlainFormulaBitForBit) {
+  const cv::Matx33d h(0.98, -0.03, 4.75, 0.021, 1.02, -1.5, -3e-4, 2e-4, 1.0);
+  for (int y : {0, 7, 119}) {
+    std::vector<double> sx(157), sy(157);
+    kernels::project_row(h, y, 157, sx.data(), sy.data());
+    for (int x = 0; x < 157; ++x) {
+      const double z = h(2, 0) * x + h(2, 1) * y + h(2, 2);
+      EXPECT_EQ(sx[x], (h(0, 0) * x + h(0, 1) * y + h(0, 2)) / z) << x << ", " << y;
+      EXPECT_EQ(sy[x], (h(1, 0) * x + h(1, 1) * y + h(1, 2)) / z) << x << ", " << y;
+    }
+  }
+}
+
 TEST(NeuralField, IdentityWarpIsBitIdentical) {
   const Config config;
   NeuralField field = bump_field(config, {60, 50}, 0.2f);

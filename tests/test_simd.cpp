@@ -74,7 +74,10 @@ TEST(Simd, FieldKernelsAreBitIdenticalAcrossTargets) {
     kernels::separable_convolve(view(f), kernels::gaussian_taps(9.0f), scratch, span(inh));
     kernels::euler_step(span(u), view(e), view(inh), view(s),
                         {0.15f, 1.0f, 1.2f, 1.5f, 5.0f, -0.2f});
-    return std::vector<cv::Mat>{e, inh, u};
+    cv::Mat source(2, 133, CV_64F);  // the warp's source coordinates of row 17
+    kernels::project_row(cv::Matx33d(1.01, 0.02, -3.5, -0.015, 0.99, 2.25, 1e-4, -2e-4, 1), 17, 133,
+                         source.ptr<double>(0), source.ptr<double>(1));
+    return std::vector<cv::Mat>{e, inh, u, source};
   });
 }
 
