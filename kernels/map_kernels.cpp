@@ -77,6 +77,22 @@ void MinMaxRow(const float* row, int n, float* lo, float* hi) {
   });
 }
 
+// max(0, every value in rows [y0, y1] and columns [x0, x1]), rows `stride` floats apart.
+float RectangleMax(const float* first, std::ptrdiff_t stride, int columns, int rows) {
+  const hn::ScalableTag<float> d;
+  const hn::CappedTag<float, 1> d1;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  auto best = hn::Zero(d);
+  auto best1 = hn::Zero(d1);
+  for (int y = 0; y < rows; ++y) {
+    const float* row = first + y * stride;
+    int x = 0;
+    for (; x + lanes <= columns; x += lanes) best = hn::Max(best, hn::LoadU(d, row + x));
+    for (; x < columns; ++x) best1 = hn::Max(best1, hn::LoadU(d1, row + x));
+  }
+  return std::max(hn::GetLane(hn::MaxOfLanes(d, best)), hn::GetLane(best1));
+}
+
 // row = range > 0 ? (row - lo) / range : 0
 void RescaleRow(float* row, int n, float lo, float range, bool constant) {
   for_each_lane_block(0, n, [&](auto d, int i) {
@@ -141,6 +157,7 @@ HWY_EXPORT(MaxChannelSum);
 HWY_EXPORT(IttiChannels);
 HWY_EXPORT(CentreSurround);
 HWY_EXPORT(MinMaxRow);
+HWY_EXPORT(RectangleMax);
 HWY_EXPORT(RescaleRow);
 HWY_EXPORT(AccumulateScaledRow);
 HWY_EXPORT(Clamp01Row);
@@ -171,6 +188,10 @@ void minmax_normalise(MapSpan map) {
   const float range = hi - lo;
   for (int y = 0; y < map.height; ++y)
     HWY_DYNAMIC_DISPATCH(RescaleRow)(map.row(y), map.width, lo, range, !(range > kNoiseRange));
+}
+
+float rectangle_max(MapView map, int x0, int x1, int y0, int y1) {
+  return HWY_DYNAMIC_DISPATCH(RectangleMax)(map.row(y0) + x0, map.stride, x1 - x0 + 1, y1 - y0 + 1);
 }
 
 float itti_weight(MapView map, float threshold) {

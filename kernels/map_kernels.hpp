@@ -24,6 +24,10 @@ void centre_surround(const float* centre, const float* surround, float sign, flo
 // Scales the map to [0,1] in place; a constant map (spread under 1e-5) becomes all zeros.
 void minmax_normalise(MapSpan map);
 
+// max(0, max of map over columns [x0, x1] and rows [y0, y1]), inclusive and inside the map.
+// Equal to a plain scan in any order, as max is exact (only the sign of a zero may differ).
+float rectangle_max(MapView map, int x0, int x1, int y0, int y1);
+
 // Itti's N(.) weight (1 - m)^2, m = mean of the local maxima (8-neighbourhood, value above
 // threshold, a plateau counted once) other than the global maximum. The map must already be scaled
 // to [0,1].

@@ -93,12 +93,4 @@ inline void interior_field_means(MapView map, int x, int y, int step, float out[
   out[4] = (row[x + s] + row[x + 2 * s] + row[x + 3 * s]) / 3.0f;
 }
 
-// u_k: max over the window.
-inline float window_max(MapView map, Window w) {
-  float best = 0;
-  for (int y = w.y0; y <= w.y1; ++y)
-    for (int x = w.x0; x <= w.x1; ++x) best = std::max(best, map.at(x, y));
-  return best;
-}
-
 }  // namespace trailswarm::kernels

@@ -8,10 +8,17 @@
 
 namespace trailswarm::simd {
 
+namespace {
+std::int64_t forced_bits = 0;  // the last force_target() argument
+}  // namespace
+
 std::vector<Target> available_targets() {
+  // A forced target narrows Highway's idea of what the CPU supports, so lift it while listing.
+  if (forced_bits) hwy::SetSupportedTargetsForTest(0);
   std::vector<Target> targets;
   for (std::int64_t bits : hwy::SupportedAndGeneratedTargets())
     targets.push_back({bits, hwy::TargetName(bits)});
+  if (forced_bits) hwy::SetSupportedTargetsForTest(forced_bits);
   return targets;
 }
 
@@ -22,6 +29,7 @@ Target active_target() {
 }
 
 void force_target(std::int64_t bits) {
+  forced_bits = bits;
   hwy::SetSupportedTargetsForTest(bits);
 }
 

@@ -15,7 +15,7 @@ struct Target {
   std::string name;   // "AVX2", "EMU128", ...
 };
 
-// Targets compiled into this build and supported by this CPU, best first.
+// Targets compiled into this build and supported by this CPU, best first (whatever is forced).
 std::vector<Target> available_targets();
 // The target the kernels dispatch to now.
 Target active_target();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/map_kernels.hpp"
 #include "kernels/receptive_field.hpp"
 
 namespace trailswarm {
@@ -117,9 +118,9 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       const float z2 = rng.uniform();
       column = band.first +
                std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
-      const float u = kernels::window_max(
-          p,
-          kernels::creation_window(p, column, row, plan_.window_half_width, plan_.window_height));
+      const kernels::Window window =
+          kernels::creation_window(p, column, row, plan_.window_half_width, plan_.window_height);
+      const float u = kernels::rectangle_max(p, window.x0, window.x1, window.y0, window.y1);
       if (z1 < rho * u + (1 - rho) * v[column] || attempt >= plan_.max_rejections) break;
     }
     x_[lane] = column;

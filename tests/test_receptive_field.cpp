@@ -5,6 +5,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "kernels/map_kernels.hpp"
 #include "kernels/receptive_field.hpp"
 
 namespace trailswarm {
@@ -12,7 +13,6 @@ namespace {
 
 using kernels::creation_window;
 using kernels::field_mean;
-using kernels::window_max;
 using kernels::window_mean;
 
 cv::Mat ramp10() {
@@ -116,6 +116,11 @@ TEST(CreationWindow, MeanIsOverTheClippedWindow) {
   EXPECT_FLOAT_EQ(window_mean(v, creation_window(v, 0, 2, 3, 5)), 12.5f);
   // a single pixel
   EXPECT_FLOAT_EQ(window_mean(v, creation_window(v, 4, 6, 0, 0)), 65.0f);
+}
+
+// u_k: the max over the window (kernels::rectangle_max).
+float window_max(MapView v, kernels::Window w) {
+  return kernels::rectangle_max(v, w.x0, w.x1, w.y0, w.y1);
 }
 
 TEST(CreationWindow, MaxIncludesTheWindowEdgesOnly) {

@@ -18,9 +18,11 @@ namespace {
 // Runs fn once per available target and once on the scalar target; fn returns the maps to compare.
 template <typename Fn>
 void expect_same_on_every_target(const Fn& fn) {
+  const std::vector<simd::Target> targets = simd::available_targets();
+  ASSERT_GE(targets.size(), 2u) << "no SIMD target compiled: nothing to compare";
   simd::force_target(simd::scalar_target().bits);
   const std::vector<cv::Mat> expected = fn();
-  for (const simd::Target& target : simd::available_targets()) {
+  for (const simd::Target& target : targets) {
     simd::force_target(target.bits);
     ASSERT_EQ(simd::active_target().name, target.name);
     const std::vector<cv::Mat> actual = fn();
@@ -81,6 +83,26 @@ TEST(Simd, FieldKernelsAreBitIdenticalAcrossTargets) {
   });
 }
 
+// The creation window's max (the swarm's hot loop): equal to a plain scan on every target, for
+// widths below, at and above each vector width.
+TEST(Simd, RectangleMaxEqualsAPlainScanOnEveryTarget) {
+  const cv::Mat m = testing_maps::noise(61, 45, 11);
+  const MapView v = view(m);
+  expect_same_on_every_target([&] {
+    std::vector<float> maxima;
+    for (int width : {1, 3, 7, 8, 9, 16, 17, 33, 61}) {
+      const int x0 = (61 - width) / 2, y0 = 20, y1 = 26;
+      float plain = 0;
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x < x0 + width; ++x) plain = std::max(plain, v.at(x, y));
+      const float simd = kernels::rectangle_max(v, x0, x0 + width - 1, y0, y1);
+      EXPECT_EQ(simd, plain) << "width " << width << ", " << simd::active_target().name;
+      maxima.push_back(simd);
+    }
+    return std::vector<cv::Mat>{cv::Mat(maxima, true)};
+  });
+}
+
 TEST(Simd, ResampleKernelsAreBitIdenticalAcrossTargets) {
   const cv::Mat f = testing_maps::noise(53, 37, 5);
   const cv::Mat bgr = testing_maps::textured_bgr(101, 67, 6);
@@ -125,6 +147,7 @@ TEST(Simd, EnvironmentSwitchSelectsScalarAndRejectsUnknownNames) {
   setenv("TRAILSWARM_SIMD", "scalar", 1);
   simd::apply_simd_environment();
   EXPECT_EQ(simd::active_target().name, simd::scalar_target().name);
+  EXPECT_GE(simd::available_targets().size(), 2u) << "forcing must not hide the other targets";
   setenv("TRAILSWARM_SIMD", "NEON9000", 1);
   EXPECT_THROW(simd::apply_simd_environment(), std::invalid_argument);
   unsetenv("TRAILSWARM_SIMD");
