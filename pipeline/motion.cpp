@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <span>
+#include <utility>
 
 #include <Eigen/Dense>
 
@@ -29,7 +30,7 @@ constexpr std::uint64_t kRansacSeed = 0x6d6f74696f6eull;  // "motion"
 // Sample triangles with a smaller area (normalised coordinates) are collinear.
 constexpr double kCollinear = 1e-4;
 
-// A window at a point inside the image (or a pyramid tap) never reads past the padding.
+// A window at a point inside the image never reads past the padding.
 static_assert(PaddedPlane::kBorder >= MotionEstimator::kWindowRadius + 2);
 
 cv::Matx33d scaling(double sx, double sy) {
@@ -48,21 +49,6 @@ bool plausible(const cv::Matx33d& h, cv::Size size) {
   return perspective < 0.2;
 }
 
-// Area (box) downsampling along one axis, as cv::INTER_AREA: target pixel t averages source
-// [t s, (t + 1) s), s = source / target, each source pixel weighted by its overlap.
-std::vector<AreaTap> area_taps(int source, int target) {
-  std::vector<AreaTap> taps;
-  const double scale = static_cast<double>(source) / target;
-  for (int t = 0; t < target; ++t) {
-    const double begin = t * scale, end = std::min<double>(source, (t + 1) * scale);
-    for (int s = static_cast<int>(begin); s < end; ++s) {
-      const double overlap = std::min<double>(s + 1, end) - std::max<double>(s, begin);
-      if (overlap > 1e-9) taps.push_back({s, t, static_cast<float>(overlap / scale)});
-    }
-  }
-  return taps;
-}
-
 // Sobel derivatives divided by 8, i.e. grey levels per pixel.
 void sobel(MotionEstimator::Level& level) {
   const PaddedPlane& image = level.image;
@@ -78,28 +64,6 @@ void sobel(MotionEstimator::Level& level) {
   }
   level.dx.replicate_border();
   level.dy.replicate_border();
-}
-
-// Halves `source` into `target` with the 5-tap binomial filter [1 4 6 4 1] / 16 (as cv::pyrDown):
-// target pixel x sits on source pixel 2x. `rows` holds the horizontally filtered source rows.
-void reduce(const PaddedPlane& source, PaddedPlane& target, std::vector<float>& rows) {
-  const int w = target.width();
-  for (int y = -2; y < source.height() + 2; ++y) {
-    const float* s = source.row(y);
-    float* r = rows.data() + static_cast<std::ptrdiff_t>(y + 2) * w;
-    for (int x = 0; x < w; ++x) {
-      const float* c = s + 2 * x;
-      r[x] = (c[-2] + c[2]) + 4.0f * (c[-1] + c[1]) + 6.0f * c[0];
-    }
-  }
-  for (int y = 0; y < target.height(); ++y) {
-    const float* r = rows.data() + static_cast<std::ptrdiff_t>(2 * y) * w;  // source row 2y - 2
-    float* t = target.row(y);
-    for (int x = 0; x < w; ++x)
-      t[x] = (1.0f / 256.0f) *
-             ((r[x] + r[x + 4 * w]) + 4.0f * (r[x + w] + r[x + 3 * w]) + 6.0f * r[x + 2 * w]);
-  }
-  target.replicate_border();
 }
 
 // Bilinear weights of a point's fractional part; every pixel of a window at integer offsets from
@@ -225,11 +189,11 @@ MotionEstimator::MotionEstimator(const Config& config) : params_(config.motion) 
       std::max(16, static_cast<int>(std::lround(processing_size_.height * params_.scale))));
   to_processing_ = {static_cast<double>(processing_size_.width) / grey_size_.width,
                     static_cast<double>(processing_size_.height) / grey_size_.height};
-  column_taps_ = area_taps(processing_size_.width, grey_size_.width);
-  row_taps_ = area_taps(processing_size_.height, grey_size_.height);
+  to_grey_ = kernels::make_resampling(processing_size_.width, processing_size_.height,
+                                      grey_size_.width, grey_size_.height, 1);
   row_sum_.resize(3 * processing_size_.width);
   for (Pyramid& pyramid : pyramids_) pyramid = make_pyramid(grey_size_);
-  half_rows_.resize(static_cast<std::size_t>(grey_size_.height + 4) * ((grey_size_.width + 1) / 2));
+  pyramid_row_.resize(grey_size_.width);
   corner_score_.resize(grey_size_.area());
   candidates_.resize(grey_size_.area());
   const std::size_t n = params_.max_corners;
@@ -296,27 +260,35 @@ void MotionEstimator::build_pyramid(const cv::Mat& bgr, Pyramid& pyramid) {
   PaddedPlane& grey = pyramid[0].image;
   float* sum = row_sum_.data();
   const int channels = 3 * processing_size_.width;
-  auto tap = row_taps_.begin();
+  const kernels::ResampleAxis &rows = to_grey_.y, &columns = to_grey_.x;
   for (int y = 0; y < grey.height(); ++y) {
     // The area sum of the BGR rows under grey row y first (contiguous, vectorises) ...
     std::fill(sum, sum + channels, 0.0f);
-    for (; tap != row_taps_.end() && tap->target == y; ++tap) {
-      const std::uint8_t* source = bgr.ptr<std::uint8_t>(tap->source);
-      const float weight = tap->weight;
+    for (int k = 0; k < rows.taps; ++k) {
+      const std::size_t tap = static_cast<std::size_t>(k) * rows.out_size + y;
+      const float weight = rows.weight[tap];
+      if (weight == 0) continue;  // an unused tap
+      const std::uint8_t* source = bgr.ptr<std::uint8_t>(rows.index[tap]);
       for (int i = 0; i < channels; ++i) sum[i] += weight * source[i];
     }
     // ... then along the row, converting to grey with cv::COLOR_BGR2GRAY's weights.
     float* out = grey.row(y);
-    std::fill(out, out + grey.width(), 0.0f);
-    for (const AreaTap& c : column_taps_) {
-      const float* p = sum + 3 * c.source;
-      out[c.target] += c.weight * (0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2]);
+    for (int x = 0; x < grey.width(); ++x) {
+      float acc = 0;
+      for (int k = 0; k < columns.taps; ++k) {
+        const std::size_t tap = static_cast<std::size_t>(k) * columns.out_size + x;
+        const float* p = sum + 3 * columns.index[tap];
+        acc += columns.weight[tap] * (0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2]);
+      }
+      out[x] = acc;
     }
   }
   grey.replicate_border();
   sobel(pyramid[0]);
   for (int l = 1; l < kLevels; ++l) {
-    reduce(pyramid[l - 1].image, pyramid[l].image, half_rows_);
+    kernels::pyr_down(std::as_const(pyramid[l - 1].image).interior(), pyramid_row_.data(),
+                      pyramid[l].image.interior());
+    pyramid[l].image.replicate_border();
     sobel(pyramid[l]);
   }
 }

@@ -13,6 +13,8 @@
 #include <opencv2/core.hpp>
 
 #include "core/config.hpp"
+#include "core/map.hpp"
+#include "kernels/resample_kernels.hpp"
 
 namespace trailswarm {
 
@@ -37,18 +39,13 @@ class PaddedPlane {
   float* row(int y) { return pixels_.data() + (y + kBorder) * stride_ + kBorder; }
   const float* row(int y) const { return pixels_.data() + (y + kBorder) * stride_ + kBorder; }
   float at(int x, int y) const { return row(y)[x]; }
+  MapView interior() const { return {row(0), width_, height_, stride_}; }
+  MapSpan interior() { return {row(0), width_, height_, stride_}; }
   void replicate_border();
 
  private:
   int width_ = 0, height_ = 0, stride_ = 0;
   std::vector<float> pixels_;
-};
-
-// One sample of the area (box) downsampling: `weight` of source column (or row) `source` goes
-// to target column (or row) `target`.
-struct AreaTap {
-  int source, target;
-  float weight;
 };
 
 class MotionEstimator {
@@ -104,10 +101,10 @@ class MotionEstimator {
 
   MotionConfig params_;
   cv::Size processing_size_, grey_size_;
-  cv::Point2d to_processing_;  // grey pixels -> processing pixels, per axis
-  std::vector<AreaTap> column_taps_, row_taps_;
+  cv::Point2d to_processing_;          // grey pixels -> processing pixels, per axis
+  kernels::Resampling to_grey_;        // area taps, processing -> grey size (channels = 1)
   std::vector<float> row_sum_;         // BGR, one processing row: the vertical area sum
-  std::vector<float> half_rows_;       // pyramid reduction: rows filtered horizontally
+  std::vector<float> pyramid_row_;     // pyr_down's scratch row
   std::vector<float> corner_score_;    // min eigenvalue per level-0 pixel
   std::vector<Candidate> candidates_;  // corner candidates, sorted
   std::array<Pyramid, 2> pyramids_;    // the previous frame's and the current one
