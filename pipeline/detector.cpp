@@ -96,6 +96,14 @@ const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external
 }
 
 void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
+  prepare_input(bgr, frame);
+  // A, the frame-only part of B, and C read only this frame (C also the previous one).
+  tbb::parallel_invoke([&] { prepare_step(PrepareStep::kConspicuity, frame); },
+                       [&] { prepare_step(PrepareStep::kAppearance, frame); },
+                       [&] { prepare_step(PrepareStep::kMotion, frame); });
+}
+
+void Detector::prepare_input(const cv::Mat& bgr, PreparedFrame& frame) {
   if (bgr.empty()) throw InputError("process(): empty frame");
   if (bgr.type() != CV_8UC3)
     throw InputError("process(): expected an 8-bit 3-channel BGR frame (CV_8UC3), got " +
@@ -107,26 +115,31 @@ void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
   frame.start = Clock::now();
   frame.input_size = bgr.size();
   frame.times = StageTimes{};
-  const int index = prepared_frames_++;
+  frame.index = prepared_frames_++;
   to_processing_size(bgr, frame.processing);
-  // A, the frame-only part of B, and C read only this frame (C also the previous one).
-  tbb::parallel_invoke(
-      [&] {  // A: conspicuity maps
-        const StageScope stage("A conspicuity", frame.times.conspicuity, trace_, index);
-        conspicuity_.compute(frame.processing, frame.conspicuity_intensity,
-                             frame.conspicuity_colour);
-      },
-      [&] {  // B: histogram bin of every map pixel
-        const StageScope stage("B appearance bins", frame.times.appearance, trace_, index);
-        frame.map_bgr.create(map_size_, CV_8UC3);
-        kernels::resample(byte_view(frame.processing), processing_to_map_,
-                          processing_scratch_.data(), byte_span(frame.map_bgr));
-        AppearanceModel::bin_indices(frame.map_bgr, frame.map_bins);
-      },
-      [&] {  // C: motion estimate H_{t-1 -> t}
-        const StageScope stage("C motion", frame.times.motion, trace_, index);
-        frame.motion = motion_.estimate(frame.processing);
-      });
+}
+
+void Detector::prepare_step(PrepareStep step, PreparedFrame& frame) {
+  switch (step) {
+    case PrepareStep::kConspicuity: {  // A: conspicuity maps
+      const StageScope stage("A conspicuity", frame.times.conspicuity, trace_, frame.index);
+      conspicuity_.compute(frame.processing, frame.conspicuity_intensity, frame.conspicuity_colour);
+      break;
+    }
+    case PrepareStep::kAppearance: {  // B: histogram bin of every map pixel
+      const StageScope stage("B appearance bins", frame.times.appearance, trace_, frame.index);
+      frame.map_bgr.create(map_size_, CV_8UC3);
+      kernels::resample(byte_view(frame.processing), processing_to_map_, processing_scratch_.data(),
+                        byte_span(frame.map_bgr));
+      AppearanceModel::bin_indices(frame.map_bgr, frame.map_bins);
+      break;
+    }
+    case PrepareStep::kMotion: {  // C: motion estimate H_{t-1 -> t}
+      const StageScope stage("C motion", frame.times.motion, trace_, frame.index);
+      frame.motion = motion_.estimate(frame.processing);
+      break;
+    }
+  }
 }
 
 void Detector::to_processing_size(const cv::Mat& bgr, cv::Mat& processing) {

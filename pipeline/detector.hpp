@@ -37,6 +37,7 @@ class InputError : public std::invalid_argument {
 // appearance model. A pipelined stream prepares frame t+1 while frame t finishes.
 struct PreparedFrame {
   std::chrono::steady_clock::time_point start;  // when prepare() began
+  int index = 0;                                // frames prepared before it since reset
   cv::Size input_size;
   cv::Mat processing;         // the input at processing size
   cv::Mat map_bgr, map_bins;  // map-size frame and its histogram bins (stage B)
@@ -63,6 +64,12 @@ class Detector {
   // finish() runs the rest for a prepared frame; frames must be finished in the order they
   // were prepared. process(f) is exactly prepare(f, p) followed by finish(p).
   void prepare(const cv::Mat& bgr, PreparedFrame& frame);
+  // prepare() in parts, so that a stream can run each part of different frames at once:
+  // prepare_input() (checks, resizes to processing size) and then the three independent
+  // steps in any order, each seeing the frames in order.
+  enum class PrepareStep { kConspicuity, kAppearance, kMotion };
+  void prepare_input(const cv::Mat& bgr, PreparedFrame& frame);
+  void prepare_step(PrepareStep step, PreparedFrame& frame);
   const FrameResult& finish(const PreparedFrame& frame, const cv::Mat* external_saliency = nullptr);
 
   // Forgets the sequence: field, appearance model, motion history and frame counter.

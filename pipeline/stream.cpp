@@ -3,6 +3,7 @@
 #include <exception>
 #include <memory>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include <tbb/flow_graph.h>
@@ -13,6 +14,7 @@ namespace {
 struct Slot {
   cv::Mat frame;
   PreparedFrame prepared;
+  int sequence = 0;  // frame number in this stream: the key that joins a frame's three steps
 };
 
 }  // namespace
@@ -49,7 +51,7 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
     }
     try {
       if (!failed && next(slot->frame)) {
-        ++frames;
+        slot->sequence = frames++;
         return slot;
       }
     } catch (...) {
@@ -59,27 +61,53 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
     return nullptr;
   });
   flow::limiter_node<Slot*> limiter(graph, options.max_in_flight);
-  flow::function_node<Slot*, Slot*> prepare(graph, flow::serial, [&](Slot* slot) {
-    try {
-      if (!failed) detector.prepare(slot->frame, slot->prepared);
-    } catch (...) {
-      record(std::current_exception());
-    }
-    return slot;
-  });
-  flow::function_node<Slot*, flow::continue_msg> finish(graph, flow::serial, [&](Slot* slot) {
-    try {
-      if (!failed) deliver(detector.finish(slot->prepared), slot->frame);
-    } catch (...) {
-      record(std::current_exception());
-    }
-    const std::lock_guard lock(mutex);
-    free.push_back(slot);
-    return flow::continue_msg();
-  });
+  // Runs body(slot) unless the stream has failed, recording what it throws.
+  auto guarded = [&](auto body) {
+    return [&, body](Slot* slot) {
+      try {
+        if (!failed) body(slot);
+      } catch (...) {
+        record(std::current_exception());
+      }
+      return slot;
+    };
+  };
+  flow::function_node<Slot*, Slot*> prepare_input(
+      graph, flow::serial,
+      guarded([&](Slot* slot) { detector.prepare_input(slot->frame, slot->prepared); }));
+  using Step = Detector::PrepareStep;
+  auto step_node = [&](Step step) {
+    return flow::function_node<Slot*, Slot*>(graph, flow::serial, guarded([&, step](Slot* slot) {
+                                               detector.prepare_step(step, slot->prepared);
+                                             }));
+  };
+  flow::function_node<Slot*, Slot*> conspicuity = step_node(Step::kConspicuity);
+  flow::function_node<Slot*, Slot*> appearance = step_node(Step::kAppearance);
+  flow::function_node<Slot*, Slot*> motion = step_node(Step::kMotion);
+  auto key = [](Slot* slot) { return slot->sequence; };
+  flow::join_node<std::tuple<Slot*, Slot*, Slot*>, flow::key_matching<int>> prepared(graph, key,
+                                                                                     key, key);
+  flow::function_node<std::tuple<Slot*, Slot*, Slot*>, flow::continue_msg> finish(
+      graph, flow::serial, [&](const std::tuple<Slot*, Slot*, Slot*>& steps) {
+        Slot* slot = std::get<0>(steps);
+        try {
+          if (!failed) deliver(detector.finish(slot->prepared), slot->frame);
+        } catch (...) {
+          record(std::current_exception());
+        }
+        const std::lock_guard lock(mutex);
+        free.push_back(slot);
+        return flow::continue_msg();
+      });
   flow::make_edge(input, limiter);
-  flow::make_edge(limiter, prepare);
-  flow::make_edge(prepare, finish);
+  flow::make_edge(limiter, prepare_input);
+  flow::make_edge(prepare_input, conspicuity);
+  flow::make_edge(prepare_input, appearance);
+  flow::make_edge(prepare_input, motion);
+  flow::make_edge(conspicuity, flow::input_port<0>(prepared));
+  flow::make_edge(appearance, flow::input_port<1>(prepared));
+  flow::make_edge(motion, flow::input_port<2>(prepared));
+  flow::make_edge(prepared, finish);
   flow::make_edge(finish, limiter.decrementer());
   input.activate();
   graph.wait_for_all();

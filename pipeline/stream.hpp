@@ -1,12 +1,16 @@
 // A pipelined stream over one Detector, built on a oneTBB flow graph:
 //
-//   input (next frame) -> limiter (max_in_flight) -> prepare: A, C, B bins -> finish: B, D-G ->
-//   deliver
+//   input (next frame) -> limiter (max_in_flight) -> resize to processing size -+-> A conspicuity
+//   -+
+//                                                                               +-> B bins
+//                                                                               --------+-> join
+//   deliver <- finish: B back-projection, D-G <------------------------------------ C motion -----+
 //
-// prepare and finish are serial nodes, so stages A and C of frame t+1 run while D-G of frame t
-// run, and results come out in frame order. The caller's thread works in the graph too, so
-// two threads really overlap the two halves. Without drops the results are identical to
-// Detector::process() on the same frames.
+// Every node is serial, so each step sees the frames in order and results come out in frame
+// order, while different steps of different frames run at once: A, B and C of frame t+1 (or
+// t+2) beside D-G of frame t, and A of frame t+2 beside C of frame t+1. The caller's thread works
+// in the graph too, so two threads really overlap the two halves. Without drops the results are
+// identical to Detector::process() on the same frames.
 #pragma once
 
 #include <atomic>
