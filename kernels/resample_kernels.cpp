@@ -168,12 +168,17 @@ int reflect101(int i, int n) {
   return i;
 }
 
+void pyr_down_row(const float* const rows[5], int width, float* row_scratch, float* dst,
+                  int dst_width) {
+  HWY_DYNAMIC_DISPATCH(PyrDownColumns)(rows, row_scratch, width);
+  HWY_DYNAMIC_DISPATCH(PyrDownRow)(row_scratch, width, dst, dst_width);
+}
+
 void pyr_down(MapView src, float* row_scratch, MapSpan dst) {
   for (int y = 0; y < dst.height; ++y) {
     const float* rows[5];
     for (int i = 0; i < 5; ++i) rows[i] = src.row(reflect101(2 * y + i - 2, src.height));
-    HWY_DYNAMIC_DISPATCH(PyrDownColumns)(rows, row_scratch, src.width);
-    HWY_DYNAMIC_DISPATCH(PyrDownRow)(row_scratch, src.width, dst.row(y), dst.width);
+    pyr_down_row(rows, src.width, row_scratch, dst.row(y), dst.width);
   }
 }
 

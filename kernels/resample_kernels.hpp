@@ -18,6 +18,10 @@ int reflect101(int i, int n);
 // dst = [1 4 6 4 1]/16 in y and x, sampled at the even source pixels, reflect-101 borders
 // (cv::pyrDown). dst: ((w+1)/2) x ((h+1)/2); row_scratch: src.width floats.
 void pyr_down(MapView src, float* row_scratch, MapSpan dst);
+// One row of pyr_down: rows are the source rows 2y-2 .. 2y+2 (reflected) of width floats.
+// For callers that produce the source rows on the fly instead of storing the whole level.
+void pyr_down_row(const float* const rows[5], int width, float* row_scratch, float* dst,
+                  int dst_width);
 
 // One axis of a separable resampling, tap-major: out[i] = sum over k < taps of
 // weight[k * out_size + i] * in[index[k * out_size + i]]; unused taps have weight 0.

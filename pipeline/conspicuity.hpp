@@ -19,13 +19,16 @@ class ConspicuityStage {
   void compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& colour);
 
  private:
+  static constexpr int kRingRows = 5;  // level-0 rows one level-1 row is filtered from
   // Adds sum over (c,s) of N(|centre(c) + sign * surround(s)|) to out (map size).
   void centre_surround_sum(const std::vector<cv::Mat>& pyramid, float sign, cv::Mat& out);
 
   ConspicuityConfig params_;
-  cv::Size map_size_;
-  int levels_;                                                // pyramid levels 0..levels_-1
-  std::vector<cv::Mat> intensity_, red_green_, blue_yellow_;  // Gaussian pyramids
+  cv::Size processing_size_, map_size_;
+  bool level0_whole_;  // level 0 is a centre level: stored whole, not as a ring
+  int levels_;         // pyramid levels 0..levels_-1
+  std::vector<cv::Mat> intensity_, red_green_, blue_yellow_;  // Gaussian pyramids (level 0 may
+                                                              // be a ring of kRingRows rows)
   std::vector<cv::Mat> upsampled_, difference_;               // per centre level scratch
   // Surround level s to centre level c, per (c, delta) in loop order; centre level c to map size.
   std::vector<kernels::Resampling> surround_to_centre_, centre_to_map_;
