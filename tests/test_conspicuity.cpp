@@ -59,6 +59,18 @@ TEST(ConspicuityStage, WorksAtOtherMapSizes) {
   }
 }
 
+// Level 0 is stored whole only when it is a centre level (otherwise it is a five-row ring).
+TEST(ConspicuityStage, WorksWithTheFrameItselfAsACentreLevel) {
+  Config config;
+  config.conspicuity.centre_levels = {0, 2};
+  config.conspicuity.surround_deltas = {2};
+  ConspicuityStage stage(config);
+  cv::Mat ci, cc;
+  stage.compute(testing_maps::textured_bgr(640, 480, 5), ci, cc);
+  expect_unit_map(ci, config, "C^I");
+  expect_unit_map(cc, config, "C^C");
+}
+
 TEST(ConspicuityStage, ConstantImagesGiveAllZeroMaps) {
   const std::vector<cv::Scalar> colours = {{0, 0, 0},   {255, 255, 255}, {128, 128, 128},
                                            {0, 0, 255}, {30, 200, 90},   {3, 1, 2}};
