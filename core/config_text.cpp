@@ -39,6 +39,13 @@ bool is_list_item(std::string_view content) {
   return content[0] == '-' && (content.size() == 1 || is_space(content[1]));
 }
 
+// Removes a trailing " # comment" from a plain value.
+std::string_view strip_comment(std::string_view s) {
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s[i] == '#' && (i == 0 || is_space(s[i - 1]))) return trim(s.substr(0, i));
+  return s;
+}
+
 // Lines that carry content: not blank, not a comment, not a directive or document marker.
 std::vector<YamlLine> content_lines(const std::string& text) {
   std::vector<YamlLine> lines;
@@ -61,6 +68,8 @@ std::vector<YamlLine> content_lines(const std::string& text) {
                         (line.size() == 3 || is_space(line[3]));
     if (marker && in_document && line[0] == '-' && !lines.empty())
       malformed("yaml", number, "a second document ('---'); a configuration is one document");
+    if (marker && !strip_comment(trim(line.substr(3))).empty())
+      malformed("yaml", number, "content after a document marker");
     if (marker) {
       in_document = true;
       continue;
@@ -74,13 +83,6 @@ std::vector<YamlLine> content_lines(const std::string& text) {
     lines.push_back({number, static_cast<int>(indent), content});
   }
   return lines;
-}
-
-// Removes a trailing " # comment" from a plain value.
-std::string_view strip_comment(std::string_view s) {
-  for (std::size_t i = 0; i < s.size(); ++i)
-    if (s[i] == '#' && (i == 0 || is_space(s[i - 1]))) return trim(s.substr(0, i));
-  return s;
 }
 
 // A quoted scalar starting at s[0]; returns the text after the closing quote.

@@ -254,6 +254,7 @@ TEST(ConfigText, YamlErrorsNameTheLine) {
   EXPECT_MENTIONS(parse_error("seed: 3\n  rounds: 3\n"), "line 2: unexpected indentation");
   EXPECT_MENTIONS(parse_error("seed 3\n"), "line 1: expected 'key: value'");
   EXPECT_MENTIONS(parse_error("seed: 3\n---\nseed: 4\n"), "second document");
+  EXPECT_MENTIONS(parse_error("--- seed: 4\n"), "content after a document marker");
   EXPECT_MENTIONS(parse_error("seed: &a 3\n"), "anchors");
   EXPECT_MENTIONS(parse_error("model: \"base\n"), "unterminated");
   EXPECT_MENTIONS(parse_error("seed: 3 4: 5\n"), "unexpected ':'");
