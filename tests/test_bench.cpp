@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "pipeline/detector.hpp"
+#include "tests/scratch_path.hpp"
 #include "tools/demo_sequence.hpp"
 
 namespace trailswarm {
@@ -34,8 +35,7 @@ TEST(Trace, OneSpanPerStagePerFrame) {
   detector.set_trace(&trace);
   for (int i = 0; i < 3; ++i) detector.process(sequence.frame(i).bgr);
   EXPECT_EQ(trace.size(), 27u);  // 3 prepare + 6 finish spans per frame
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "trailswarm_trace.json").string();
+  const std::string path = testing_scratch::scratch_path("trailswarm_trace.json").string();
   trace.write_json(path);
   const std::string json = read_file(path);
   EXPECT_EQ(json.rfind("{\"displayTimeUnit\":\"ms\",\"traceEvents\":[", 0), 0u);
@@ -47,8 +47,7 @@ TEST(Trace, OneSpanPerStagePerFrame) {
 }
 
 TEST(BenchCommand, WritesTheDocumentedJson) {
-  const std::string path =
-      (std::filesystem::temp_directory_path() / "trailswarm_bench.json").string();
+  const std::string path = testing_scratch::scratch_path("trailswarm_bench.json").string();
   for (const char* mode : {"sync", "pipelined"}) {
     const std::string command = std::string(TRAILSWARM_CLI) +
                                 " bench --frames 30 --threads 2 --mode " + mode + " --json " +

@@ -21,6 +21,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "core/config.hpp"
+#include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
 
@@ -37,9 +38,9 @@ using testing_cli::write_text;
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("trailswarm_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = testing_scratch::scratch_path(
+        "trailswarm_cli_" +
+        std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/threads.hpp"
+#include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
 #include "tools/eval/dataset.hpp"
@@ -112,7 +113,10 @@ TEST(Sway, DeterministicPerSeedAndStill) {
 
 std::vector<SequenceSpec> keyed(int n) {
   std::vector<SequenceSpec> specs;
-  for (int i = 0; i < n; ++i) specs.push_back({"s" + std::to_string(i), i, {}});
+  for (int i = 0; i < n; ++i) {
+    std::string name = "s";  // (not "s" + to_string: GCC 12's -Wrestrict false positive)
+    specs.push_back({name += std::to_string(i), i, {}});
+  }
   return specs;
 }
 
@@ -184,7 +188,7 @@ std::string read_text(const fs::path& file) {
 }
 
 TEST(Report, WritersProduceTheRequiredKeysAndRows) {
-  const fs::path dir = fs::temp_directory_path() / "trailswarm_test_eval_report";
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_eval_report");
   fs::remove_all(dir);
   const Results results = hand_made_results();
   const auto summaries = summarise(results);
@@ -229,7 +233,7 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
 
 // A seq: dataset of two short sequences made from the synthetic still.
 fs::path write_seq_dataset(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
+  const fs::path dir = testing_scratch::scratch_path(name);
   fs::remove_all(dir);
   const SyntheticStill still = synthetic_still();
   SwayOptions options;

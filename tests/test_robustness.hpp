@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 
 namespace trailswarm::robustness {
@@ -26,8 +27,8 @@ class ScratchTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("trailswarm_robust_" + std::string(info->test_suite_name()) + "_" + info->name());
+    dir_ = testing_scratch::scratch_path("trailswarm_robust_" +
+                                         std::string(info->test_suite_name()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
