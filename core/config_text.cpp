@@ -26,6 +26,31 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
+// The character a one-letter backslash escape stands for (JSON's set, which YAML's double-quoted
+// scalars share), or '\0' for none.
+char escaped(char e) {
+  switch (e) {
+    case '"':
+      return '"';
+    case '\\':
+      return '\\';
+    case '/':
+      return '/';
+    case 'b':
+      return '\b';
+    case 'f':
+      return '\f';
+    case 'n':
+      return '\n';
+    case 'r':
+      return '\r';
+    case 't':
+      return '\t';
+    default:
+      return '\0';
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // YAML subset. Lines are read once into (number, indent, content); blocks are parsed by indent.
 
@@ -102,25 +127,9 @@ std::string_view read_quoted(std::string_view s, int line, TextNode& node) {
     if (quote == '"' && c == '"') return s.substr(i + 1);
     if (quote == '"' && c == '\\') {
       if (++i == s.size()) break;
-      switch (s[i]) {
-        case '"':
-          node.text += '"';
-          break;
-        case '\\':
-          node.text += '\\';
-          break;
-        case '/':
-          node.text += '/';
-          break;
-        case 'n':
-          node.text += '\n';
-          break;
-        case 't':
-          node.text += '\t';
-          break;
-        default:
-          malformed("yaml", line, "unsupported escape '\\" + std::string(1, s[i]) + "'");
-      }
+      const char e = escaped(s[i]);
+      if (!e) malformed("yaml", line, "unsupported escape '\\" + std::string(1, s[i]) + "'");
+      node.text += e;
       continue;
     }
     node.text += c;
@@ -409,36 +418,12 @@ class JsonParser {
       }
       if (pos_ >= s_.size()) fail("unterminated string");
       const char e = s_[pos_++];
-      switch (e) {
-        case '"':
-          out += '"';
-          break;
-        case '\\':
-          out += '\\';
-          break;
-        case '/':
-          out += '/';
-          break;
-        case 'b':
-          out += '\b';
-          break;
-        case 'f':
-          out += '\f';
-          break;
-        case 'n':
-          out += '\n';
-          break;
-        case 'r':
-          out += '\r';
-          break;
-        case 't':
-          out += '\t';
-          break;
-        case 'u':
-          append_utf8(out, code_point());
-          break;
-        default:
-          fail("unsupported escape '\\" + std::string(1, e) + "'");
+      if (e == 'u') {
+        append_utf8(out, code_point());
+      } else if (const char plain = escaped(e)) {
+        out += plain;
+      } else {
+        fail("unsupported escape '\\" + std::string(1, e) + "'");
       }
     }
   }

@@ -1,7 +1,6 @@
 #include "pipeline/conspicuity.hpp"
 
 #include <algorithm>
-#include <array>
 
 #include "core/map.hpp"
 #include "kernels/map_kernels.hpp"
@@ -11,19 +10,23 @@ namespace trailswarm {
 ConspicuityStage::ConspicuityStage(const Config& config)
     : params_(config.conspicuity),
       processing_size_(config.frame.processing_width, config.frame.processing_height),
-      map_size_(config.frame.map_width, config.frame.map_height),
-      level0_whole_(std::find(params_.centre_levels.begin(), params_.centre_levels.end(), 0) !=
-                    params_.centre_levels.end()) {
+      map_size_(config.frame.map_width, config.frame.map_height) {
   int deepest = 0;
   for (int c : params_.centre_levels)
     for (int d : params_.surround_deltas) deepest = std::max(deepest, c + d);
   levels_ = deepest + 1;
   const cv::Size size = processing_size_;
+  // Level 0 (the frame's own channels) is kept whole only if it is a centre level; otherwise
+  // it is a ring of the five rows one level-1 row is filtered from.
+  const bool level0_whole = std::find(params_.centre_levels.begin(), params_.centre_levels.end(),
+                                      0) != params_.centre_levels.end();
+  level0_source_row_.resize(level0_whole ? size.height : kRingRows);
   for (auto* pyramid : {&intensity_, &red_green_, &blue_yellow_}) {
     pyramid->resize(levels_);
     cv::Size s = size;
     for (int l = 0; l < levels_; ++l) {
-      (*pyramid)[l].create(l == 0 && !level0_whole_ ? cv::Size(s.width, kRingRows) : s, CV_32F);
+      (*pyramid)[l].create(
+          l == 0 ? cv::Size(s.width, static_cast<int>(level0_source_row_.size())) : s, CV_32F);
       s = cv::Size((s.width + 1) / 2, (s.height + 1) / 2);
     }
   }
@@ -55,24 +58,19 @@ void ConspicuityStage::compute(const cv::Mat& bgr, cv::Mat& intensity, cv::Mat& 
   for (int y = 0; y < bgr.rows; ++y)
     brightest = std::max(brightest, kernels::max_channel_sum(bgr.ptr<std::uint8_t>(y), bgr.cols));
   const float colour_floor = 0.1f * (static_cast<float>(brightest) / 3.0f / 255.0f);
-  // Level 0 row by row, as level 1 needs it: in the ring, the five rows of one level-1 row are
-  // distinct modulo five, so none evicts another, and the level never leaves the cache.
-  std::array<int, kRingRows> ring_row;  // which frame row each ring row holds
-  ring_row.fill(-1);
+  // Level 0 row by row, as level 1 needs it. In the ring, the five rows of one level-1 row are
+  // distinct modulo five, so none evicts another and the level never leaves the cache; a whole
+  // level 0 ends up complete, as level 1 asks for every row.
+  std::fill(level0_source_row_.begin(), level0_source_row_.end(), -1);
   auto level0 = [&](int r) {  // the storage row of frame row r, computed on first use
-    const int slot = level0_whole_ ? r : r % kRingRows;
-    if (level0_whole_ || ring_row[slot] == r) return slot;
+    const int slot = r % static_cast<int>(level0_source_row_.size());
+    if (level0_source_row_[slot] == r) return slot;
     kernels::itti_channels(bgr.ptr<std::uint8_t>(r), bgr.cols, colour_floor,
                            intensity_[0].ptr<float>(slot), red_green_[0].ptr<float>(slot),
                            blue_yellow_[0].ptr<float>(slot));
-    ring_row[slot] = r;
+    level0_source_row_[slot] = r;
     return slot;
   };
-  if (level0_whole_)
-    for (int y = 0; y < bgr.rows; ++y)
-      kernels::itti_channels(bgr.ptr<std::uint8_t>(y), bgr.cols, colour_floor,
-                             intensity_[0].ptr<float>(y), red_green_[0].ptr<float>(y),
-                             blue_yellow_[0].ptr<float>(y));
   for (int y = 0; y < intensity_[1].rows; ++y) {
     int slots[5];
     for (int i = 0; i < 5; ++i) slots[i] = level0(kernels::reflect101(2 * y + i - 2, bgr.rows));

@@ -25,8 +25,7 @@ class ConspicuityStage {
 
   ConspicuityConfig params_;
   cv::Size processing_size_, map_size_;
-  bool level0_whole_;  // level 0 is a centre level: stored whole, not as a ring
-  int levels_;         // pyramid levels 0..levels_-1
+  int levels_;                                                // pyramid levels 0..levels_-1
   std::vector<cv::Mat> intensity_, red_green_, blue_yellow_;  // Gaussian pyramids (level 0 may
                                                               // be a ring of kRingRows rows)
   std::vector<cv::Mat> upsampled_, difference_;               // per centre level scratch
@@ -34,6 +33,8 @@ class ConspicuityStage {
   std::vector<kernels::Resampling> surround_to_centre_, centre_to_map_;
   cv::Mat at_map_size_;
   std::vector<float> scratch_;  // for pyr_down and resample
+  // The frame row each stored level-0 row holds: one per frame row, or the ring's five.
+  std::vector<int> level0_source_row_;
 };
 
 }  // namespace trailswarm

@@ -90,11 +90,7 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
   flow::function_node<std::tuple<Slot*, Slot*, Slot*>, flow::continue_msg> finish(
       graph, flow::serial, [&](const std::tuple<Slot*, Slot*, Slot*>& steps) {
         Slot* slot = std::get<0>(steps);
-        try {
-          if (!failed) deliver(detector.finish(slot->prepared), slot->frame);
-        } catch (...) {
-          record(std::current_exception());
-        }
+        guarded([&](Slot* s) { deliver(detector.finish(s->prepared), s->frame); })(slot);
         const std::lock_guard lock(mutex);
         free.push_back(slot);
         return flow::continue_msg();
