@@ -325,6 +325,24 @@ class JsonParser {
     ++pos_;
   }
 
+  // At an opening bracket: calls element() for each comma-separated element up to `close`.
+  template <class Element>
+  void elements(char close, const Element& element) {
+    ++pos_;
+    skip_space();
+    if (peek() == close) {
+      ++pos_;
+      return;
+    }
+    while (true) {
+      element();
+      skip_space();
+      if (peek() != ',') break;
+      ++pos_;
+    }
+    expect(close);
+  }
+
   TextNode value(int depth) {
     if (depth > kMaxDepth) fail("nested too deeply");
     skip_space();
@@ -333,38 +351,16 @@ class JsonParser {
     const char c = peek();
     if (c == '{') {
       node.kind = TextNode::Kind::kMap;
-      ++pos_;
-      skip_space();
-      if (peek() == '}') {
-        ++pos_;
-        return node;
-      }
-      while (true) {
+      elements('}', [&] {
         skip_space();
         if (peek() != '"') fail("expected a quoted key");
         std::string key = string();
         expect(':');
         node.entries.push_back({std::move(key), value(depth + 1)});
-        skip_space();
-        if (peek() != ',') break;
-        ++pos_;
-      }
-      expect('}');
+      });
     } else if (c == '[') {
       node.kind = TextNode::Kind::kList;
-      ++pos_;
-      skip_space();
-      if (peek() == ']') {
-        ++pos_;
-        return node;
-      }
-      while (true) {
-        node.items.push_back(value(depth + 1));
-        skip_space();
-        if (peek() != ',') break;
-        ++pos_;
-      }
-      expect(']');
+      elements(']', [&] { node.items.push_back(value(depth + 1)); });
     } else if (c == '"') {
       node.text = string();
       node.quoted = true;
