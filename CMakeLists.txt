@@ -33,6 +33,7 @@ add_library(trailswarm
   core/trace.cpp
   kernels/map_kernels.cpp
   kernels/field_kernels.cpp
+  kernels/philox.cpp
   kernels/resample_kernels.cpp
   kernels/simd.cpp
   pipeline/conspicuity.cpp

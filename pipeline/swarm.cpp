@@ -65,7 +65,7 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
   path_sum_.resize(lanes);
   path_length_.resize(lanes);
   path_.resize(static_cast<std::size_t>(lanes) * (plan_.iterations + 1));
-  rng_.assign(lanes, RngStream(0, 0, Feature::kIntensity, 0));
+  rng_.assign(lanes, kernels::BufferedRngStream(0, 0, Feature::kIntensity, 0));
 }
 
 void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
@@ -106,8 +106,9 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
   // Creation (spec 4.3): every lane sees the pheromone as it was when the batch started.
   for (int lane = 0; lane < lanes; ++lane) {
     const int round = first_round + lane;
-    RngStream& rng = rng_[lane];
-    rng = RngStream(plan_.seed, frame.frame_index, feature, static_cast<std::uint32_t>(round));
+    kernels::BufferedRngStream& rng = rng_[lane];
+    rng = kernels::BufferedRngStream(plan_.seed, frame.frame_index, feature,
+                                     static_cast<std::uint32_t>(round));
     const int z = rng.below(plan_.creation_rows + 1);
     const int row = height_ - 1 - z;
     const float rho = plan_.rho(2 * round + m);
@@ -162,7 +163,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
           to_right = d - 1;
           break;
         }
-      RngStream& rng = rng_[lane];
+      kernels::BufferedRngStream& rng = rng_[lane];
       int best_action = 0;
       float best = -INFINITY;
       for (int a = 0; a < kActions; ++a) {

@@ -8,6 +8,7 @@
 #include "core/config.hpp"
 #include "core/map.hpp"
 #include "core/rng.hpp"
+#include "kernels/philox.hpp"
 
 namespace trailswarm {
 
@@ -69,7 +70,7 @@ class Swarm {
   std::vector<float> path_sum_;  // sum of C^m over the path so far (track, centre)
   std::vector<int> path_length_;
   std::vector<int> path_;  // lane-major: iterations + 1 pixel indices per lane, repeats included
-  std::vector<RngStream> rng_;
+  std::vector<kernels::BufferedRngStream> rng_;
 };
 
 }  // namespace trailswarm

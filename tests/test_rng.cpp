@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "core/rng.hpp"
+#include "kernels/philox.hpp"
+#include "kernels/simd.hpp"
 
 namespace trailswarm {
 namespace {
@@ -99,6 +101,42 @@ TEST(RngStream, BelowIsInRangeAndRoughlyUniform) {
     const double dof = n - 1;
     EXPECT_LT(chi2, dof + 6 * std::sqrt(2 * dof) + 10) << "n = " << n;
     for (int k = 0; k < n; ++k) EXPECT_GT(counts[k], 0) << "n = " << n << " value " << k;
+  }
+}
+
+// The SIMD Philox kernel, on every compiled target, against the scalar philox4x32: odd counts
+// exercise the single-block tail, and the block counter wraps past 2^32 - 1.
+TEST(PhiloxBlocks, EqualScalarBlocksOnEveryTarget) {
+  const StreamKey stream(0x123456789abcdefull, 77, Feature::kColour, 42);
+  const auto targets = simd::available_targets();
+  ASSERT_GE(targets.size(), 2u);
+  for (const simd::Target& target : targets) {
+    simd::force_target(target.bits);
+    for (const std::uint32_t first : {0u, 5u, 0xfffffff0u})
+      for (const int count : {1, 3, 16, 37}) {
+        std::vector<std::uint32_t> words(4 * count);
+        kernels::philox_blocks(stream, first, count, words.data());
+        for (int i = 0; i < count; ++i) {
+          const auto block = philox4x32(stream.key, stream.counter(first + i));
+          for (int j = 0; j < 4; ++j)
+            ASSERT_EQ(words[4 * i + j], block[j])
+                << target.name << " first " << first << " block " << i << " word " << j;
+        }
+      }
+  }
+  simd::force_target(0);
+}
+
+TEST(BufferedRngStream, YieldsTheDrawsOfRngStream) {
+  RngStream plain(9, 4, Feature::kIntensity, 3);
+  kernels::BufferedRngStream buffered(9, 4, Feature::kIntensity, 3);
+  for (int i = 0; i < 1000; ++i) {  // several refills; mixed draw kinds
+    if (i % 3 == 0)
+      ASSERT_EQ(buffered.below(5), plain.below(5)) << i;
+    else if (i % 3 == 1)
+      ASSERT_EQ(buffered.uniform(), plain.uniform()) << i;
+    else
+      ASSERT_EQ(buffered.next_u32(), plain.next_u32()) << i;
   }
 }
 
