@@ -34,6 +34,7 @@ add_library(trailswarm
   kernels/map_kernels.cpp
   kernels/field_kernels.cpp
   kernels/philox.cpp
+  kernels/walk_kernels.cpp
   kernels/resample_kernels.cpp
   kernels/simd.cpp
   pipeline/conspicuity.cpp

@@ -18,26 +18,45 @@ class BufferedRngStream {
  public:
   BufferedRngStream(std::uint64_t seed, std::uint32_t frame, Feature feature, std::uint32_t ant)
       : key_(seed, frame, feature, ant) {}
+  // Starts the stream of another p-ant, reusing the buffer.
+  void restart(const StreamKey& key) {
+    key_ = key;
+    next_block_ = 0;
+    used_ = filled_ = 0;
+  }
 
   std::uint32_t next_u32() {
-    if (used_ == kWords) refill();
+    if (used_ == filled_) refill();
     return words_[used_++];
   }
   float uniform() { return uniform_from(next_u32()); }
   int below(int n) { return below_from(next_u32(), n); }
+  // The next n <= kMaxTake draws, consumed; kMaxTake words may be read from the pointer.
+  static constexpr int kMaxTake = 8;
+  const std::uint32_t* take(int n) {
+    if (used_ + n > filled_) refill();
+    const std::uint32_t* draws = words_ + used_;
+    used_ += n;
+    return draws;
+  }
 
  private:
   static constexpr int kBlocks = 32, kWords = 4 * kBlocks;
+  // Keeps the unused draws, then appends kBlocks new blocks.
   void refill() {
-    philox_blocks(key_, next_block_, kBlocks, words_);
+    const int kept = filled_ - used_;
+    for (int i = 0; i < kept; ++i) words_[i] = words_[used_ + i];
+    philox_blocks(key_, next_block_, kBlocks, words_ + kept);
     next_block_ += kBlocks;
+    filled_ = kept + kWords;
     used_ = 0;
   }
 
   StreamKey key_;
   std::uint32_t next_block_ = 0;
-  int used_ = kWords;
-  alignas(64) std::uint32_t words_[kWords];
+  int used_ = 0, filled_ = 0;
+  // kept (< kMaxTake) + kWords, then kMaxTake readable words past the last draw taken.
+  alignas(64) std::uint32_t words_[kWords + 2 * kMaxTake] = {};
 };
 
 }  // namespace trailswarm::kernels

@@ -8,9 +8,6 @@
 
 namespace trailswarm {
 
-using kernels::kActions;
-using kernels::kMove;
-
 SwarmPlan::SwarmPlan(const Config& config, int map_width, int map_height) {
   const SwarmConfig& s = config.swarm;
   rounds = s.rounds;
@@ -58,12 +55,7 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
     table.resize(static_cast<std::size_t>(plan_.creation_rows + 1) * map_width);
   column_sum_.resize(map_width);
   visit_stamp_.assign(static_cast<std::size_t>(map_width) * map_height, 0);
-  x_.resize(lanes);
-  y_.resize(lanes);
-  prev_action_.resize(lanes);
-  alive_.resize(lanes);
-  path_sum_.resize(lanes);
-  path_length_.resize(lanes);
+  ants_.resize(lanes);
   path_.resize(static_cast<std::size_t>(lanes) * (plan_.iterations + 1));
   rng_.assign(lanes, kernels::BufferedRngStream(0, 0, Feature::kIntensity, 0));
 }
@@ -107,8 +99,8 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
   for (int lane = 0; lane < lanes; ++lane) {
     const int round = first_round + lane;
     kernels::BufferedRngStream& rng = rng_[lane];
-    rng = kernels::BufferedRngStream(plan_.seed, frame.frame_index, feature,
-                                     static_cast<std::uint32_t>(round));
+    rng.restart(
+        StreamKey(plan_.seed, frame.frame_index, feature, static_cast<std::uint32_t>(round)));
     const int z = rng.below(plan_.creation_rows + 1);
     const int row = height_ - 1 - z;
     const float rho = plan_.rho(2 * round + m);
@@ -124,86 +116,21 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       const float u = kernels::rectangle_max(p, window.x0, window.x1, window.y0, window.y1);
       if (z1 < rho * u + (1 - rho) * v[column] || attempt >= plan_.max_rejections) break;
     }
-    x_[lane] = column;
-    y_[lane] = row;
-    prev_action_[lane] = 2;  // "up", so commit favours going straight at the first step
-    alive_[lane] = 1;
-    path_sum_[lane] = c.at(column, row);
-    path_length_[lane] = 1;
-    path_[static_cast<std::size_t>(lane) * stride] = row * width_ + column;
+    ants_[lane] = {column,
+                   row,
+                   2,  // "up", so commit favours going straight at the first step
+                   c.at(column, row),
+                   1,
+                   &path_[static_cast<std::size_t>(lane) * stride]};
+    ants_[lane].path[0] = row * width_ + column;
   }
 
-  // Walk (spec 4.4-4.6), all lanes in lock step.
-  constexpr float kAhead[kActions] = {0.0f, 0.5f, 1.0f, 0.5f, 0.0f};
-  float gamma = plan_.gamma0;
-  for (int iteration = 0; iteration < plan_.iterations; ++iteration) {
-    for (int lane = 0; lane < lanes; ++lane) {
-      if (!alive_[lane]) continue;
-      const int x = x_[lane], y = y_[lane], prev = prev_action_[lane];
-      float c_field[kActions], p_field[kActions];
-      if (kernels::fields_inside(c, x, y, plan_.field_step)) {
-        kernels::interior_field_means(c, x, y, plan_.field_step, c_field);
-        kernels::interior_field_means(p, x, y, plan_.field_step, p_field);
-      } else {
-        for (int a = 0; a < kActions; ++a) {
-          c_field[a] = kernels::field_mean(c, x, y, plan_.field_step, a);
-          p_field[a] = kernels::field_mean(p, x, y, plan_.field_step, a);
-        }
-      }
-      const float c_mean = path_sum_[lane] / static_cast<float>(path_length_[lane]);
-      const float boundary = plan_.centre_threshold * c_mean;
-      int to_left = plan_.centre_max_scan, to_right = plan_.centre_max_scan;
-      for (int d = 1; d <= plan_.centre_max_scan; ++d)
-        if (x - d < 0 || c.at(x - d, y) < boundary) {
-          to_left = d - 1;
-          break;
-        }
-      for (int d = 1; d <= plan_.centre_max_scan; ++d)
-        if (x + d >= width_ || c.at(x + d, y) < boundary) {
-          to_right = d - 1;
-          break;
-        }
-      kernels::BufferedRngStream& rng = rng_[lane];
-      int best_action = 0;
-      float best = -INFINITY;
-      for (int a = 0; a < kActions; ++a) {
-        const float q = rng.uniform();
-        const int dx = kMove[a].dx;
-        const float greedy = c_field[a];
-        const float track = 1.0f - std::fabs(c_field[a] - c_mean);
-        const float centre =
-            std::clamp(1.0f - static_cast<float>(std::abs((to_left + dx) - (to_right - dx))) /
-                                  static_cast<float>(to_left + to_right + 1),
-                       0.0f, 1.0f);
-        const float commit = 1.0f - static_cast<float>(std::abs(a - prev)) / 4.0f;
-        const float utility = plan_.alpha_greedy * greedy + plan_.alpha_track * track +
-                              plan_.alpha_centre * centre + plan_.alpha_ahead * kAhead[a] +
-                              plan_.alpha_commit * commit + p_field[a] + gamma * q;
-        if (utility > best) {
-          best = utility;
-          best_action = a;
-        }
-      }
-      // Loop rule: straight back to the previous pixel -> a uniformly random action.
-      if ((best_action == 0 && prev == kActions - 1) || (best_action == kActions - 1 && prev == 0))
-        best_action = rng.below(kActions);
-      const int nx = x + kMove[best_action].dx, ny = y + kMove[best_action].dy;
-      if (!c.contains(nx, ny)) {
-        alive_[lane] = 0;
-        continue;
-      }
-      x_[lane] = nx;
-      y_[lane] = ny;
-      prev_action_[lane] = best_action;
-      path_sum_[lane] += c.at(nx, ny);
-      path_[static_cast<std::size_t>(lane) * stride + path_length_[lane]++] = ny * width_ + nx;
-    }
-    gamma *= plan_.gamma_decay;
-  }
+  // Walk (spec 4.4-4.6): the p-ants of a batch do not interact until they deposit.
+  for (int lane = 0; lane < lanes; ++lane) kernels::walk_ant(plan_, c, p, ants_[lane], rng_[lane]);
 
   // Deposit (spec 4.7), lane by lane in p-ant order, over the distinct visited pixels.
   for (int lane = 0; lane < lanes; ++lane) {
-    int* path = &path_[static_cast<std::size_t>(lane) * stride];
+    int* path = ants_[lane].path;
     if (++stamp_ == 0) {  // wrapped: forget all stamps
       std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0u);
       stamp_ = 1;
@@ -211,7 +138,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     const std::uint32_t stamp = stamp_;
     int distinct = 0;
     float trail_sum = 0;
-    for (int i = 0; i < path_length_[lane]; ++i) {
+    for (int i = 0; i < ants_[lane].path_length; ++i) {
       const int pixel = path[i];
       if (visit_stamp_[pixel] == stamp) continue;
       visit_stamp_[pixel] = stamp;

@@ -9,6 +9,7 @@
 #include "core/map.hpp"
 #include "core/rng.hpp"
 #include "kernels/philox.hpp"
+#include "kernels/walk_kernels.hpp"
 
 namespace trailswarm {
 
@@ -19,18 +20,16 @@ struct SwarmFrame {
   std::uint32_t frame_index = 0;       // frames since reset: RNG key and bootstrap band
 };
 
-// Parameters derived once from the Config (pixel sizes, schedules).
-struct SwarmPlan {
+// Parameters derived once from the Config (pixel sizes, schedules); the walk's own in WalkParams.
+struct SwarmPlan : kernels::WalkParams {
   SwarmPlan(const Config& config, int map_width, int map_height);
 
-  int rounds, iterations, batch_size;
+  int rounds, batch_size;
   int creation_rows;      // z in [0, creation_rows]
   int window_half_width;  // delta_w / 2
   int window_height;      // delta_h
-  int max_rejections, field_step, centre_max_scan;
+  int max_rejections;
   float rho0, rho_step;  // rho of creation c = rho0 + c * rho_step
-  float alpha_greedy, alpha_track, alpha_centre, alpha_ahead, alpha_commit;
-  float gamma0, gamma_decay, centre_threshold;
   float epsilon0, beta, upsilon;
   bool bootstrap;  // adaptive model: creation restricted to a growing central band
   float band_initial, band_growth;
@@ -44,9 +43,9 @@ struct SwarmPlan {
   Band band(int map_width, std::uint32_t frame_index) const;
 };
 
-// The production swarm: p-ants advanced in structure-of-arrays batches of batch_size lanes.
-// Batch size 1 reproduces the sequential order of spec 4.2 exactly (bit-identical to
-// reference_swarm); larger batches let the p-ants of one batch miss each other's deposits.
+// The production swarm: p-ants created, walked and deposited in batches of batch_size. Batch
+// size 1 reproduces the sequential order of spec 4.2 exactly (bit-identical to reference_swarm);
+// larger batches let the p-ants of one batch miss each other's deposits.
 class Swarm {
  public:
   Swarm(const Config& config, int map_width, int map_height);
@@ -64,12 +63,8 @@ class Swarm {
   std::vector<float> column_sum_;           // scratch for creation_mean_
   std::vector<std::uint32_t> visit_stamp_;  // per pixel: last p-ant that visited it
   std::uint32_t stamp_ = 0;
-  // SoA lane storage (batch_size lanes)
-  std::vector<int> x_, y_, prev_action_;
-  std::vector<std::uint8_t> alive_;
-  std::vector<float> path_sum_;  // sum of C^m over the path so far (track, centre)
-  std::vector<int> path_length_;
-  std::vector<int> path_;  // lane-major: iterations + 1 pixel indices per lane, repeats included
+  std::vector<kernels::AntState> ants_;  // the batch
+  std::vector<int> path_;  // ant-major: iterations + 1 pixel indices per p-ant of the batch
   std::vector<kernels::BufferedRngStream> rng_;
 };
 

@@ -1,6 +1,9 @@
 // The production swarm against the plain reference, and the swarm's schedules.
 #include <gtest/gtest.h>
 
+#include <functional>
+
+#include "kernels/simd.hpp"
 #include "pipeline/reference_swarm.hpp"
 #include "pipeline/swarm.hpp"
 #include "tests/test_maps.hpp"
@@ -36,20 +39,44 @@ void run_both(const SwarmCase& c, std::uint32_t frame, std::array<cv::Mat, 2>& p
   reference_swarm(c.config, in, {span(reference[0]), span(reference[1])});
 }
 
-TEST(Swarm, BatchOneIsBitIdenticalToReference) {
+void expect_batch_one_matches_reference(const std::function<void(Config&)>& adjust) {
   for (Model model : {Model::kAdaptive, Model::kBase}) {
     for (std::uint32_t frame : {0u, 7u, 250u}) {
-      const SwarmCase c = make_case(11 + frame, model);
+      SwarmCase c = make_case(11 + frame, model);
+      adjust(c.config);
       std::array<cv::Mat, 2> production, reference;
       run_both(c, frame, production, reference);
       for (int m = 0; m < 2; ++m) {
         EXPECT_EQ(testing_maps::count_different_bits(production[m], reference[m]), 0)
-            << "feature " << m << " frame " << frame;
+            << "feature " << m << " frame " << frame << " target " << simd::active_target().name;
         EXPECT_GT(cv::norm(production[m], c.start[m], cv::NORM_L1), 1.0)
             << "swarm deposited nothing";
       }
     }
   }
+}
+
+// On every SIMD target, since the walk is a Highway kernel.
+TEST(Swarm, BatchOneIsBitIdenticalToReference) {
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    expect_batch_one_matches_reference([](Config&) {});
+  }
+  simd::force_target(0);
+}
+
+// A wider field step, and centre scans shorter than a vector (the scalar path) and longer than
+// two (several vectors, the last one overlapping).
+TEST(Swarm, BatchOneIsBitIdenticalToReferenceForOtherGeometries) {
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    for (const int scan : {3, 41})
+      expect_batch_one_matches_reference([scan](Config& config) {
+        config.swarm.field_step = 2;
+        config.swarm.centre_max_scan = scan;
+      });
+  }
+  simd::force_target(0);
 }
 
 TEST(Swarm, PheromoneStaysInUnitInterval) {

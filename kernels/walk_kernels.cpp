@@ -1,0 +1,147 @@
+// One source, compiled once per SIMD target by Highway (see map_kernels.cpp). The steps of one
+// p-ant depend on each other, so the vector lanes run along a step: the centre term's boundary
+// scan reads a row segment per vector. Every target takes the same decisions as the scalar
+// reference: comparisons and integer counts only, and the utility arithmetic is scalar.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/walk_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "kernels/receptive_field.hpp"
+#include "kernels/walk_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace trailswarm::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// How many pixels at distances 1, 2, ... from row[x] towards kDirection (+1 right, -1 left) in
+// a row are not below boundary, counting at most reach (all inside the row).
+template <int kDirection>
+HWY_INLINE int run_length(const float* row, int x, int reach, float boundary) {
+  const hn::ScalableTag<float> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  if (reach < lanes) {
+    for (int distance = 1; distance <= reach; ++distance)
+      if (row[x + kDirection * distance] < boundary) return distance - 1;
+    return reach;
+  }
+  const auto threshold = hn::Set(d, boundary);
+  for (int first = 1;; first += lanes) {
+    // The last vector ends exactly at reach; it may overlap the one before, whose pixels passed.
+    first = std::min(first, reach - lanes + 1);
+    const auto v = kDirection > 0 ? hn::LoadU(d, row + x + first)
+                                  : hn::Reverse(d, hn::LoadU(d, row + x - first - lanes + 1));
+    const intptr_t below = hn::FindFirstTrue(d, hn::Lt(v, threshold));
+    if (below >= 0) return first + static_cast<int>(below) - 1;
+    if (first + lanes > reach) return reach;
+  }
+}
+
+// Action lanes: lanes 0..4 are the five actions (kActions), 5..7 padding that never wins.
+constexpr int kActionLanes = 8;
+using ActionTag = hn::CappedTag<float, kActionLanes>;
+
+// Applies body(d, i) to action lanes [i, i + Lanes(d)) until all kActionLanes are covered.
+template <class Body>
+HWY_INLINE void for_action_lanes(const Body& body) {
+  const ActionTag d;
+  for (int i = 0; i < kActionLanes; i += static_cast<int>(hn::Lanes(d))) body(d, i);
+}
+
+void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
+             BufferedRngStream& rng) {
+  alignas(32) static constexpr std::int32_t kAction[kActionLanes] = {0, 1, 2, 3, 4, 0, 0, 0};
+  alignas(32) static constexpr std::int32_t kDx[kActionLanes] = {-1, -1, 0, 1, 1, 0, 0, 0};
+  alignas(32) static constexpr float kAhead[kActionLanes] = {0.0f, 0.5f, 1.0f, 0.5f, 0.0f};
+  const int scan = params.centre_max_scan;
+  float gamma = params.gamma0;
+  for (int iteration = 0; iteration < params.iterations; ++iteration) {
+    const int x = ant.x, y = ant.y, prev = ant.prev_action;
+    alignas(32) float c_field[kActionLanes] = {}, p_field[kActionLanes] = {};
+    if (fields_inside(c, x, y, params.field_step)) {
+      interior_field_means(c, x, y, params.field_step, c_field);
+      interior_field_means(p, x, y, params.field_step, p_field);
+    } else {
+      for (int a = 0; a < kActions; ++a) {
+        c_field[a] = field_mean(c, x, y, params.field_step, a);
+        p_field[a] = field_mean(p, x, y, params.field_step, a);
+      }
+    }
+    const float c_mean = ant.path_sum / static_cast<float>(ant.path_length);
+    const float boundary = params.centre_threshold * c_mean;
+    const float* row = c.row(y);
+    const int to_left = run_length<-1>(row, x, std::min(scan, x), boundary);
+    const int to_right = run_length<+1>(row, x, std::min(scan, c.width - 1 - x), boundary);
+    const std::uint32_t* draws = rng.take(kActions);
+    // The utilities of spec 4.5, lane per action, in the reference's order of operations.
+    alignas(32) float utility[kActionLanes];
+    for_action_lanes([&](auto d, int i) {
+      const hn::RebindToSigned<decltype(d)> di;
+      const hn::RebindToUnsigned<decltype(d)> du;
+      const auto one = hn::Set(d, 1.0f);
+      const auto q =
+          hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<8>(hn::LoadU(du, draws + i)))),
+                  hn::Set(d, 1.0f / 16777216.0f));  // uniform_from
+      const auto dx = hn::LoadU(di, kDx + i);
+      const auto greedy = hn::LoadU(d, c_field + i);
+      const auto track = hn::Sub(one, hn::Abs(hn::Sub(greedy, hn::Set(d, c_mean))));
+      const auto off_centre =
+          hn::Abs(hn::Sub(hn::Add(hn::Set(di, to_left), dx), hn::Sub(hn::Set(di, to_right), dx)));
+      const auto centre = hn::Min(
+          hn::Max(hn::Sub(one, hn::Div(hn::ConvertTo(d, off_centre),
+                                       hn::Set(d, static_cast<float>(to_left + to_right + 1)))),
+                  hn::Zero(d)),
+          one);
+      const auto turn =
+          hn::ConvertTo(d, hn::Abs(hn::Sub(hn::LoadU(di, kAction + i), hn::Set(di, prev))));
+      const auto commit = hn::Sub(one, hn::Div(turn, hn::Set(d, 4.0f)));
+      auto sum = hn::Mul(hn::Set(d, params.alpha_greedy), greedy);
+      sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_track), track));
+      sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_centre), centre));
+      sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_ahead), hn::LoadU(d, kAhead + i)));
+      sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_commit), commit));
+      sum = hn::Add(sum, hn::LoadU(d, p_field + i));
+      sum = hn::Add(sum, hn::Mul(hn::Set(d, gamma), q));
+      hn::StoreU(sum, d, utility + i);
+    });
+    int best_action = 0;  // the first action of highest utility
+    float best = -INFINITY;
+    for (int a = 0; a < kActions; ++a)
+      if (utility[a] > best) {
+        best = utility[a];
+        best_action = a;
+      }
+    // Loop rule: straight back to the previous pixel -> a uniformly random action.
+    if ((best_action == 0 && prev == kActions - 1) || (best_action == kActions - 1 && prev == 0))
+      best_action = rng.below(kActions);
+    const int nx = x + kMove[best_action].dx, ny = y + kMove[best_action].dy;
+    if (!c.contains(nx, ny)) return;
+    ant.x = nx;
+    ant.y = ny;
+    ant.prev_action = best_action;
+    ant.path_sum += c.at(nx, ny);
+    ant.path[ant.path_length++] = ny * c.width + nx;
+    gamma *= params.gamma_decay;
+  }
+}
+
+}  // namespace trailswarm::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace trailswarm::kernels {
+
+HWY_EXPORT(WalkAnt);
+
+void walk_ant(const WalkParams& params, MapView c, MapView p, AntState& ant,
+              BufferedRngStream& rng) {
+  HWY_DYNAMIC_DISPATCH(WalkAnt)(params, c, p, ant, rng);
+}
+
+}  // namespace trailswarm::kernels
+#endif
