@@ -93,6 +93,33 @@ float RectangleMax(const float* first, std::ptrdiff_t stride, int columns, int r
   return std::max(hn::GetLane(hn::MaxOfLanes(d, best)), hn::GetLane(best1));
 }
 
+void ColumnSums(const float* first, std::ptrdiff_t stride, int columns, int rows, float* out) {
+  for_each_lane_block(0, columns, [&](auto d, int x) {
+    auto sum = hn::Zero(d);
+    for (int y = 0; y < rows; ++y) sum = hn::Add(sum, hn::LoadU(d, first + y * stride + x));
+    hn::StoreU(sum, d, out + x);
+  });
+}
+
+void WindowMeansRow(const float* column_sums, int n, int half_width, int rows, float* out) {
+  const auto clipped = [&](int k) {  // a window cut by the row's ends
+    const int x0 = std::max(0, k - half_width), x1 = std::min(n - 1, k + half_width);
+    float sum = 0;
+    for (int x = x0; x <= x1; ++x) sum += column_sums[x];
+    out[k] = sum / static_cast<float>((x1 - x0 + 1) * rows);
+  };
+  const int first = std::min(half_width, n), last = std::max(first, n - half_width);
+  for (int k = 0; k < first; ++k) clipped(k);
+  const float area = static_cast<float>((2 * half_width + 1) * rows);
+  for_each_lane_block(first, last, [&](auto d, int k) {
+    auto sum = hn::Zero(d);
+    for (int x = k - half_width; x <= k + half_width; ++x)
+      sum = hn::Add(sum, hn::LoadU(d, column_sums + x));
+    hn::StoreU(hn::Div(sum, hn::Set(d, area)), d, out + k);
+  });
+  for (int k = last; k < n; ++k) clipped(k);
+}
+
 // row = range > 0 ? (row - lo) / range : 0
 void RescaleRow(float* row, int n, float lo, float range, bool constant) {
   for_each_lane_block(0, n, [&](auto d, int i) {
@@ -158,6 +185,8 @@ HWY_EXPORT(IttiChannels);
 HWY_EXPORT(CentreSurround);
 HWY_EXPORT(MinMaxRow);
 HWY_EXPORT(RectangleMax);
+HWY_EXPORT(ColumnSums);
+HWY_EXPORT(WindowMeansRow);
 HWY_EXPORT(RescaleRow);
 HWY_EXPORT(AccumulateScaledRow);
 HWY_EXPORT(Clamp01Row);
@@ -192,6 +221,11 @@ void minmax_normalise(MapSpan map) {
 
 float rectangle_max(MapView map, int x0, int x1, int y0, int y1) {
   return HWY_DYNAMIC_DISPATCH(RectangleMax)(map.row(y0) + x0, map.stride, x1 - x0 + 1, y1 - y0 + 1);
+}
+
+void window_means(MapView map, int y0, int y1, int half_width, float* column_sums, float* out) {
+  HWY_DYNAMIC_DISPATCH(ColumnSums)(map.row(y0), map.stride, map.width, y1 - y0 + 1, column_sums);
+  HWY_DYNAMIC_DISPATCH(WindowMeansRow)(column_sums, map.width, half_width, y1 - y0 + 1, out);
 }
 
 float itti_weight(MapView map, float threshold) {

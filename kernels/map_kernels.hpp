@@ -28,6 +28,11 @@ void minmax_normalise(MapSpan map);
 // Equal to a plain scan in any order, as max is exact (only the sign of a zero may differ).
 float rectangle_max(MapView map, int x0, int x1, int y0, int y1);
 
+// out[k] = window_mean of the creation window over rows [y0, y1] and columns [k - half_width,
+// k + half_width] clipped to the map (receptive_field.hpp), for every column k, with the same
+// sums in the same order. column_sums: scratch of map.width floats.
+void window_means(MapView map, int y0, int y1, int half_width, float* column_sums, float* out);
+
 // Itti's N(.) weight (1 - m)^2, m = mean of the local maxima (8-neighbourhood, value above
 // threshold, a plateau counted once) other than the global maximum. The map must already be scaled
 // to [0,1].

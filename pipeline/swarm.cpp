@@ -61,22 +61,14 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
 }
 
 void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
-  // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row, from
-  // column sums (the summation order of kernels::window_mean).
+  // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row.
   for (int m = 0; m < 2; ++m) {
     const MapView c = frame.conspicuity[m];
     for (int z = 0; z <= plan_.creation_rows; ++z) {
-      const int row = height_ - 1 - z;
-      const kernels::Window rows = kernels::creation_window(c, 0, row, 0, plan_.window_height);
-      for (int x = 0; x < width_; ++x) column_sum_[x] = kernels::column_sum(c, x, rows.y0, rows.y1);
-      for (int k = 0; k < width_; ++k) {
-        const kernels::Window w =
-            kernels::creation_window(c, k, row, plan_.window_half_width, plan_.window_height);
-        float sum = 0;
-        for (int x = w.x0; x <= w.x1; ++x) sum += column_sum_[x];
-        creation_mean_[m][static_cast<std::size_t>(z) * width_ + k] =
-            sum / static_cast<float>((w.x1 - w.x0 + 1) * (w.y1 - w.y0 + 1));
-      }
+      const kernels::Window rows =
+          kernels::creation_window(c, 0, height_ - 1 - z, 0, plan_.window_height);
+      kernels::window_means(c, rows.y0, rows.y1, plan_.window_half_width, column_sum_.data(),
+                            &creation_mean_[m][static_cast<std::size_t>(z) * width_]);
     }
   }
   for (int round = 0; round < plan_.rounds; round += plan_.batch_size) {

@@ -6,6 +6,7 @@
 
 #include "kernels/field_kernels.hpp"
 #include "kernels/map_kernels.hpp"
+#include "kernels/receptive_field.hpp"
 #include "kernels/resample_kernels.hpp"
 #include "kernels/simd.hpp"
 #include "pipeline/detector.hpp"
@@ -100,6 +101,30 @@ TEST(Simd, RectangleMaxEqualsAPlainScanOnEveryTarget) {
       maxima.push_back(simd);
     }
     return std::vector<cv::Mat>{cv::Mat(maxima, true)};
+  });
+}
+
+// The creation-window means v_k of a whole row at once: bit-identical on every target to
+// window_mean of each clipped window, for windows narrower and wider than the map.
+TEST(Simd, WindowMeansEqualThePlainWindowMeanOnEveryTarget) {
+  expect_same_on_every_target([&] {
+    std::vector<cv::Mat> out;
+    for (const int width : {5, 37, 160}) {
+      const cv::Mat m = testing_maps::noise(width, 30, width);
+      const MapView v = view(m);
+      for (const int half_width : {0, 3, 8, 40}) {
+        std::vector<float> column_sums(width), means(width);
+        kernels::window_means(v, 22, 28, half_width, column_sums.data(), means.data());
+        for (int k = 0; k < width; ++k) {
+          const float plain = kernels::window_mean(
+              v, {std::max(0, k - half_width), std::min(width - 1, k + half_width), 22, 28});
+          EXPECT_EQ(means[k], plain) << "width " << width << " half width " << half_width
+                                     << " column " << k << ", " << simd::active_target().name;
+        }
+        out.push_back(cv::Mat(means, true));
+      }
+    }
+    return out;
   });
 }
 
