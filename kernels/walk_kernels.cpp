@@ -125,7 +125,7 @@ void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
     ant.y = ny;
     ant.prev_action = best_action;
     ant.path_sum += c.at(nx, ny);
-    ant.path[ant.path_length++] = ny * c.width + nx;
+    ant.path[ant.path_length++] = {nx, ny};
     gamma *= params.gamma_decay;
   }
 }

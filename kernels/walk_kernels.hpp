@@ -14,13 +14,17 @@ struct WalkParams {
   float gamma0, gamma_decay, centre_threshold;
 };
 
-// A p-ant between creation and deposit. path holds path_length pixel indices (y * width + x),
-// repeats included, and room for iterations + 1.
+struct PathPixel {
+  int x, y;
+};
+
+// A p-ant between creation and deposit. path holds the path_length pixels visited, repeats
+// included, and room for iterations + 1.
 struct AntState {
   int x, y, prev_action;  // prev_action 0..4 (kActions)
   float path_sum;         // sum of C over the path so far
   int path_length;
-  int* path;
+  PathPixel* path;
 };
 
 // Advances the p-ant up to params.iterations steps on conspicuity c, influenced by pheromone p,

@@ -114,7 +114,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
                    c.at(column, row),
                    1,
                    &path_[static_cast<std::size_t>(lane) * stride]};
-    ants_[lane].path[0] = row * width_ + column;
+    ants_[lane].path[0] = {column, row};
   }
 
   // Walk (spec 4.4-4.6): the p-ants of a batch do not interact until they deposit.
@@ -122,7 +122,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
 
   // Deposit (spec 4.7), lane by lane in p-ant order, over the distinct visited pixels.
   for (int lane = 0; lane < lanes; ++lane) {
-    int* path = ants_[lane].path;
+    kernels::PathPixel* path = ants_[lane].path;
     if (++stamp_ == 0) {  // wrapped: forget all stamps
       std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0u);
       stamp_ = 1;
@@ -131,18 +131,20 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     int distinct = 0;
     float trail_sum = 0;
     for (int i = 0; i < ants_[lane].path_length; ++i) {
-      const int pixel = path[i];
-      if (visit_stamp_[pixel] == stamp) continue;
-      visit_stamp_[pixel] = stamp;
+      const kernels::PathPixel pixel = path[i];
+      std::uint32_t& visited = visit_stamp_[static_cast<std::size_t>(pixel.y) * width_ + pixel.x];
+      if (visited == stamp) continue;
+      visited = stamp;
       path[distinct++] = pixel;  // compact to first-visit order
-      trail_sum += frame.backprojection.at(pixel % width_, pixel / width_);
+      trail_sum += frame.backprojection.at(pixel.x, pixel.y);
     }
     const float epsilon = plan_.epsilon0 + plan_.beta * (trail_sum / static_cast<float>(distinct));
     const float cross = plan_.upsilon * epsilon;
     for (int i = 0; i < distinct; ++i) {
-      const int px = path[i] % width_, py = path[i] / width_;
-      own.at(px, py) = std::min(1.0f, own.at(px, py) + epsilon);
-      other.at(px, py) = std::min(1.0f, other.at(px, py) + cross);
+      float& own_pixel = own.at(path[i].x, path[i].y);
+      float& other_pixel = other.at(path[i].x, path[i].y);
+      own_pixel = std::min(1.0f, own_pixel + epsilon);
+      other_pixel = std::min(1.0f, other_pixel + cross);
     }
   }
 }
