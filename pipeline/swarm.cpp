@@ -103,10 +103,14 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       const float z2 = rng.uniform();
       column = band.first +
                std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
+      // Eq. 3's threshold rho u + (1 - rho) v rounds monotonically in u >= 0 (rho >= 0), so a z1
+      // below its value at u = 0 accepts without the window max.
+      const float conspicuity_part = (1 - rho) * v[column];
+      if (z1 < conspicuity_part || attempt >= plan_.max_rejections) break;
       const kernels::Window window =
           kernels::creation_window(p, column, row, plan_.window_half_width, plan_.window_height);
       const float u = kernels::rectangle_max(p, window.x0, window.x1, window.y0, window.y1);
-      if (z1 < rho * u + (1 - rho) * v[column] || attempt >= plan_.max_rejections) break;
+      if (z1 < rho * u + conspicuity_part) break;
     }
     ants_[lane] = {column,
                    row,
