@@ -1,7 +1,7 @@
 // One source, compiled once per SIMD target by Highway (see map_kernels.cpp). The steps of one
 // p-ant depend on each other, so the vector lanes run along a step: the centre term's boundary
-// scan reads a row segment per vector. Every target takes the same decisions as the scalar
-// reference: comparisons and integer counts only, and the utility arithmetic is scalar.
+// scan reads a row segment per vector, and the utilities take one action per lane. Every target
+// makes the reference's IEEE operations in the reference's order, so it takes the same decisions.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "kernels/walk_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -9,6 +9,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 
@@ -42,7 +43,7 @@ HWY_INLINE int run_length(const float* row, int x, int reach, float boundary) {
   }
 }
 
-// Action lanes: lanes 0..4 are the five actions (kActions), 5..7 padding that never wins.
+// Action lanes: lanes 0..4 are the five actions (kActions), 5..7 padding the argmax skips.
 constexpr int kActionLanes = 8;
 using ActionTag = hn::CappedTag<float, kActionLanes>;
 
@@ -56,7 +57,11 @@ HWY_INLINE void for_action_lanes(const Body& body) {
 void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
              BufferedRngStream& rng) {
   alignas(32) static constexpr std::int32_t kAction[kActionLanes] = {0, 1, 2, 3, 4, 0, 0, 0};
-  alignas(32) static constexpr std::int32_t kDx[kActionLanes] = {-1, -1, 0, 1, 1, 0, 0, 0};
+  alignas(32) static constexpr auto kDx = [] {
+    std::array<std::int32_t, kActionLanes> dx{};
+    for (int a = 0; a < kActions; ++a) dx[a] = kMove[a].dx;
+    return dx;
+  }();
   alignas(32) static constexpr float kAhead[kActionLanes] = {0.0f, 0.5f, 1.0f, 0.5f, 0.0f};
   const int scan = params.centre_max_scan;
   float gamma = params.gamma0;
@@ -87,7 +92,7 @@ void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
       const auto q =
           hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<8>(hn::LoadU(du, draws + i)))),
                   hn::Set(d, 1.0f / 16777216.0f));  // uniform_from
-      const auto dx = hn::LoadU(di, kDx + i);
+      const auto dx = hn::LoadU(di, kDx.data() + i);
       const auto greedy = hn::LoadU(d, c_field + i);
       const auto track = hn::Sub(one, hn::Abs(hn::Sub(greedy, hn::Set(d, c_mean))));
       const auto off_centre =
