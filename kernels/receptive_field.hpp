@@ -76,21 +76,23 @@ inline float window_mean(MapView map, Window w) {
   return sum / static_cast<float>((w.x1 - w.x0 + 1) * (w.y1 - w.y0 + 1));
 }
 
-// field_mean for a p-ant whose 12 field pixels all lie inside the map: same sums, same order,
-// no bounds checks.
+// For a p-ant whose 12 field pixels all lie inside the map: each field's pixel sum, in member
+// order, and its pixel count, so sum / count is field_mean (the divisions are left to the caller
+// to do at once). No bounds checks.
 inline bool fields_inside(MapView map, int x, int y, int step) {
   return x >= 3 * step && x < map.width - 3 * step && y >= 2 * step;
 }
-inline void interior_field_means(MapView map, int x, int y, int step, float out[kActions]) {
+inline constexpr float kFieldCount[kActions] = {3.0f, 2.0f, 2.0f, 2.0f, 3.0f};
+inline void interior_field_sums(MapView map, int x, int y, int step, float out[kActions]) {
   const float* row = map.row(y);
   const float* up1 = map.row(y - step);
   const float* up2 = map.row(y - 2 * step);
   const int s = step;
-  out[0] = (row[x - s] + row[x - 2 * s] + row[x - 3 * s]) / 3.0f;
-  out[1] = (up1[x - s] + up2[x - 2 * s]) / 2.0f;
-  out[2] = (up1[x] + up2[x]) / 2.0f;
-  out[3] = (up1[x + s] + up2[x + 2 * s]) / 2.0f;
-  out[4] = (row[x + s] + row[x + 2 * s] + row[x + 3 * s]) / 3.0f;
+  out[0] = row[x - s] + row[x - 2 * s] + row[x - 3 * s];
+  out[1] = up1[x - s] + up2[x - 2 * s];
+  out[2] = up1[x] + up2[x];
+  out[3] = up1[x + s] + up2[x + 2 * s];
+  out[4] = row[x + s] + row[x + 2 * s] + row[x + 3 * s];
 }
 
 }  // namespace trailswarm::kernels

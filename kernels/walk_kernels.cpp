@@ -67,10 +67,13 @@ void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
   float gamma = params.gamma0;
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     const int x = ant.x, y = ant.y, prev = ant.prev_action;
+    // Field sums and counts (means, count 1, near the map's edges): divided in the lanes below.
     alignas(32) float c_field[kActionLanes] = {}, p_field[kActionLanes] = {};
+    alignas(32) float count[kActionLanes] = {1, 1, 1, 1, 1, 1, 1, 1};
     if (fields_inside(c, x, y, params.field_step)) {
-      interior_field_means(c, x, y, params.field_step, c_field);
-      interior_field_means(p, x, y, params.field_step, p_field);
+      interior_field_sums(c, x, y, params.field_step, c_field);
+      interior_field_sums(p, x, y, params.field_step, p_field);
+      for (int a = 0; a < kActions; ++a) count[a] = kFieldCount[a];
     } else {
       for (int a = 0; a < kActions; ++a) {
         c_field[a] = field_mean(c, x, y, params.field_step, a);
@@ -93,7 +96,8 @@ void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
           hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<8>(hn::LoadU(du, draws + i)))),
                   hn::Set(d, 1.0f / 16777216.0f));  // uniform_from
       const auto dx = hn::LoadU(di, kDx.data() + i);
-      const auto greedy = hn::LoadU(d, c_field + i);
+      const auto field_count = hn::LoadU(d, count + i);
+      const auto greedy = hn::Div(hn::LoadU(d, c_field + i), field_count);
       const auto track = hn::Sub(one, hn::Abs(hn::Sub(greedy, hn::Set(d, c_mean))));
       const auto off_centre =
           hn::Abs(hn::Sub(hn::Add(hn::Set(di, to_left), dx), hn::Sub(hn::Set(di, to_right), dx)));
@@ -104,13 +108,13 @@ void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
           one);
       const auto turn =
           hn::ConvertTo(d, hn::Abs(hn::Sub(hn::LoadU(di, kAction + i), hn::Set(di, prev))));
-      const auto commit = hn::Sub(one, hn::Div(turn, hn::Set(d, 4.0f)));
+      const auto commit = hn::Sub(one, hn::Mul(turn, hn::Set(d, 0.25f)));  // x / 4, exactly
       auto sum = hn::Mul(hn::Set(d, params.alpha_greedy), greedy);
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_track), track));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_centre), centre));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_ahead), hn::LoadU(d, kAhead + i)));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_commit), commit));
-      sum = hn::Add(sum, hn::LoadU(d, p_field + i));
+      sum = hn::Add(sum, hn::Div(hn::LoadU(d, p_field + i), field_count));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, gamma), q));
       hn::StoreU(sum, d, utility + i);
     });
