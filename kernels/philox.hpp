@@ -3,6 +3,7 @@
 // production swarm spends most of its time drawing random numbers otherwise.
 #pragma once
 
+#include <cassert>
 #include <cstdint>
 
 #include "core/rng.hpp"
@@ -34,6 +35,7 @@ class BufferedRngStream {
   // The next n <= kMaxTake draws, consumed; kMaxTake words may be read from the pointer.
   static constexpr int kMaxTake = 8;
   const std::uint32_t* take(int n) {
+    assert(n >= 0 && n <= kMaxTake);
     if (used_ + n > filled_) refill();
     const std::uint32_t* draws = words_ + used_;
     used_ += n;

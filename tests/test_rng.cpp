@@ -140,5 +140,21 @@ TEST(BufferedRngStream, YieldsTheDrawsOfRngStream) {
   }
 }
 
+// take(n) hands out the next n draws in one run, also when they straddle a refill (a stream of
+// 128-word refills read 5, 8 or 1 at a time), and restart() begins another p-ant's stream.
+TEST(BufferedRngStream, TakeAndRestartKeepTheSequence) {
+  kernels::BufferedRngStream buffered(1, 2, Feature::kColour, 3);
+  for (const std::uint32_t ant : {3u, 4u}) {
+    if (ant != 3) buffered.restart(StreamKey(1, 2, Feature::kColour, ant));
+    RngStream plain(1, 2, Feature::kColour, ant);
+    for (int i = 0; i < 300; ++i) {
+      const int n = i % 3 == 0 ? 5 : i % 3 == 1 ? 8 : 1;
+      const std::uint32_t* draws = buffered.take(n);
+      for (int k = 0; k < n; ++k)
+        ASSERT_EQ(draws[k], plain.next_u32()) << "ant " << ant << ", take " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace trailswarm
