@@ -88,7 +88,11 @@ float RectangleMax(const float* first, std::ptrdiff_t stride, int columns, int r
     const float* row = first + y * stride;
     int x = 0;
     for (; x + lanes <= columns; x += lanes) best = hn::Max(best, hn::LoadU(d, row + x));
-    for (; x < columns; ++x) best1 = hn::Max(best1, hn::LoadU(d1, row + x));
+    if (x == columns) continue;
+    if (columns >= lanes)  // a last vector ending at the last column (max does not mind overlap)
+      best = hn::Max(best, hn::LoadU(d, row + columns - lanes));
+    else
+      for (; x < columns; ++x) best1 = hn::Max(best1, hn::LoadU(d1, row + x));
   }
   return std::max(hn::GetLane(hn::MaxOfLanes(d, best)), hn::GetLane(best1));
 }

@@ -54,8 +54,16 @@ HWY_INLINE void for_action_lanes(const Body& body) {
   for (int i = 0; i < kActionLanes; i += static_cast<int>(hn::Lanes(d))) body(d, i);
 }
 
-void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
-             BufferedRngStream& rng) {
+// One p-ant of a batch, in registers while it walks.
+struct AntState {
+  int x, y, prev_action;
+  float path_sum;
+  int path_length;
+  PathPixel* path;
+};
+
+HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& ant,
+                     BufferedRngStream& rng) {
   alignas(32) static constexpr std::int32_t kAction[kActionLanes] = {0, 1, 2, 3, 4, 0, 0, 0};
   alignas(32) static constexpr auto kDx = [] {
     std::array<std::int32_t, kActionLanes> dx{};
@@ -139,17 +147,30 @@ void WalkAnt(const WalkParams& params, MapView c, MapView p, AntState& ant,
   }
 }
 
+void WalkBatch(const WalkParams& params, MapView c, MapView p, const AntBatch& batch) {
+  for (int i = 0; i < batch.count; ++i) {
+    PathPixel* const path = batch.paths + static_cast<std::ptrdiff_t>(i) * batch.path_stride;
+    AntState ant{batch.x[i],        batch.y[i],           batch.prev_action[i],
+                 batch.path_sum[i], batch.path_length[i], path};
+    walk(params, c, p, ant, batch.rng[i]);
+    batch.x[i] = ant.x;
+    batch.y[i] = ant.y;
+    batch.prev_action[i] = ant.prev_action;
+    batch.path_sum[i] = ant.path_sum;
+    batch.path_length[i] = ant.path_length;
+  }
+}
+
 }  // namespace trailswarm::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace trailswarm::kernels {
 
-HWY_EXPORT(WalkAnt);
+HWY_EXPORT(WalkBatch);
 
-void walk_ant(const WalkParams& params, MapView c, MapView p, AntState& ant,
-              BufferedRngStream& rng) {
-  HWY_DYNAMIC_DISPATCH(WalkAnt)(params, c, p, ant, rng);
+void walk_batch(const WalkParams& params, MapView c, MapView p, const AntBatch& batch) {
+  HWY_DYNAMIC_DISPATCH(WalkBatch)(params, c, p, batch);
 }
 
 }  // namespace trailswarm::kernels

@@ -1,5 +1,5 @@
-// The p-ant walk of spec 4.4-4.6 as one SIMD kernel per target: a whole walk per call, so the
-// dispatch is paid once per p-ant rather than once per step.
+// The p-ant walk of spec 4.4-4.6 as one SIMD kernel per target: a whole batch of walks per
+// call, so the dispatch is paid once per batch rather than once per step.
 #pragma once
 
 #include "core/map.hpp"
@@ -18,19 +18,24 @@ struct PathPixel {
   int x, y;
 };
 
-// A p-ant between creation and deposit. path holds the path_length pixels visited, repeats
-// included, and room for iterations + 1.
-struct AntState {
-  int x, y, prev_action;  // prev_action 0..4 (kActions)
-  float path_sum;         // sum of C over the path so far
-  int path_length;
-  PathPixel* path;
+// A batch of p-ants between creation and deposit, as structure of arrays: p-ant i stands at
+// (x[i], y[i]) after action prev_action[i] (0..4, kActions), has visited the path_length[i]
+// pixels paths[i * path_stride ...] (repeats included; room for iterations + 1) whose C values
+// sum to path_sum[i], and draws from rng[i].
+struct AntBatch {
+  int count;
+  int *x, *y, *prev_action;
+  float* path_sum;
+  int* path_length;
+  PathPixel* paths;
+  int path_stride;
+  BufferedRngStream* rng;
 };
 
-// Advances the p-ant up to params.iterations steps on conspicuity c, influenced by pheromone p,
-// drawing from rng; it stops early when it would leave the map. Bit-identical on every target
-// to the sequential reference (pipeline/reference_swarm.cpp).
-void walk_ant(const WalkParams& params, MapView c, MapView p, AntState& ant,
-              BufferedRngStream& rng);
+// Advances every p-ant of the batch up to params.iterations steps on conspicuity c, influenced
+// by pheromone p; a p-ant stops early when it would leave the map. The p-ants do not interact,
+// so they walk one after the other. Bit-identical on every target to the sequential reference
+// (pipeline/reference_swarm.cpp), p-ant by p-ant.
+void walk_batch(const WalkParams& params, MapView c, MapView p, const AntBatch& batch);
 
 }  // namespace trailswarm::kernels

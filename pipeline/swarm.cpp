@@ -55,7 +55,8 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
     table.resize(static_cast<std::size_t>(plan_.creation_rows + 1) * map_width);
   column_sum_.resize(map_width);
   visit_stamp_.assign(static_cast<std::size_t>(map_width) * map_height, 0);
-  ants_.resize(lanes);
+  for (auto* lane_values : {&x_, &y_, &prev_action_, &path_length_}) lane_values->resize(lanes);
+  path_sum_.resize(lanes);
   path_.resize(static_cast<std::size_t>(lanes) * (plan_.iterations + 1));
   rng_.assign(lanes, kernels::BufferedRngStream(0, 0, Feature::kIntensity, 0));
 }
@@ -112,21 +113,22 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       const float u = kernels::rectangle_max(p, window.x0, window.x1, window.y0, window.y1);
       if (z1 < rho * u + conspicuity_part) break;
     }
-    ants_[lane] = {column,
-                   row,
-                   2,  // "up", so commit favours going straight at the first step
-                   c.at(column, row),
-                   1,
-                   &path_[static_cast<std::size_t>(lane) * stride]};
-    ants_[lane].path[0] = {column, row};
+    x_[lane] = column;
+    y_[lane] = row;
+    prev_action_[lane] = 2;  // "up", so commit favours going straight at the first step
+    path_sum_[lane] = c.at(column, row);
+    path_length_[lane] = 1;
+    path_[static_cast<std::size_t>(lane) * stride] = {column, row};
   }
 
   // Walk (spec 4.4-4.6): the p-ants of a batch do not interact until they deposit.
-  for (int lane = 0; lane < lanes; ++lane) kernels::walk_ant(plan_, c, p, ants_[lane], rng_[lane]);
+  kernels::walk_batch(plan_, c, p,
+                      {lanes, x_.data(), y_.data(), prev_action_.data(), path_sum_.data(),
+                       path_length_.data(), path_.data(), stride, rng_.data()});
 
   // Deposit (spec 4.7), lane by lane in p-ant order, over the distinct visited pixels.
   for (int lane = 0; lane < lanes; ++lane) {
-    kernels::PathPixel* path = ants_[lane].path;
+    kernels::PathPixel* path = &path_[static_cast<std::size_t>(lane) * stride];
     if (++stamp_ == 0) {  // wrapped: forget all stamps
       std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0u);
       stamp_ = 1;
@@ -134,7 +136,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     const std::uint32_t stamp = stamp_;
     int distinct = 0;
     float trail_sum = 0;
-    for (int i = 0; i < ants_[lane].path_length; ++i) {
+    for (int i = 0; i < path_length_[lane]; ++i) {
       const kernels::PathPixel pixel = path[i];
       std::uint32_t& visited = visit_stamp_[static_cast<std::size_t>(pixel.y) * width_ + pixel.x];
       if (visited == stamp) continue;

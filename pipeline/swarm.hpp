@@ -63,7 +63,9 @@ class Swarm {
   std::vector<float> column_sum_;           // scratch for creation_mean_
   std::vector<std::uint32_t> visit_stamp_;  // per pixel: last p-ant that visited it
   std::uint32_t stamp_ = 0;
-  std::vector<kernels::AntState> ants_;   // the batch
+  // The batch, structure of arrays (kernels::AntBatch).
+  std::vector<int> x_, y_, prev_action_, path_length_;
+  std::vector<float> path_sum_;
   std::vector<kernels::PathPixel> path_;  // ant-major: iterations + 1 per p-ant of the batch
   std::vector<kernels::BufferedRngStream> rng_;
 };
