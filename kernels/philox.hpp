@@ -58,7 +58,7 @@ class BufferedRngStream {
   std::uint32_t next_block_ = 0;
   int used_ = 0, filled_ = 0;
   // kept (< kMaxTake) + kWords, then kMaxTake readable words past the last draw taken.
-  alignas(64) std::uint32_t words_[kWords + 2 * kMaxTake] = {};
+  std::uint32_t words_[kWords + 2 * kMaxTake] = {};
 };
 
 }  // namespace trailswarm::kernels
