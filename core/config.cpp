@@ -237,7 +237,7 @@ const std::vector<Row>& rows() {
     t.push_back(number<int>("swarm.iterations", TS_FIELD(swarm.iterations), 1, 100000, kProposed,
                             "eta: iterations (steps) per p-ant"));
     t.push_back(number<int>("swarm.batch_size", TS_FIELD(swarm.batch_size), 1, 64, kEngine,
-                            "p-ants walked together; 1 reproduces the sequential order exactly"));
+                            "p-ants created from one pheromone state; 1 is the sequential order"));
     t.push_back(number<float>("swarm.lambda", TS_FIELD(swarm.lambda), 0.0f, 1.0f, kProposed,
                               "pheromone maps start each frame at lambda times the warped field"));
     t.push_back(number<float>("swarm.rho0", TS_FIELD(swarm.rho0), 0.0f, 1.0f, kProposed,
