@@ -44,8 +44,9 @@ struct StreamKey {
 };
 
 // Uniform in [0, 1), 24 bits of resolution (exactly representable as float).
+inline constexpr float kUniformStep = 1.0f / 16777216.0f;  // 2^-24
 inline float uniform_from(std::uint32_t draw) {
-  return static_cast<float>(draw >> 8) * (1.0f / 16777216.0f);
+  return static_cast<float>(draw >> 8) * kUniformStep;
 }
 // Uniform integer in [0, n), n > 0.
 inline int below_from(std::uint32_t draw, int n) {

@@ -77,12 +77,11 @@ inline float window_mean(MapView map, Window w) {
 }
 
 // For a p-ant whose 12 field pixels all lie inside the map: each field's pixel sum, in member
-// order, and its pixel count, so sum / count is field_mean (the divisions are left to the caller
-// to do at once). No bounds checks.
+// order, so sum / (its 2 or 3 pixels) is field_mean (the divisions are left to the caller to do
+// at once). No bounds checks.
 inline bool fields_inside(MapView map, int x, int y, int step) {
   return x >= 3 * step && x < map.width - 3 * step && y >= 2 * step;
 }
-inline constexpr float kFieldCount[kActions] = {3.0f, 2.0f, 2.0f, 2.0f, 3.0f};
 inline void interior_field_sums(MapView map, int x, int y, int step, float out[kActions]) {
   const float* row = map.row(y);
   const float* up1 = map.row(y - step);

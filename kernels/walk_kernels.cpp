@@ -64,24 +64,26 @@ struct AntState {
 
 HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& ant,
                      BufferedRngStream& rng) {
-  alignas(32) static constexpr std::int32_t kAction[kActionLanes] = {0, 1, 2, 3, 4, 0, 0, 0};
   alignas(32) static constexpr auto kDx = [] {
     std::array<std::int32_t, kActionLanes> dx{};
     for (int a = 0; a < kActions; ++a) dx[a] = kMove[a].dx;
     return dx;
   }();
   alignas(32) static constexpr float kAhead[kActionLanes] = {0.0f, 0.5f, 1.0f, 0.5f, 0.0f};
+  // Pixel counts of the fields: interior sums are divided by them, edge means by 1.
+  alignas(32) static constexpr float kInteriorCount[kActionLanes] = {3, 2, 2, 2, 3, 1, 1, 1};
+  alignas(32) static constexpr float kMeanCount[kActionLanes] = {1, 1, 1, 1, 1, 1, 1, 1};
   const int scan = params.centre_max_scan;
   float gamma = params.gamma0;
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     const int x = ant.x, y = ant.y, prev = ant.prev_action;
-    // Field sums and counts (means, count 1, near the map's edges): divided in the lanes below.
+    // Field sums (means near the map's edges), divided by count in the lanes below.
     alignas(32) float c_field[kActionLanes] = {}, p_field[kActionLanes] = {};
-    alignas(32) float count[kActionLanes] = {1, 1, 1, 1, 1, 1, 1, 1};
-    if (fields_inside(c, x, y, params.field_step)) {
+    const bool inside = fields_inside(c, x, y, params.field_step);
+    const float* const count = inside ? kInteriorCount : kMeanCount;
+    if (inside) {
       interior_field_sums(c, x, y, params.field_step, c_field);
       interior_field_sums(p, x, y, params.field_step, p_field);
-      for (int a = 0; a < kActions; ++a) count[a] = kFieldCount[a];
     } else {
       for (int a = 0; a < kActions; ++a) {
         c_field[a] = field_mean(c, x, y, params.field_step, a);
@@ -102,7 +104,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
       const auto one = hn::Set(d, 1.0f);
       const auto q =
           hn::Mul(hn::ConvertTo(d, hn::BitCast(di, hn::ShiftRight<8>(hn::LoadU(du, draws + i)))),
-                  hn::Set(d, 1.0f / 16777216.0f));  // uniform_from
+                  hn::Set(d, kUniformStep));  // uniform_from
       const auto dx = hn::LoadU(di, kDx.data() + i);
       const auto field_count = hn::LoadU(d, count + i);
       const auto greedy = hn::Div(hn::LoadU(d, c_field + i), field_count);
@@ -114,8 +116,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
                                        hn::Set(d, static_cast<float>(to_left + to_right + 1)))),
                   hn::Zero(d)),
           one);
-      const auto turn =
-          hn::ConvertTo(d, hn::Abs(hn::Sub(hn::LoadU(di, kAction + i), hn::Set(di, prev))));
+      const auto turn = hn::ConvertTo(d, hn::Abs(hn::Sub(hn::Iota(di, i), hn::Set(di, prev))));
       const auto commit = hn::Sub(one, hn::Mul(turn, hn::Set(d, 0.25f)));  // x / 4, exactly
       auto sum = hn::Mul(hn::Set(d, params.alpha_greedy), greedy);
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_track), track));
