@@ -54,6 +54,20 @@ HWY_INLINE void for_action_lanes(const Body& body) {
   for (int i = 0; i < kActionLanes; i += static_cast<int>(hn::Lanes(d))) body(d, i);
 }
 
+// The vector of action lanes [i, i + Lanes(d)) holding per_action[lane], built in registers:
+// scalar stores read back as one vector would stall store-to-load forwarding. Padding lanes
+// repeat action 0.
+template <class D>
+HWY_INLINE hn::Vec<D> action_vector(D d, int i, const float (&per_action)[kActions]) {
+  const hn::RebindToSigned<D> di;
+  const auto lane = hn::Iota(di, i);
+  auto v = hn::Set(d, per_action[0]);
+  for (int a = 1; a < kActions; ++a)
+    v = hn::IfThenElse(hn::RebindMask(d, hn::Eq(lane, hn::Set(di, a))), hn::Set(d, per_action[a]),
+                       v);
+  return v;
+}
+
 // One p-ant of a batch, in registers while it walks.
 struct AntState {
   int x, y, prev_action;
@@ -78,7 +92,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     const int x = ant.x, y = ant.y, prev = ant.prev_action;
     // Field sums (means near the map's edges), divided by count in the lanes below.
-    alignas(32) float c_field[kActionLanes] = {}, p_field[kActionLanes] = {};
+    float c_field[kActions], p_field[kActions];
     const bool inside = fields_inside(c, x, y, params.field_step);
     const float* const count = inside ? kInteriorCount : kMeanCount;
     if (inside) {
@@ -107,7 +121,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
                   hn::Set(d, kUniformStep));  // uniform_from
       const auto dx = hn::LoadU(di, kDx.data() + i);
       const auto field_count = hn::LoadU(d, count + i);
-      const auto greedy = hn::Div(hn::LoadU(d, c_field + i), field_count);
+      const auto greedy = hn::Div(action_vector(d, i, c_field), field_count);
       const auto track = hn::Sub(one, hn::Abs(hn::Sub(greedy, hn::Set(d, c_mean))));
       const auto off_centre =
           hn::Abs(hn::Sub(hn::Add(hn::Set(di, to_left), dx), hn::Sub(hn::Set(di, to_right), dx)));
@@ -123,7 +137,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_centre), centre));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_ahead), hn::LoadU(d, kAhead + i)));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_commit), commit));
-      sum = hn::Add(sum, hn::Div(hn::LoadU(d, p_field + i), field_count));
+      sum = hn::Add(sum, hn::Div(action_vector(d, i, p_field), field_count));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, gamma), q));
       hn::StoreU(sum, d, utility + i);
     });
