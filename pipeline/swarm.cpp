@@ -72,6 +72,13 @@ void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
                             &creation_mean_[m][static_cast<std::size_t>(z) * width_]);
     }
   }
+  // An upper bound of the pheromone over every creation window, kept up by the deposits.
+  creation_band_top_ = std::max(0, height_ - 1 - plan_.creation_rows - plan_.window_height);
+  for (int m = 0; m < 2; ++m) {
+    const MapView p{pheromone[m].data, width_, height_, pheromone[m].stride};
+    creation_band_max_[m] =
+        kernels::rectangle_max(p, 0, width_ - 1, creation_band_top_, height_ - 1);
+  }
   for (int round = 0; round < plan_.rounds; round += plan_.batch_size) {
     const int lanes = std::min(plan_.batch_size, plan_.rounds - round);
     walk(frame, Feature::kIntensity, round, lanes, pheromone);
@@ -105,9 +112,11 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       column = band.first +
                std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
       // Eq. 3's threshold rho u + (1 - rho) v rounds monotonically in u >= 0 (rho >= 0), so a z1
-      // below its value at u = 0 accepts without the window max.
+      // below its value at u = 0 accepts without the window max...
       const float conspicuity_part = (1 - rho) * v[column];
       if (z1 < conspicuity_part || attempt >= plan_.max_rejections) break;
+      // Likewise a z1 at or above its value at the bound of u rejects without the window max.
+      if (z1 >= rho * creation_band_max_[m] + conspicuity_part) continue;
       const kernels::Window window =
           kernels::creation_window(p, column, row, plan_.window_half_width, plan_.window_height);
       const float u = kernels::rectangle_max(p, window.x0, window.x1, window.y0, window.y1);
@@ -146,12 +155,19 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     }
     const float epsilon = plan_.epsilon0 + plan_.beta * (trail_sum / static_cast<float>(distinct));
     const float cross = plan_.upsilon * epsilon;
+    float own_band_max = creation_band_max_[m], other_band_max = creation_band_max_[1 - m];
     for (int i = 0; i < distinct; ++i) {
       float& own_pixel = own.at(path[i].x, path[i].y);
       float& other_pixel = other.at(path[i].x, path[i].y);
       own_pixel = std::min(1.0f, own_pixel + epsilon);
       other_pixel = std::min(1.0f, other_pixel + cross);
+      if (path[i].y >= creation_band_top_) {
+        own_band_max = std::max(own_band_max, own_pixel);
+        other_band_max = std::max(other_band_max, other_pixel);
+      }
     }
+    creation_band_max_[m] = own_band_max;
+    creation_band_max_[1 - m] = other_band_max;
   }
 }
 

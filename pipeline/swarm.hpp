@@ -1,6 +1,7 @@
 // Stage D: the p-ant swarm that turns the conspicuity maps into pheromone maps (spec section 4).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -35,7 +36,11 @@ struct SwarmPlan : kernels::WalkParams {
   float band_initial, band_growth;
   std::uint64_t seed;
 
-  float rho(int creation) const { return rho0 + static_cast<float>(creation) * rho_step; }
+  // Never negative (rounding could take a schedule ending at 0 just below), so Eq. 3's threshold
+  // grows with u.
+  float rho(int creation) const {
+    return std::max(0.0f, rho0 + static_cast<float>(creation) * rho_step);
+  }
   // Candidate columns [first, first + width) for the given frame.
   struct Band {
     int first, width;
@@ -59,9 +64,11 @@ class Swarm {
 
   SwarmPlan plan_;
   int width_, height_;
-  std::vector<float> creation_mean_[2];     // v_k for every creation row and column, per feature
-  std::vector<float> column_sum_;           // scratch for creation_mean_
-  std::vector<std::uint32_t> visit_stamp_;  // per pixel: last p-ant that visited it
+  std::vector<float> creation_mean_[2];       // v_k for every creation row and column, per feature
+  std::vector<float> column_sum_;             // scratch for creation_mean_
+  int creation_band_top_ = 0;                 // first row of any creation window
+  std::array<float, 2> creation_band_max_{};  // per feature: >= P^m in rows creation_band_top_..
+  std::vector<std::uint32_t> visit_stamp_;    // per pixel: last p-ant that visited it
   std::uint32_t stamp_ = 0;
   // The batch, structure of arrays (kernels::AntBatch).
   std::vector<int> x_, y_, prev_action_, path_length_;
