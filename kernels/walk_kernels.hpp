@@ -18,6 +18,21 @@ struct PathPixel {
   int x, y;
 };
 
+// Compacts a walked path[0, length) to its distinct pixels in first-visit order and returns how
+// many there are. Moves never go down (kMove), so a row's pixels are visited in one run and a
+// repeat can only be of a distinct pixel of the current row.
+inline int compact_distinct(PathPixel* path, int length) {
+  int distinct = 0, row_start = 0;
+  for (int i = 0; i < length; ++i) {
+    const PathPixel pixel = path[i];
+    if (distinct > 0 && pixel.y != path[distinct - 1].y) row_start = distinct;
+    bool repeat = false;
+    for (int j = row_start; j < distinct; ++j) repeat |= path[j].x == pixel.x;
+    if (!repeat) path[distinct++] = pixel;
+  }
+  return distinct;
+}
+
 // A batch of p-ants between creation and deposit, as structure of arrays: p-ant i stands at
 // (x[i], y[i]) after action prev_action[i] (0..4, kActions), has visited the path_length[i]
 // pixels paths[i * path_stride ...] (repeats included; room for iterations + 1) whose C values

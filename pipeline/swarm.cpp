@@ -54,7 +54,6 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
   for (auto& table : creation_mean_)
     table.resize(static_cast<std::size_t>(plan_.creation_rows + 1) * map_width);
   column_sum_.resize(map_width);
-  visit_stamp_.assign(static_cast<std::size_t>(map_width) * map_height, 0);
   for (auto* lane_values : {&x_, &y_, &prev_action_, &path_length_}) lane_values->resize(lanes);
   path_sum_.resize(lanes);
   path_.resize(static_cast<std::size_t>(lanes) * (plan_.iterations + 1));
@@ -138,21 +137,9 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
   // Deposit (spec 4.7), lane by lane in p-ant order, over the distinct visited pixels.
   for (int lane = 0; lane < lanes; ++lane) {
     kernels::PathPixel* path = &path_[static_cast<std::size_t>(lane) * stride];
-    if (++stamp_ == 0) {  // wrapped: forget all stamps
-      std::fill(visit_stamp_.begin(), visit_stamp_.end(), 0u);
-      stamp_ = 1;
-    }
-    const std::uint32_t stamp = stamp_;
-    int distinct = 0;
+    const int distinct = kernels::compact_distinct(path, path_length_[lane]);
     float trail_sum = 0;
-    for (int i = 0; i < path_length_[lane]; ++i) {
-      const kernels::PathPixel pixel = path[i];
-      std::uint32_t& visited = visit_stamp_[static_cast<std::size_t>(pixel.y) * width_ + pixel.x];
-      if (visited == stamp) continue;
-      visited = stamp;
-      path[distinct++] = pixel;  // compact to first-visit order
-      trail_sum += frame.backprojection.at(pixel.x, pixel.y);
-    }
+    for (int i = 0; i < distinct; ++i) trail_sum += frame.backprojection.at(path[i].x, path[i].y);
     const float epsilon = plan_.epsilon0 + plan_.beta * (trail_sum / static_cast<float>(distinct));
     const float cross = plan_.upsilon * epsilon;
     float own_band_max = creation_band_max_[m], other_band_max = creation_band_max_[1 - m];

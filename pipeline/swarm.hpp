@@ -68,8 +68,6 @@ class Swarm {
   std::vector<float> column_sum_;             // scratch for creation_mean_
   int creation_band_top_ = 0;                 // first row of any creation window
   std::array<float, 2> creation_band_max_{};  // per feature: >= P^m in rows creation_band_top_..
-  std::vector<std::uint32_t> visit_stamp_;    // per pixel: last p-ant that visited it
-  std::uint32_t stamp_ = 0;
   // The batch, structure of arrays (kernels::AntBatch).
   std::vector<int> x_, y_, prev_action_, path_length_;
   std::vector<float> path_sum_;

@@ -1,9 +1,13 @@
 // The production swarm against the plain reference, and the swarm's schedules.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <functional>
+#include <random>
 
+#include "kernels/receptive_field.hpp"
 #include "kernels/simd.hpp"
+#include "kernels/walk_kernels.hpp"
 #include "pipeline/reference_swarm.hpp"
 #include "pipeline/swarm.hpp"
 #include "tests/test_maps.hpp"
@@ -77,6 +81,57 @@ TEST(Swarm, BatchOneIsBitIdenticalToReferenceForOtherGeometries) {
       });
   }
   simd::force_target(0);
+}
+
+// Utilities drowned in noise and no commit: walks turn back often, so paths revisit pixels and
+// the deposit's de-duplication is exercised.
+TEST(Swarm, BatchOneIsBitIdenticalToReferenceForWanderingWalks) {
+  expect_batch_one_matches_reference([](Config& config) {
+    config.swarm.alpha_commit = 0;
+    config.swarm.gamma0 = 50;
+    config.swarm.gamma_decay = 1;
+  });
+}
+
+// A path's distinct pixels in first-visit order, the plain way.
+std::vector<kernels::PathPixel> distinct_by_search(const std::vector<kernels::PathPixel>& path) {
+  std::vector<kernels::PathPixel> distinct;
+  for (const kernels::PathPixel& p : path)
+    if (std::none_of(distinct.begin(), distinct.end(),
+                     [&](const kernels::PathPixel& q) { return q.x == p.x && q.y == p.y; }))
+      distinct.push_back(p);
+  return distinct;
+}
+
+TEST(CompactDistinct, DropsRevisitsKeepingFirstVisitOrder) {
+  // Right, back left (a revisit), up, left, right twice (two revisits), up-left.
+  std::vector<kernels::PathPixel> path = {{5, 5}, {6, 5}, {5, 5}, {5, 4}, {4, 4},
+                                          {5, 4}, {6, 4}, {5, 4}, {4, 3}};
+  const int n = kernels::compact_distinct(path.data(), static_cast<int>(path.size()));
+  const std::vector<kernels::PathPixel> expected = {{5, 5}, {6, 5}, {5, 4}, {4, 4}, {6, 4}, {4, 3}};
+  ASSERT_EQ(n, static_cast<int>(expected.size()));
+  for (int i = 0; i < n; ++i)
+    EXPECT_TRUE(path[i].x == expected[i].x && path[i].y == expected[i].y) << "pixel " << i;
+}
+
+TEST(CompactDistinct, AgreesWithSearchOnRandomWalks) {
+  std::mt19937 random(7);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<kernels::PathPixel> path = {{50, 50}};
+    const int steps = static_cast<int>(random() % 40);
+    for (int i = 0; i < steps; ++i) {
+      // Mostly sideways, so rows hold long runs with many revisits.
+      const int action = random() % 4 ? (random() % 2 ? 0 : 4) : static_cast<int>(random() % 5);
+      const kernels::Offset move = kernels::kMove[action];
+      path.push_back({path.back().x + move.dx, path.back().y + move.dy});
+    }
+    const std::vector<kernels::PathPixel> expected = distinct_by_search(path);
+    const int n = kernels::compact_distinct(path.data(), static_cast<int>(path.size()));
+    ASSERT_EQ(n, static_cast<int>(expected.size())) << "trial " << trial;
+    for (int i = 0; i < n; ++i)
+      ASSERT_TRUE(path[i].x == expected[i].x && path[i].y == expected[i].y)
+          << "trial " << trial << " pixel " << i;
+  }
 }
 
 TEST(Swarm, PheromoneStaysInUnitInterval) {
