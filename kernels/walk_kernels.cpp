@@ -68,6 +68,37 @@ HWY_INLINE hn::Vec<D> action_vector(D d, int i, const float (&per_action)[kActio
   return v;
 }
 
+// Whether whole field-sum vectors come from row segments (interior, field step 1): needs all
+// action lanes in one vector and a lane permutation.
+#if HWY_TARGET == HWY_SCALAR
+constexpr bool kSegmentFields = false;
+#else
+constexpr bool kSegmentFields = hn::MaxLanes(ActionTag()) >= kActionLanes;
+
+// interior_field_sums at field step 1 as one vector: three row segments permuted into the action
+// lanes, summed member by member in the same order. The segments may read one pixel past the
+// fields on either side, which is still in the map's rows y - 2 .. y, as the fields are inside.
+template <class D>
+HWY_INLINE hn::Vec<D> segment_field_sums(D d, MapView map, int x, int y) {
+  alignas(32) static constexpr std::int32_t kFirst[kActionLanes] = {3, 3, 4, 5, 5, 0, 0, 0};
+  alignas(32) static constexpr std::int32_t kSecond[kActionLanes] = {2, 1, 3, 5, 6, 0, 0, 0};
+  alignas(32) static constexpr std::int32_t kThird[kActionLanes] = {1, 0, 0, 0, 7, 0, 0, 0};
+  alignas(32) static constexpr std::int32_t kOnRow[kActionLanes] = {-1, 0, 0, 0, -1, 0, 0, 0};
+  const hn::RebindToSigned<D> di;
+  const auto on_row = hn::RebindMask(d, hn::Ne(hn::Load(di, kOnRow), hn::Zero(di)));
+  const auto row = hn::LoadU(d, map.row(y) + x - 4);      // x - 4 .. x + 3
+  const auto up1 = hn::LoadU(d, map.row(y - 1) + x - 4);  // x - 4 .. x + 3
+  const auto up2 = hn::LoadU(d, map.row(y - 2) + x - 3);  // x - 3 .. x + 4
+  const auto pick = [&](auto v, const std::int32_t* lanes) {
+    return hn::TableLookupLanes(v, hn::SetTableIndices(d, lanes));
+  };
+  const auto first = hn::IfThenElse(on_row, pick(row, kFirst), pick(up1, kFirst));
+  const auto second = hn::IfThenElse(on_row, pick(row, kSecond), pick(up2, kSecond));
+  const auto third = hn::IfThenElse(on_row, pick(row, kThird), hn::Set(d, -0.0f));  // x + -0 = x
+  return hn::Add(hn::Add(first, second), third);
+}
+#endif
+
 // One p-ant of a batch, in registers while it walks.
 struct AntState {
   int x, y, prev_action;
@@ -95,10 +126,11 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
     float c_field[kActions], p_field[kActions];
     const bool inside = fields_inside(c, x, y, params.field_step);
     const float* const count = inside ? kInteriorCount : kMeanCount;
-    if (inside) {
+    const bool segments = kSegmentFields && inside && params.field_step == 1;  // summed below
+    if (!segments && inside) {
       interior_field_sums(c, x, y, params.field_step, c_field);
       interior_field_sums(p, x, y, params.field_step, p_field);
-    } else {
+    } else if (!segments) {
       for (int a = 0; a < kActions; ++a) {
         c_field[a] = field_mean(c, x, y, params.field_step, a);
         p_field[a] = field_mean(p, x, y, params.field_step, a);
@@ -121,7 +153,15 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
                   hn::Set(d, kUniformStep));  // uniform_from
       const auto dx = hn::LoadU(di, kDx.data() + i);
       const auto field_count = hn::LoadU(d, count + i);
-      const auto greedy = hn::Div(action_vector(d, i, c_field), field_count);
+      const auto field_sums = [&](MapView map, const float(&sums)[kActions]) {
+#if HWY_TARGET != HWY_SCALAR
+        if constexpr (kSegmentFields)
+          if (segments) return segment_field_sums(d, map, x, y);
+#endif
+        (void)map;
+        return action_vector(d, i, sums);
+      };
+      const auto greedy = hn::Div(field_sums(c, c_field), field_count);
       const auto track = hn::Sub(one, hn::Abs(hn::Sub(greedy, hn::Set(d, c_mean))));
       const auto off_centre =
           hn::Abs(hn::Sub(hn::Add(hn::Set(di, to_left), dx), hn::Sub(hn::Set(di, to_right), dx)));
@@ -137,7 +177,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_centre), centre));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_ahead), hn::LoadU(d, kAhead + i)));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_commit), commit));
-      sum = hn::Add(sum, hn::Div(action_vector(d, i, p_field), field_count));
+      sum = hn::Add(sum, hn::Div(field_sums(p, p_field), field_count));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, gamma), q));
       hn::StoreU(sum, d, utility + i);
     });
