@@ -76,8 +76,9 @@ constexpr bool kSegmentFields = false;
 constexpr bool kSegmentFields = hn::MaxLanes(ActionTag()) >= kActionLanes;
 
 // interior_field_sums at field step 1 as one vector: three row segments permuted into the action
-// lanes, summed member by member in the same order. The segments may read one pixel past the
-// fields on either side, which is still in the map's rows y - 2 .. y, as the fields are inside.
+// lanes, summed member by member in the same order. A segment may reach one pixel past its row
+// (x - 4 on rows y and y - 1 when x = 3, x + 4 on row y - 2 when x = width - 4): as the fields
+// are inside (fields_inside), that memory is the neighbouring row's, still within rows y - 2..y.
 template <class D>
 HWY_INLINE hn::Vec<D> segment_field_sums(D d, MapView map, int x, int y) {
   alignas(32) static constexpr std::int32_t kFirst[kActionLanes] = {3, 3, 4, 5, 5, 0, 0, 0};
