@@ -54,6 +54,7 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
   for (auto& table : creation_mean_)
     table.resize(static_cast<std::size_t>(plan_.creation_rows + 1) * map_width);
   column_sum_.resize(map_width);
+  creation_band_top_ = std::max(0, map_height - 1 - plan_.creation_rows - plan_.window_height);
   for (auto* lane_values : {&x_, &y_, &prev_action_, &path_length_}) lane_values->resize(lanes);
   path_sum_.resize(lanes);
   path_.resize(static_cast<std::size_t>(lanes) * (plan_.iterations + 1));
@@ -72,7 +73,6 @@ void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
     }
   }
   // An upper bound of the pheromone over every creation window, kept up by the deposits.
-  creation_band_top_ = std::max(0, height_ - 1 - plan_.creation_rows - plan_.window_height);
   for (int m = 0; m < 2; ++m) {
     const MapView p{pheromone[m].data, width_, height_, pheromone[m].stride};
     creation_band_max_[m] =
