@@ -6,6 +6,7 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include <opencv2/core.hpp>
 
@@ -24,6 +25,11 @@ struct PlaneView {
     return data[y * stride + x];
   }
   bool contains(int x, int y) const { return x >= 0 && x < width && y >= 0 && y < height; }
+  // A writable plane reads as a read-only one (in C++17 terms: the header is installed).
+  template <typename U, std::enable_if_t<std::is_same_v<U, T> && !std::is_const_v<T>, int> = 0>
+  operator PlaneView<const U>() const {
+    return {data, width, height, stride};
+  }
 };
 
 using MapView = PlaneView<const float>;

@@ -27,6 +27,11 @@ void PhiloxBlocks(const StreamKey& stream, std::uint32_t first_block, int count,
   // Independent vector groups per round hide the multiply latency (arrays of vectors: x86 only).
   constexpr int kGroups = 4;
   using V = hn::Vec<decltype(d)>;
+  // Words (0, 1) or (2, 3) of each block as one 64-bit value, low word first.
+  const auto low_words = [&](V low, V high) {
+    return hn::BitCast(
+        d, hn::OddEven(hn::BitCast(d32, hn::ShiftLeft<32>(high)), hn::BitCast(d32, low)));
+  };
   for (; i + kGroups * lanes <= count; i += kGroups * lanes) {
     V c0[kGroups], c1[kGroups], c2[kGroups], c3[kGroups];
     for (int g = 0; g < kGroups; ++g) {
@@ -51,11 +56,6 @@ void PhiloxBlocks(const StreamKey& stream, std::uint32_t first_block, int count,
       key[1] += kPhiloxWeyl1;
     }
     for (int g = 0; g < kGroups; ++g) {
-      // Words (0, 1) and (2, 3) of each block as one 64-bit value each, low word first.
-      const auto low_words = [&](V low, V high) {
-        return hn::BitCast(
-            d, hn::OddEven(hn::BitCast(d32, hn::ShiftLeft<32>(high)), hn::BitCast(d32, low)));
-      };
       hn::StoreInterleaved2(low_words(c0[g], c1[g]), low_words(c2[g], c3[g]), d,
                             reinterpret_cast<std::uint64_t*>(out + 4 * (i + g * lanes)));
     }

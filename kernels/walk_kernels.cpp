@@ -69,10 +69,7 @@ HWY_INLINE hn::Vec<D> action_vector(D d, int i, const float (&per_action)[kActio
 }
 
 // Whether whole field-sum vectors come from row segments (interior, field step 1): needs all
-// action lanes in one vector and a lane permutation.
-#if HWY_TARGET == HWY_SCALAR
-constexpr bool kSegmentFields = false;
-#else
+// action lanes in one vector.
 constexpr bool kSegmentFields = hn::MaxLanes(ActionTag()) >= kActionLanes;
 
 // interior_field_sums at field step 1 as one vector: three row segments permuted into the action
@@ -98,7 +95,13 @@ HWY_INLINE hn::Vec<D> segment_field_sums(D d, MapView map, int x, int y) {
   const auto third = hn::IfThenElse(on_row, pick(row, kThird), hn::Set(d, -0.0f));  // x + -0 = x
   return hn::Add(hn::Add(first, second), third);
 }
-#endif
+
+// The fields' pixel sums inside the map, their means near its edges (then divided by 1).
+HWY_INLINE void scalar_field_sums(MapView map, int x, int y, int step, bool inside,
+                                  float (&out)[kActions]) {
+  if (inside) return interior_field_sums(map, x, y, step, out);
+  for (int a = 0; a < kActions; ++a) out[a] = field_mean(map, x, y, step, a);
+}
 
 // One p-ant of a batch, in registers while it walks.
 struct AntState {
@@ -128,14 +131,9 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
     const bool inside = fields_inside(c, x, y, params.field_step);
     const float* const count = inside ? kInteriorCount : kMeanCount;
     const bool segments = kSegmentFields && inside && params.field_step == 1;  // summed below
-    if (!segments && inside) {
-      interior_field_sums(c, x, y, params.field_step, c_field);
-      interior_field_sums(p, x, y, params.field_step, p_field);
-    } else if (!segments) {
-      for (int a = 0; a < kActions; ++a) {
-        c_field[a] = field_mean(c, x, y, params.field_step, a);
-        p_field[a] = field_mean(p, x, y, params.field_step, a);
-      }
+    if (!segments) {
+      scalar_field_sums(c, x, y, params.field_step, inside, c_field);
+      scalar_field_sums(p, x, y, params.field_step, inside, p_field);
     }
     const float c_mean = ant.path_sum / static_cast<float>(ant.path_length);
     const float boundary = params.centre_threshold * c_mean;
@@ -155,11 +153,8 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
       const auto dx = hn::LoadU(di, kDx.data() + i);
       const auto field_count = hn::LoadU(d, count + i);
       const auto field_sums = [&](MapView map, const float(&sums)[kActions]) {
-#if HWY_TARGET != HWY_SCALAR
         if constexpr (kSegmentFields)
           if (segments) return segment_field_sums(d, map, x, y);
-#endif
-        (void)map;
         return action_vector(d, i, sums);
       };
       const auto greedy = hn::Div(field_sums(c, c_field), field_count);

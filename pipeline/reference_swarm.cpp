@@ -48,7 +48,7 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
     for (Feature feature : {Feature::kIntensity, Feature::kColour}) {
       const int m = static_cast<int>(feature);
       const MapView C = frame.conspicuity[m];
-      const MapView P{pheromone[m].data, w, h, pheromone[m].stride};
+      const MapView P = pheromone[m];
       RngStream rng(plan.seed, frame.frame_index, feature, static_cast<std::uint32_t>(round));
 
       // Creation (4.3): row near the bottom, column by rejection sampling on Eq. 3.

@@ -62,8 +62,8 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
 }
 
 void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
-  // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row.
   for (int m = 0; m < 2; ++m) {
+    // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row.
     const MapView c = frame.conspicuity[m];
     for (int z = 0; z <= plan_.creation_rows; ++z) {
       const kernels::Window rows =
@@ -71,12 +71,9 @@ void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
       kernels::window_means(c, rows.y0, rows.y1, plan_.window_half_width, column_sum_.data(),
                             &creation_mean_[m][static_cast<std::size_t>(z) * width_]);
     }
-  }
-  // An upper bound of the pheromone over every creation window, kept up by the deposits.
-  for (int m = 0; m < 2; ++m) {
-    const MapView p{pheromone[m].data, width_, height_, pheromone[m].stride};
+    // An upper bound of the pheromone over every creation window, kept up by the deposits.
     creation_band_max_[m] =
-        kernels::rectangle_max(p, 0, width_ - 1, creation_band_top_, height_ - 1);
+        kernels::rectangle_max(pheromone[m], 0, width_ - 1, creation_band_top_, height_ - 1);
   }
   for (int round = 0; round < plan_.rounds; round += plan_.batch_size) {
     const int lanes = std::min(plan_.batch_size, plan_.rounds - round);
@@ -90,7 +87,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
   const int m = static_cast<int>(feature);
   const MapView c = frame.conspicuity[m];
   const MapSpan own = pheromone[m], other = pheromone[1 - m];
-  const MapView p{own.data, own.width, own.height, own.stride};
+  const MapView p = own;
   const SwarmPlan::Band band = plan_.band(width_, frame.frame_index);
   const int stride = plan_.iterations + 1;
 
