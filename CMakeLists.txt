@@ -20,6 +20,7 @@ find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
 
 # fp-contract=off: no fused multiply-add contraction, so results are bit-identical across
 # compilers, flags and SIMD targets.
@@ -70,7 +71,7 @@ add_library(trailswarm_tools
   tools/eval/report.cpp
   tools/eval/gallery.cpp)
 target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio
-  OpenCV::saliency)
+  OpenCV::saliency nlohmann_json::nlohmann_json)
 
 add_executable(trailswarm_cli tools/trailswarm_main.cpp)
 set_target_properties(trailswarm_cli PROPERTIES OUTPUT_NAME trailswarm)

@@ -102,7 +102,9 @@ T read_number(const TextNode& node, const std::string& key) {
 
 template <typename T, typename Access>
 Row number(std::string key, Access access, T lo, T hi, const char* tag, const char* desc) {
-  const std::string range = "[" + format_number(lo) + ", " + format_number(hi) + "]";
+  // (appended, not "[" + ...: GCC 12's -Wrestrict false positive on operator+(const char*, &&))
+  std::string range = "[";
+  range += format_number(lo) + ", " + format_number(hi) + "]";
   return Row{{key, std::is_floating_point_v<T> ? "float" : "int", range, tag, desc,
               [access](const Config& c) { return format_number(access(const_cast<Config&>(c))); }},
              [key, access](const TextNode& n, Config& c) { access(c) = read_number<T>(n, key); },
@@ -319,6 +321,9 @@ const std::vector<Row>& rows() {
         {{FieldInput::kRaw, "raw"}, {FieldInput::kMaxNormalised, "max-normalised"}}, kProposed,
         "raw: the field is driven by g S; max-normalised: by g S / max(S) (0 on featureless "
         "frames)"));
+    t.push_back(number<float>("field.input_blur", TS_FIELD(field.input_blur), 0.0f, 0.5f, kProposed,
+                              "sigma of a Gaussian blur of S before it drives the field, fraction "
+                              "of w (0: none)"));
     t.push_back(number<float>("field.resting_level", TS_FIELD(field.resting_level), -10.0f, 10.0f,
                               kProposed, "h_rest: resting potential"));
     t.push_back(number<float>("field.dt_over_tau", TS_FIELD(field.dt_over_tau), 1e-4f, 1.0f,
@@ -335,6 +340,14 @@ const std::vector<Row>& rows() {
     t.push_back(number<float>("appearance.gate_width", TS_FIELD(appearance.gate_width), 0.0f, 1.0f,
                               kPaper,
                               "learn only when the blob centroid is within this * w of centre"));
+    t.push_back(enumeration<Backprojection>(
+        "appearance.backprojection", TS_FIELD(appearance.backprojection),
+        {{Backprojection::kReference, "reference"}, {Backprojection::kRatio, "ratio"}}, kProposed,
+        "reference: B = h_ref / max h_ref, h_ref from the blob (paper); ratio: B = h_T / (h_T + "
+        "h_B), h_T from the trail region's core and h_B from outside the region"));
+    t.push_back(number<int>("appearance.margin", TS_FIELD(appearance.margin), 0, 100, kProposed,
+                            "ratio: the region is eroded by this (trail) and dilated by this "
+                            "(background), map pixels"));
     // output
     t.push_back(number<float>("output.threshold", TS_FIELD(output.threshold), 0.0f, 1.0f, kPaper,
                               "trail blob: field activity above this"));
@@ -342,6 +355,14 @@ const std::vector<Row>& rows() {
         "output.threshold_mode", TS_FIELD(output.threshold_mode),
         {{BlobThreshold::kAbsolute, "absolute"}, {BlobThreshold::kRelative, "relative"}}, kPaper,
         "absolute: F > threshold; relative: F > threshold * max(F) (Fig. 4 caption)"));
+    t.push_back(enumeration<RegionSource>(
+        "output.region", TS_FIELD(output.region),
+        {{RegionSource::kField, "field"}, {RegionSource::kAppearance, "appearance"}}, kProposed,
+        "trail region: the blob grown through F above region_threshold (field), or through the "
+        "back-projection B above it (appearance; the base model, without B, grows through F)"));
+    t.push_back(number<float>("output.region_threshold", TS_FIELD(output.region_threshold), 0.0f,
+                              1.0f, kProposed,
+                              "trail region: F (or B) above this, connected to the blob"));
     return t;
   }();
   return table;

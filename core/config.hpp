@@ -23,7 +23,13 @@ enum class SaliencySource { kSwarm, kConspicuity };
 enum class Normalisation { kItti, kMinMax };
 enum class Opponency { kItti, kContrast };
 enum class ReferenceUpdate { kText, kPrinted };
+// The back-projection B: the reference histogram scaled to its largest bin (paper), or the ratio
+// p(T|c) = h_T / (h_T + h_B) of a trail and a background histogram.
+enum class Backprojection { kReference, kRatio };
 enum class BlobThreshold { kAbsolute, kRelative };
+// The trail region: the blob grown through F above output.region_threshold, or through the
+// back-projection B above it (the learned trail colours; the field's variant for the base model).
+enum class RegionSource { kField, kAppearance };
 // The field's input: S as it is, or S divided by its maximum (a gain that adapts to how much
 // pheromone the swarm laid this frame).
 enum class FieldInput { kRaw, kMaxNormalised };
@@ -93,6 +99,7 @@ struct FieldConfig {
   float coupling = 1.0f;
   float input_gain = 2.5f;
   FieldInput input = FieldInput::kMaxNormalised;
+  float input_blur = 0.0f;  // sigma of a Gaussian blur of S before it drives the field, / w
   float resting_level = -0.3f;
   float dt_over_tau = 0.15f;
   int steps = 4;
@@ -102,11 +109,15 @@ struct AppearanceConfig {
   float kappa = 0.001f;
   ReferenceUpdate update = ReferenceUpdate::kText;
   float gate_width = 0.1f;
+  Backprojection backprojection = Backprojection::kReference;
+  int margin = 2;  // ratio: h_T from the region eroded, h_B from outside it dilated, map pixels
 };
 
 struct OutputConfig {
   float threshold = 0.85f;
   BlobThreshold threshold_mode = BlobThreshold::kAbsolute;
+  RegionSource region = RegionSource::kAppearance;
+  float region_threshold = 0.05f;  // the trail region: F (or B) above this, connected to the blob
 };
 
 struct Config {

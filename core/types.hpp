@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 
 #include <opencv2/core.hpp>
 
@@ -29,8 +30,20 @@ struct FrameResult {
   // Principal axis of the blob in input-frame pixels, degrees in (-90, 90]: 0 = straight up the
   // image, positive when its far (upper) end leans to the right.
   double orientation_deg = 0;
-  int area_map_px = 0;                          // blob pixels at map size
-  double area_input_px = 0;                     // blob area scaled to input-frame pixels
+  int area_map_px = 0;       // blob pixels at map size
+  double area_input_px = 0;  // blob area scaled to input-frame pixels
+  // The trail region: F above output.region_threshold, connected to the blob (empty masks
+  // without a blob). CV_8U, 255 inside.
+  cv::Mat region_map, region_input;
+  int region_area_map_px = 0;
+  double region_area_input_px = 0;
+  // The trail's direction from a least-squares centreline x = a + b y through the region's
+  // per-row mean column, in input-frame pixels: 0 = straight up the image, positive when the
+  // trail leans right as it goes up (like orientation_deg). None without a region spanning at
+  // least 5 rows.
+  std::optional<double> heading_deg;
+  // How sure the detector is that the blob lies on a trail, in [0, 1].
+  float confidence = 0;
   float max_activation = 0;                     // max of F
   cv::Matx33d homography = cv::Matx33d::eye();  // H_{t-1 -> t} in map coordinates
   bool motion_ok = true;  // false: estimation failed and the identity was used

@@ -9,10 +9,13 @@
 namespace trailswarm {
 
 AppearanceModel::AppearanceModel(const Config& config)
-    : kappa_(config.appearance.kappa), update_(config.appearance.update) {}
+    : kappa_(config.appearance.kappa),
+      update_(config.appearance.update),
+      backprojection_(config.appearance.backprojection) {}
 
 void AppearanceModel::reset() {
   reference_.fill(0);
+  background_.fill(0);
   reference_max_ = 0;
   lookup_.fill(0);
 }
@@ -43,6 +46,35 @@ inline int hsv_bin(const std::uint8_t* p) {
   if (h < 0) h += 180;
   const int hue = std::min(AppearanceModel::kHueBins - 1, h * AppearanceModel::kHueBins / 180);
   return hue * AppearanceModel::kSaturationBins + s * AppearanceModel::kSaturationBins / 256;
+}
+
+// out = the min (erode) or max (dilate) of mask over a (2 r + 1)^2 square, clipped to the map;
+// separable: rows into scratch, then columns.
+void square_filter(const cv::Mat& mask, int r, bool erode, cv::Mat& out, cv::Mat& scratch) {
+  const int w = mask.cols, h = mask.rows;
+  scratch.create(mask.size(), CV_8U);
+  out.create(mask.size(), CV_8U);
+  auto pick = [erode](std::uint8_t a, std::uint8_t b) {
+    return erode ? std::min(a, b) : std::max(a, b);
+  };
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* in = mask.ptr<std::uint8_t>(y);
+    std::uint8_t* row = scratch.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t v = in[x];
+      for (int i = std::max(0, x - r); i <= std::min(w - 1, x + r); ++i) v = pick(v, in[i]);
+      row[x] = v;
+    }
+  }
+  for (int y = 0; y < h; ++y) {
+    std::uint8_t* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      std::uint8_t v = scratch.at<std::uint8_t>(y, x);
+      for (int j = std::max(0, y - r); j <= std::min(h - 1, y + r); ++j)
+        v = pick(v, scratch.at<std::uint8_t>(j, x));
+      o[x] = v;
+    }
+  }
 }
 
 }  // namespace
@@ -96,23 +128,66 @@ void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_m
     }
   }
   if (total == 0) return;
+  blend(reference_, counts, max_field);
+  update_lookup();
+}
+
+void AppearanceModel::learn_ratio(const cv::Mat& map_bins, const cv::Mat& trail,
+                                  const cv::Mat& background, float max_field) {
+  std::array<int, kBins> trail_counts{}, background_counts{};
+  for (int y = 0; y < map_bins.rows; ++y) {
+    const std::uint8_t* bins = map_bins.ptr<std::uint8_t>(y);
+    const std::uint8_t *t = trail.ptr<std::uint8_t>(y), *b = background.ptr<std::uint8_t>(y);
+    for (int x = 0; x < map_bins.cols; ++x) {
+      trail_counts[bins[x]] += t[x] != 0;
+      background_counts[bins[x]] += b[x] != 0;
+    }
+  }
+  blend(reference_, trail_counts, max_field);
+  blend(background_, background_counts, max_field);
+  update_lookup();
+}
+
+void AppearanceModel::blend(Histogram& h, const std::array<int, kBins>& counts,
+                            float max_field) const {
+  long long total = 0;
+  for (int c : counts) total += c;
+  if (total == 0) return;
   const float theta = kappa_ * max_field;
   // The text: the model moves faster when the field is more confident. Printed Eq. 5 swaps the
   // weights; kept as a variant.
   const float keep = update_ == ReferenceUpdate::kText ? 1 - theta : theta;
-  reference_max_ = 0;
   for (int i = 0; i < kBins; ++i) {
     const float share = static_cast<float>(static_cast<double>(counts[i]) / total);
-    reference_[i] = keep * reference_[i] + (1 - keep) * share;
-    reference_max_ = std::max(reference_max_, reference_[i]);
+    h[i] = keep * h[i] + (1 - keep) * share;
   }
-  for (int i = 0; i < kBins; ++i)
-    lookup_[i] = reference_max_ > 0 ? reference_[i] / reference_max_ : 0.0f;
+}
+
+void AppearanceModel::update_lookup() {
+  reference_max_ = *std::max_element(reference_.begin(), reference_.end());
+  for (int i = 0; i < kBins; ++i) {
+    if (backprojection_ == Backprojection::kRatio) {
+      const float both = reference_[i] + background_[i];
+      lookup_[i] = both > 0 ? reference_[i] / both : 0.0f;
+    } else {
+      lookup_[i] = reference_max_ > 0 ? reference_[i] / reference_max_ : 0.0f;
+    }
+  }
 }
 
 bool learning_gate(bool found, double centroid_x, int map_width, float gate_width) {
   const double centre = (map_width - 1) / 2.0;
   return found && std::fabs(centroid_x - centre) <= gate_width * map_width;
+}
+
+void region_margins(const cv::Mat& region, int margin, cv::Mat& core, cv::Mat& outside,
+                    cv::Mat& scratch) {
+  square_filter(region, margin, true, core, scratch);
+  square_filter(region, margin, false, outside, scratch);
+  for (int y = 0; y < outside.rows; ++y) {
+    std::uint8_t* o = outside.ptr<std::uint8_t>(y);
+    for (int x = 0; x < outside.cols; ++x) o[x] = o[x] ? 0 : 255;
+  }
 }
 
 }  // namespace trailswarm

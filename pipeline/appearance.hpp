@@ -34,15 +34,25 @@ class AppearanceModel {
   // histogram of the processing-frame pixels under the blob mask (map size, scaled up).
   // Call only when the learning gate is open.
   void learn(const cv::Mat& bgr_processing, const cv::Mat& blob_mask_map, float max_field);
+  // The ratio variant's update, at the same rate: h_T from the map pixels' bins (bin_indices)
+  // under trail, h_B under background (CV_8U masks at map size). Either may be empty.
+  void learn_ratio(const cv::Mat& map_bins, const cv::Mat& trail, const cv::Mat& background,
+                   float max_field);
+  const Histogram& background() const { return background_; }
 
   // The histogram bin (0..kBins-1) of each pixel of a BGR image: of its hue and saturation as
   // cv::cvtColor(COLOR_BGR2HSV) computes them for 8-bit images (H in [0,180], S in [0,255]).
   static void bin_indices(const cv::Mat& bgr, cv::Mat& bins);
 
  private:
+  // h <- (1 - Theta) h + Theta share (or the printed weights) of the bins' counts.
+  void blend(Histogram& h, const std::array<int, kBins>& counts, float max_field) const;
+  void update_lookup();
+
   float kappa_;
   ReferenceUpdate update_;
-  Histogram reference_{};
+  Backprojection backprojection_;
+  Histogram reference_{}, background_{};  // background_: h_B of the ratio variant
   float reference_max_ = 0;
   std::array<float, 256> lookup_{};  // reference / max, indexed by bin
   cv::Mat map_bins_;                 // scratch
@@ -52,5 +62,11 @@ class AppearanceModel {
 // The learning gate (paper 4.2): a blob exists and its centroid column lies within
 // gate_width * w of the map's centre column.
 bool learning_gate(bool found, double centroid_x, int map_width, float gate_width);
+
+// The ratio variant's learning masks from the trail region (CV_8U, map size): core = the region
+// eroded by margin pixels (a square), outside = the complement of the region dilated by margin.
+// scratch: any CV_8U Mat, reused.
+void region_margins(const cv::Mat& region, int margin, cv::Mat& core, cv::Mat& outside,
+                    cv::Mat& scratch);
 
 }  // namespace trailswarm

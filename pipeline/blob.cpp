@@ -72,6 +72,36 @@ Blob BlobExtractor::extract(const cv::Mat& field, float threshold, cv::Mat& mask
   return blob;
 }
 
+int BlobExtractor::grow(const cv::Mat& field, float threshold, const cv::Mat& seed,
+                        cv::Mat& region) {
+  const int w = field.cols, h = field.rows;
+  region.create(field.size(), CV_8U);
+  stack_.clear();
+  for (int y = 0; y < h; ++y) {
+    const std::uint8_t* s = seed.ptr<std::uint8_t>(y);
+    std::uint8_t* r = region.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      r[x] = s[x] ? 255 : 0;
+      if (s[x]) stack_.push_back(y * w + x);
+    }
+  }
+  int area = static_cast<int>(stack_.size());
+  while (!stack_.empty()) {
+    const int p = stack_.back();
+    stack_.pop_back();
+    const int px = p % w, py = p / w;
+    for (int ny = std::max(0, py - 1); ny <= std::min(h - 1, py + 1); ++ny)
+      for (int nx = std::max(0, px - 1); nx <= std::min(w - 1, px + 1); ++nx) {
+        std::uint8_t& r = region.at<std::uint8_t>(ny, nx);
+        if (r || !(field.at<float>(ny, nx) > threshold)) continue;
+        r = 255;
+        ++area;
+        stack_.push_back(ny * w + nx);
+      }
+  }
+  return area;
+}
+
 void scale_mask_nearest(const cv::Mat& mask, cv::Mat& out, cv::Size size) {
   CV_Assert(mask.type() == CV_8UC1);
   out.create(size, CV_8U);
@@ -107,6 +137,35 @@ double blob_orientation_deg(const Blob& blob, double sx, double sy) {
   double degrees = std::atan2(dx, -dy) * 180.0 / std::numbers::pi;
   if (degrees <= -90) degrees += 180;
   return degrees;
+}
+
+std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row, double sx,
+                                             double sy) {
+  CV_Assert(mask.type() == CV_8UC1);
+  // Sums over the rows with mask pixels of y, x (the row's mean column), y^2 and x y.
+  double n = 0, sum_y = 0, sum_x = 0, sum_yy = 0, sum_xy = 0;
+  int top = mask.rows, bottom = -1;
+  for (int y = std::max(0, first_row); y < mask.rows; ++y) {
+    const std::uint8_t* row = mask.ptr<std::uint8_t>(y);
+    double columns = 0, count = 0;
+    for (int x = 0; x < mask.cols; ++x)
+      if (row[x]) {
+        columns += x;
+        ++count;
+      }
+    if (count == 0) continue;
+    const double mean_x = columns / count;
+    n += 1;
+    sum_y += y;
+    sum_x += mean_x;
+    sum_yy += static_cast<double>(y) * y;
+    sum_xy += mean_x * y;
+    top = std::min(top, y);
+    bottom = y;
+  }
+  if (n < 5 || bottom - top < 5) return std::nullopt;
+  const double slope = (n * sum_xy - sum_x * sum_y) / (n * sum_yy - sum_y * sum_y);  // dx / dy
+  return std::atan(-slope * sx / sy) * 180.0 / std::numbers::pi;
 }
 
 }  // namespace trailswarm

@@ -2,6 +2,7 @@
 // (paper section 5, spec section 7), with its moments.
 #pragma once
 
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -21,6 +22,9 @@ class BlobExtractor {
   // field: CV_32F. Pixels strictly above threshold form components. mask: CV_8U, 255 on the
   // biggest component (ties: the first in raster order).
   Blob extract(const cv::Mat& field, float threshold, cv::Mat& mask);
+  // The pixels of field above threshold 8-connected to the seed mask, and the seed itself.
+  // region: CV_8U, 255 inside. Returns its area.
+  int grow(const cv::Mat& field, float threshold, const cv::Mat& seed, cv::Mat& region);
 
  private:
   std::vector<int> label_;  // 0 = background or unvisited, k > 0 component id
@@ -34,5 +38,12 @@ void scale_mask_nearest(const cv::Mat& mask, cv::Mat& out, cv::Size size);
 // Principal-axis angle in degrees, (-90, 90]: 0 = straight up the image, positive when the upper
 // end leans right. sx, sy scale map pixels to the target frame (non-uniform scaling changes it).
 double blob_orientation_deg(const Blob& blob, double sx, double sy);
+
+// The direction of a mask's centreline in degrees, (-90, 90): a least-squares line
+// x = a + b y through the mean column of each row (rows first_row.. with mask pixels), 0 for a
+// line straight up the image, positive when it leans right going up. sx, sy scale mask pixels to
+// the target frame. None with fewer than 5 such rows or rows spanning fewer than 5.
+std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row = 0, double sx = 1,
+                                             double sy = 1);
 
 }  // namespace trailswarm

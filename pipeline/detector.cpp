@@ -207,7 +207,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   // E: the dynamic neural field integrates S.
   {
     const StageScope stage("E field", r.times.field, trace_, frame_index_);
-    field_.update(saliency_, field_input_scale());
+    field_.update(saliency_, has_evidence());
     field_.activation(field_activation_);
   }
 
@@ -233,6 +233,14 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
                            : cv::Point2d(-1, -1);
     r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
     scale_mask_nearest(r.mask_map, r.mask_input, input);
+    const bool through_appearance =
+        config_.output.region == RegionSource::kAppearance && config_.adaptive();
+    r.region_area_map_px = blobs_.grow(through_appearance ? backprojection_ : field_activation_,
+                                       config_.output.region_threshold, r.mask_map, r.region_map);
+    r.region_area_input_px = r.region_area_map_px * sx * sy;
+    r.heading_deg = centreline_heading_deg(r.region_map, 0, sx, sy);
+    scale_mask_nearest(r.region_map, r.region_input, input);
+    r.confidence = blob.found ? r.max_activation : 0.0f;  // placeholder: see issue 12
   }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
@@ -240,7 +248,13 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
     const StageScope stage("G learning", r.times.learning, trace_, frame_index_);
     r.learned = config_.adaptive() &&
                 learning_gate(blob.found, blob.cx, map_size_.width, config_.appearance.gate_width);
-    if (r.learned) appearance_.learn(frame.processing, r.mask_map, r.max_activation);
+    if (r.learned && config_.appearance.backprojection == Backprojection::kRatio) {
+      region_margins(r.region_map, config_.appearance.margin, trail_core_, background_,
+                     margin_scratch_);
+      appearance_.learn_ratio(frame.map_bins, trail_core_, background_, r.max_activation);
+    } else if (r.learned) {
+      appearance_.learn(frame.processing, r.mask_map, r.max_activation);
+    }
   }
 
   ++frame_index_;
@@ -248,17 +262,11 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   return r;
 }
 
-float Detector::field_input_scale() const {
-  if (config_.field.input == FieldInput::kRaw) return 1.0f;
-  // S / max(S), but only on a frame with some structure: on a featureless frame (both
-  // conspicuity maps zero) the p-ants' deposits carry no evidence and must not be amplified
-  // into a blob.
-  double saliency_peak = 0, intensity_peak = 0, colour_peak = 0;
-  cv::minMaxLoc(saliency_, nullptr, &saliency_peak);
+bool Detector::has_evidence() const {
+  double intensity_peak = 0, colour_peak = 0;
   cv::minMaxLoc(last_conspicuity_[0], nullptr, &intensity_peak);
   cv::minMaxLoc(last_conspicuity_[1], nullptr, &colour_peak);
-  const bool evidence = intensity_peak > 0 || colour_peak > 0;
-  return evidence && saliency_peak > 0 ? static_cast<float>(1.0 / saliency_peak) : 0.0f;
+  return intensity_peak > 0 || colour_peak > 0;
 }
 
 DebugMaps Detector::debug_maps() const {

@@ -85,7 +85,7 @@ class Detector {
   const AppearanceModel& appearance() const { return appearance_; }
 
  private:
-  float field_input_scale() const;  // stage E's gain on S (field.input)
+  bool has_evidence() const;  // the frame has structure: a conspicuity map is not all zero
   // The input frame at processing size (area when shrinking, bilinear when growing, per axis).
   void to_processing_size(const cv::Mat& bgr, cv::Mat& processing);
 
@@ -110,6 +110,7 @@ class Detector {
   std::array<cv::Mat, 2> last_conspicuity_;  // headers of the last finished frame's C^I, C^C
   std::array<cv::Mat, 2> pheromone_;
   cv::Mat warped_field_, saliency_, field_activation_, external_;
+  cv::Mat trail_core_, background_, margin_scratch_;  // stage G, ratio variant
   FrameResult result_;
 };
 

@@ -13,8 +13,12 @@ NeuralField::NeuralField(const Config& config, int map_width, int map_height)
     : params_(config.field),
       excitation_taps_(kernels::gaussian_taps(params_.sigma_excitation * map_width)),
       inhibition_taps_(kernels::gaussian_taps(params_.sigma_inhibition * map_width)),
+      input_taps_(params_.input_blur > 0 ? kernels::gaussian_taps(params_.input_blur * map_width)
+                                         : std::vector<float>{}),
       scratch_(map_width, map_height,
-               static_cast<int>(std::max(excitation_taps_.size(), inhibition_taps_.size()) / 2)) {
+               static_cast<int>(std::max({excitation_taps_.size(), inhibition_taps_.size(),
+                                          input_taps_.size()}) /
+                                2)) {
   source_x_.resize(map_width);
   source_y_.resize(map_width);
   for (cv::Mat* m : {&u_, &warped_, &f_, &excitation_, &inhibition_, &input_})
@@ -54,10 +58,17 @@ void NeuralField::warp(const cv::Matx33d& h) {
   cv::swap(u_, warped_);
 }
 
-void NeuralField::update(const cv::Mat& saliency, float input_scale) {
+void NeuralField::update(const cv::Mat& saliency, bool evidence) {
   const cv::Mat* input = &saliency;
-  if (input_scale != 1.0f) {
-    kernels::scale(view(saliency), input_scale, span(input_));
+  if (!input_taps_.empty()) {
+    kernels::separable_convolve(view(saliency), input_taps_, scratch_, span(input_));
+    input = &input_;
+  }
+  if (params_.input == FieldInput::kMaxNormalised) {
+    double peak = 0;
+    cv::minMaxLoc(*input, nullptr, &peak);
+    kernels::scale(view(*input), evidence && peak > 0 ? static_cast<float>(1 / peak) : 0.0f,
+                   span(input_));
     input = &input_;
   }
   const cv::Mat& s = *input;

@@ -19,15 +19,18 @@ class NeuralField {
   // U <- U warped by h (previous -> current frame, map pixels); cells from outside become 0.
   // The identity is an exact copy.
   void warp(const cv::Matx33d& h);
-  // K Euler steps driven by input_scale times the saliency map (CV_32F, map size).
-  void update(const cv::Mat& saliency, float input_scale = 1.0f);
+  // K Euler steps driven by the saliency map S (CV_32F, map size), blurred first when
+  // field.input_blur > 0: by g S, or with field.input max-normalised by g S / max S. Without
+  // evidence (a featureless frame) the normalised input is 0: deposits that carry no evidence
+  // must not be amplified into a blob.
+  void update(const cv::Mat& saliency, bool evidence = true);
   // F = f(U), CV_32F map size.
   void activation(cv::Mat& f) const;
   const cv::Mat& potential() const { return u_; }
 
  private:
   FieldConfig params_;
-  std::vector<float> excitation_taps_, inhibition_taps_;
+  std::vector<float> excitation_taps_, inhibition_taps_, input_taps_;
   kernels::ConvolutionScratch scratch_;
   cv::Mat u_, warped_, f_, excitation_, inhibition_, input_;
   std::vector<double> source_x_, source_y_;  // warp(): one row's source coordinates

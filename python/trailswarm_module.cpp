@@ -57,7 +57,11 @@ struct Result {
   int area_map_px;
   float max_activation;
   bool motion_ok, learned;
-  py::array_t<std::uint8_t> mask, mask_map;  // 255 inside the blob
+  py::array_t<std::uint8_t> mask, mask_map;      // 255 inside the blob
+  py::array_t<std::uint8_t> region, region_map;  // 255 inside the trail region
+  double region_area;                            // input-frame pixels
+  py::object heading_deg;                        // float, or None
+  float confidence;
   py::array_t<double> homography;
   py::dict maps, times;
 };
@@ -75,6 +79,11 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
              r.learned,
              to_numpy<std::uint8_t>(r.mask_input),
              to_numpy<std::uint8_t>(r.mask_map),
+             to_numpy<std::uint8_t>(r.region_input),
+             to_numpy<std::uint8_t>(r.region_map),
+             r.region_area_input_px,
+             r.heading_deg ? py::object(py::float_(*r.heading_deg)) : py::object(py::none()),
+             r.confidence,
              to_numpy<double>(cv::Mat(r.homography)),
              {},
              {}};
@@ -225,6 +234,15 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("learned", &Result::learned)
       .def_readonly("mask", &Result::mask, "uint8 (H, W) at input size, 255 inside the blob")
       .def_readonly("mask_map", &Result::mask_map, "uint8 at map size")
+      .def_readonly("region", &Result::region,
+                    "uint8 (H, W) at input size, 255 inside the trail region (F above "
+                    "output.region_threshold, connected to the blob)")
+      .def_readonly("region_map", &Result::region_map, "uint8 at map size")
+      .def_readonly("region_area", &Result::region_area, "region area, input-frame pixels")
+      .def_readonly("heading_deg", &Result::heading_deg,
+                    "the trail's direction from the region's centreline: 0 straight up the image, "
+                    "positive leaning right; None without a region of at least 5 rows")
+      .def_readonly("confidence", &Result::confidence, "in [0, 1]")
       .def_readonly("homography", &Result::homography, "3x3 H_{t-1 -> t}, map coordinates")
       .def_readonly("maps", &Result::maps,
                     "float32 maps at map size: conspicuity_intensity (C^I), conspicuity_colour "

@@ -6,7 +6,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang-format
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libopencv-video-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-contrib-dev
-  libeigen3-dev libtbb-dev libhwy-dev libbenchmark-dev libgtest-dev
+  libeigen3-dev libtbb-dev libhwy-dev libbenchmark-dev libgtest-dev nlohmann-json3-dev
   pybind11-dev python3-dev python3-numpy
 )
 missing=()

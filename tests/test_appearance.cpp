@@ -241,5 +241,51 @@ TEST(LearningGate, OpensOnlyNearTheCentreColumnWhenABlobExists) {
   EXPECT_FALSE(learning_gate(true, 48.0, 80, 0.1f));
 }
 
+// The ratio variant: B = h_T / (h_T + h_B) from map-pixel bins, learned at the same rate.
+TEST(AppearanceModel, RatioBackprojectionIsTheTrailShareOfEachColour) {
+  Config config;
+  config.appearance.backprojection = Backprojection::kRatio;
+  AppearanceModel model(config);
+  // Map 16x12: columns 0-7 red, 8-11 blue, 12-15 green. Trail: red and half the blue columns.
+  cv::Mat map(12, 16, CV_8UC3, kGreen);
+  map(cv::Rect(0, 0, 8, 12)).setTo(kRed);
+  map(cv::Rect(8, 0, 4, 12)).setTo(kBlue);
+  cv::Mat bins;
+  AppearanceModel::bin_indices(map, bins);
+  const cv::Mat trail = map_mask(cv::Rect(0, 0, 10, 12));  // 8 red + 2 blue columns
+  cv::Mat background;
+  cv::bitwise_not(trail, background);  // 2 blue + 4 green columns
+  model.learn_ratio(bins, trail, background, 1.0f);
+  EXPECT_FALSE(model.empty());
+  cv::Mat out;
+  model.backproject_bins(bins, out);
+  // h_T: red 0.8, blue 0.2; h_B: blue 1/3, green 2/3 (both times Theta).
+  const float blue = 0.2f / (0.2f + 1.0f / 3);
+  EXPECT_FLOAT_EQ(out.at<float>(0, 0), 1.0f);
+  EXPECT_NEAR(out.at<float>(0, 9), blue, 1e-5);
+  EXPECT_FLOAT_EQ(out.at<float>(0, 15), 0.0f);
+  // The reference variant of the same trail histogram: blue relative to red, the largest bin.
+  AppearanceModel reference{Config{}};
+  // Map columns 2-11 are processing columns 8-47: 24 red, 16 blue.
+  reference.learn(two_colour_frame(kRed, kBlue), map_mask(cv::Rect(2, 0, 10, 12)), 1.0f);
+  reference.backproject_bins(bins, out);
+  EXPECT_FLOAT_EQ(out.at<float>(0, 0), 1.0f);
+  EXPECT_NEAR(out.at<float>(0, 9), 16.0f / 24, 1e-5);
+}
+
+TEST(AppearanceModel, RegionMarginsErodeTheCoreAndDilateTheOutside) {
+  cv::Mat region = cv::Mat::zeros(20, 30, CV_8U);
+  region(cv::Rect(5, 4, 10, 8)).setTo(255);
+  cv::Mat core, outside, scratch;
+  region_margins(region, 2, core, outside, scratch);
+  EXPECT_EQ(cv::countNonZero(core), 6 * 4);
+  EXPECT_EQ(cv::countNonZero(core(cv::Rect(7, 6, 6, 4))), 24);
+  EXPECT_EQ(cv::countNonZero(outside), 30 * 20 - 14 * 12);
+  EXPECT_EQ(cv::countNonZero(outside(cv::Rect(3, 2, 14, 12))), 0);
+  region_margins(region, 0, core, outside, scratch);
+  EXPECT_EQ(cv::countNonZero(core), 80);
+  EXPECT_EQ(cv::countNonZero(outside), 600 - 80);
+}
+
 }  // namespace
 }  // namespace trailswarm

@@ -181,5 +181,62 @@ TEST(ScaleMaskNearest, TakesTheSourcePixelOfTheDefinition) {
   }
 }
 
+// The region: the seed plus every pixel above the threshold 8-connected to it.
+TEST(BlobExtractor, GrowKeepsTheSeedAndWhatIsConnectedToItAboveTheThreshold) {
+  cv::Mat f = cv::Mat::zeros(kH, kW, CV_32F);
+  f(cv::Rect(5, 5, 10, 6)).setTo(0.6f);    // around the seed
+  f(cv::Rect(15, 11, 3, 3)).setTo(0.6f);   // touches the first diagonally only
+  f(cv::Rect(30, 20, 4, 4)).setTo(0.99f);  // above the threshold but apart
+  f(cv::Rect(5, 12, 4, 4)).setTo(0.2f);    // connected but below the threshold
+  cv::Mat seed = cv::Mat::zeros(kH, kW, CV_8U);
+  seed(cv::Rect(7, 7, 2, 2)).setTo(255);
+  seed.at<std::uint8_t>(0, 0) = 255;  // a seed pixel below the threshold stays in
+  BlobExtractor extractor(kW, kH);
+  cv::Mat region;
+  const int area = extractor.grow(f, 0.5f, seed, region);
+  EXPECT_EQ(area, 60 + 9 + 1);
+  EXPECT_EQ(cv::countNonZero(region), area);
+  EXPECT_EQ(cv::countNonZero(region(cv::Rect(5, 5, 10, 6))), 60);
+  EXPECT_EQ(cv::countNonZero(region(cv::Rect(15, 11, 3, 3))), 9);
+  EXPECT_EQ(cv::countNonZero(region(cv::Rect(30, 20, 4, 4))), 0);
+  EXPECT_EQ(cv::countNonZero(region(cv::Rect(5, 12, 4, 4))), 0);
+  EXPECT_EQ(region.at<std::uint8_t>(0, 0), 255);
+  // No seed, no region.
+  EXPECT_EQ(extractor.grow(f, 0.5f, cv::Mat::zeros(kH, kW, CV_8U), region), 0);
+  EXPECT_EQ(cv::countNonZero(region), 0);
+}
+
+cv::Mat band(double top_x, double bottom_x, int rows = kH, int half_width = 2) {
+  cv::Mat mask = cv::Mat::zeros(rows, kW, CV_8U);
+  for (int y = 0; y < rows; ++y) {
+    const int x = cvRound(top_x + (bottom_x - top_x) * y / (rows - 1));
+    mask(cv::Rect(x - half_width, y, 2 * half_width + 1, 1)).setTo(255);
+  }
+  return mask;
+}
+
+TEST(CentrelineHeading, SignAndAngleOfStraightBands) {
+  EXPECT_NEAR(*centreline_heading_deg(band(20, 20)), 0.0, 1e-9);
+  // Far (top) end to the right: leans right, positive; slope 1 pixel per row = 45 degrees.
+  EXPECT_NEAR(*centreline_heading_deg(band(20 + 14.5, 20 - 14.5)), 45.0, 0.5);
+  EXPECT_NEAR(*centreline_heading_deg(band(20 - 14.5, 20 + 14.5)), -45.0, 0.5);
+  // Scaling mask pixels: twice as wide pixels double the slope.
+  EXPECT_NEAR(*centreline_heading_deg(band(20 + 7.25, 20 - 7.25), 0, 2, 1),
+              std::atan(2 * 14.5 / 29) * 180 / CV_PI, 0.5);
+}
+
+TEST(CentrelineHeading, NoneWithFewerThanFiveRowsOrRowsSpanningFewerThanFive) {
+  EXPECT_FALSE(centreline_heading_deg(cv::Mat::zeros(kH, kW, CV_8U)));
+  EXPECT_FALSE(centreline_heading_deg(band(20, 20, 4)));  // 4 rows
+  cv::Mat mask = band(20, 20);
+  EXPECT_TRUE(centreline_heading_deg(mask, kH - 6));   // rows 24..29: 6 rows spanning 5
+  EXPECT_FALSE(centreline_heading_deg(mask, kH - 5));  // rows 25..29: spanning 4
+  // first_row skips the upper rows: a band that bends only above them reads straight.
+  mask(cv::Rect(0, 0, kW, 10)).setTo(0);
+  mask(cv::Rect(0, 0, 5, 10)).setTo(255);
+  EXPECT_NEAR(*centreline_heading_deg(mask, 10), 0.0, 1e-9);
+  EXPECT_GT(std::fabs(*centreline_heading_deg(mask, 0)), 5.0);
+}
+
 }  // namespace
 }  // namespace trailswarm

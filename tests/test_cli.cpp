@@ -17,6 +17,7 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
@@ -24,6 +25,7 @@
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
+#include "tools/run_session.hpp"
 
 namespace trailswarm {
 namespace {
@@ -57,7 +59,9 @@ TEST_F(CliTest, DemoWritesCsvVideoAndReportsSuccess) {
   ASSERT_EQ(rows.size(), 61u);
   EXPECT_EQ(
       rows[0].rfind(
-          "frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,ms_total", 0),
+          "frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,region_px,"
+          "heading_deg,confidence,ms_total",
+          0),
       0u);
   cv::VideoCapture video(path("demo/overlay.mp4"));
   ASSERT_TRUE(video.isOpened());
@@ -117,13 +121,8 @@ TEST_F(CliTest, SameSeedSameCsvAcrossRunsAndThreadCounts) {
   ASSERT_EQ(cli("demo --frames 30 --no-video --threads 2 --out " + path("b")).exit_code, 0);
   const auto a = lines(path("a/frames.csv")), b = lines(path("b/frames.csv"));
   ASSERT_EQ(a.size(), b.size());
-  auto deterministic = [](const std::string& row) {
-    std::size_t at = 0;
-    for (int comma = 0; comma < 9; ++comma) at = row.find(',', at) + 1;
-    return row.substr(0, at);
-  };
   for (std::size_t i = 0; i < a.size(); ++i)
-    EXPECT_EQ(deterministic(a[i]), deterministic(b[i])) << i;
+    EXPECT_EQ(without_timing(a[i]), without_timing(b[i])) << i;
 }
 
 TEST_F(CliTest, ConfigDumpIsValidAndComplete) {
@@ -244,18 +243,23 @@ TEST_F(CliTest, JsonLinesParseAndMatchTheCsv) {
   EXPECT_FALSE(fs::exists(path("j/f.partial.jsonl")));
   int found = 0;
   for (std::size_t i = 0; i < json.size(); ++i) {
-    cv::FileStorage object(
-        json[i], cv::FileStorage::READ | cv::FileStorage::MEMORY | cv::FileStorage::FORMAT_JSON);
-    ASSERT_TRUE(object.isOpened()) << json[i];
+    const nlohmann::json object = nlohmann::json::parse(json[i]);
     const std::string& row = csv[i + 1];
-    EXPECT_EQ(static_cast<int>(object["frame"]), std::stoi(field(row, 0)));
-    EXPECT_EQ(static_cast<int>(object["found"]), std::stoi(field(row, 1)));
-    EXPECT_DOUBLE_EQ(static_cast<double>(object["cx"]), std::stod(field(row, 2)));
-    EXPECT_DOUBLE_EQ(static_cast<double>(object["cy"]), std::stod(field(row, 3)));
-    EXPECT_DOUBLE_EQ(static_cast<double>(object["area_px"]), std::stod(field(row, 5)));
-    EXPECT_DOUBLE_EQ(static_cast<double>(object["ms"]["total"]), std::stod(field(row, 9)));
+    EXPECT_EQ(object["frame"].get<int>(), std::stoi(field(row, 0)));
+    EXPECT_EQ(object["found"].get<bool>(), std::stoi(field(row, 1)) == 1);
+    EXPECT_DOUBLE_EQ(object["cx"].get<double>(), std::stod(field(row, 2)));
+    EXPECT_DOUBLE_EQ(object["cy"].get<double>(), std::stod(field(row, 3)));
+    EXPECT_DOUBLE_EQ(object["area_px"].get<double>(), std::stod(field(row, 5)));
+    EXPECT_DOUBLE_EQ(object["region_px"].get<double>(), std::stod(field(row, 9)));
+    // heading_deg: null in JSON and an empty CSV field without a heading
+    if (field(row, 10).empty())
+      EXPECT_TRUE(object["heading_deg"].is_null()) << json[i];
+    else
+      EXPECT_DOUBLE_EQ(object["heading_deg"].get<double>(), std::stod(field(row, 10)));
+    EXPECT_DOUBLE_EQ(object["confidence"].get<double>(), std::stod(field(row, 11)));
+    EXPECT_DOUBLE_EQ(object["ms"]["total"].get<double>(), std::stod(field(row, 12)));
     EXPECT_EQ(object["homography"].size(), 9u);
-    found += static_cast<int>(object["found"]);
+    found += object["found"].get<bool>();
   }
   EXPECT_GT(found, 0);
 }
@@ -349,7 +353,7 @@ TEST_F(CliTest, SigintStopsWithCompleteValidOutputs) {
   const auto json = lines(out + "/f.jsonl");
   ASSERT_GE(csv.size(), 12u);
   const std::size_t frames = csv.size() - 1;
-  EXPECT_EQ(std::count(csv.back().begin(), csv.back().end(), ','), 16) << csv.back();
+  EXPECT_EQ(std::count(csv.back().begin(), csv.back().end(), ','), 19) << csv.back();
   EXPECT_EQ(std::stoul(field(csv.back(), 0)), frames - 1);
   ASSERT_EQ(json.size(), frames);
   EXPECT_EQ(json.back().back(), '}');

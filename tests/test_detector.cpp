@@ -18,13 +18,6 @@ const demo::DemoSequence& demo_sequence() {
   return sequence;
 }
 
-// frames.csv row up to (excluding) ms_total, the first timing column.
-std::string without_timing(const std::string& row) {
-  std::size_t at = 0;
-  for (int comma = 0; comma < 9; ++comma) at = row.find(',', at) + 1;
-  return row.substr(0, at);
-}
-
 // Runs the first `frames` demo frames; returns frames.csv rows without the timing columns.
 std::vector<std::string> run_rows(const Config& config, int frames, SuccessTally* tally = nullptr) {
   Detector detector(config);
@@ -125,6 +118,34 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   }
   cv::Mat s_expected = 0.5 * maps.pheromone_intensity + 0.5 * maps.pheromone_colour;
   EXPECT_LT(cv::norm(s_expected, maps.saliency, cv::NORM_INF), 1e-6);
+  // The region holds the blob and what B supports around it; it has a heading.
+  EXPECT_EQ(r->region_map.size(), cv::Size(160, 120));
+  EXPECT_EQ(r->region_input.size(), input);
+  EXPECT_EQ(cv::countNonZero(r->region_map), r->region_area_map_px);
+  EXPECT_NEAR(r->region_area_input_px, r->region_area_map_px * 16.0, 1e-9);
+  EXPECT_EQ(cv::countNonZero(r->mask_map & ~r->region_map), 0);
+  EXPECT_GT(r->region_area_map_px, r->area_map_px);
+  cv::Mat supported = maps.backprojection > Config{}.output.region_threshold;
+  EXPECT_EQ(cv::countNonZero(r->region_map & ~(supported | r->mask_map)), 0);
+  ASSERT_TRUE(r->heading_deg);
+  EXPECT_GT(*r->heading_deg, -90.0);
+  EXPECT_LT(*r->heading_deg, 90.0);
+  EXPECT_GT(r->confidence, 0.0f);
+  EXPECT_LE(r->confidence, 1.0f);
+}
+
+TEST(Detector, FieldRegionVariantGrowsThroughTheField) {
+  Config config;
+  config.output.region = RegionSource::kField;
+  config.output.region_threshold = 0.3f;
+  Detector detector(config);
+  const FrameResult* r = nullptr;
+  for (int i = 0; i < 30; ++i) r = &detector.process(demo_sequence().frame(i).bgr);
+  ASSERT_TRUE(r->found);
+  const cv::Mat supported = detector.debug_maps().field > 0.3f;
+  EXPECT_EQ(cv::countNonZero(r->region_map & ~supported), 0);
+  EXPECT_EQ(cv::countNonZero(r->mask_map & ~r->region_map), 0);
+  EXPECT_GE(r->region_area_map_px, r->area_map_px);
 }
 
 TEST(Detector, AcceptsAnyFrameSizeAndOtherMapSizes) {

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/threads.hpp"
@@ -137,24 +138,127 @@ TEST(Select, SplitsStridesAndErrors) {
 }
 
 TEST(Methods, ParsesTheListAndRejectsUnknownNames) {
-  const auto methods = parse_methods("adaptive,prior,opencv-fg");
+  const auto methods = parse_methods("adaptive,constant,opencv-fg");
   ASSERT_EQ(methods.size(), 3u);
   EXPECT_EQ(methods[2], Method::kOpencvFg);
   EXPECT_THROW(parse_methods("adaptive,sift"), std::invalid_argument);
-  EXPECT_THROW(parse_methods("prior,prior"), std::invalid_argument);
+  EXPECT_THROW(parse_methods("constant,constant"), std::invalid_argument);
+}
+
+// The trail-geometry scores of one frame against hand-made masks.
+TEST(Score, RegionIouPrecisionCoverageAndHeadingError) {
+  const cv::Size size(100, 90);
+  cv::Mat trail = cv::Mat::zeros(size, CV_8U);
+  trail(cv::Rect(40, 0, 20, 90)).setTo(255);  // a vertical band: centreline heading 0
+  MethodFrame frame;
+  frame.found = true;
+  frame.blob = cv::Mat::zeros(size, CV_8U);
+  frame.blob(cv::Rect(45, 60, 10, 18)).setTo(255);  // 180 px, inside
+  frame.blob_area = 180;
+  frame.centroid = {50, 69};
+  frame.region = cv::Mat::zeros(size, CV_8U);
+  frame.region(cv::Rect(50, 0, 20, 90)).setTo(255);  // half on the trail
+  frame.heading = 12.5;
+  FrameOutcome o = score(frame, trail);
+  EXPECT_TRUE(o.counted);
+  EXPECT_TRUE(o.success);
+  EXPECT_NEAR(o.iou, 900.0 / 2700, 1e-6);
+  EXPECT_NEAR(o.precision, 0.5, 1e-6);
+  EXPECT_NEAR(o.coverage, 180.0 / 1800, 1e-6);
+  EXPECT_NEAR(o.trail_heading, 0.0, 1e-6);
+  EXPECT_NEAR(o.heading_error, 12.5, 1e-5);
+  EXPECT_TRUE(std::isnan(o.evidence[0]));  // no maps
+  // Without a heading the error is the worst, 90 degrees; an error never exceeds 90.
+  frame.heading.reset();
+  EXPECT_EQ(score(frame, trail).heading_error, 90.0f);
+  frame.heading = -120;
+  EXPECT_EQ(score(frame, trail).heading_error, 90.0f);
+  // A trail without a heading (fewer than 5 rows in its lower two thirds) has no error.
+  cv::Mat low = cv::Mat::zeros(size, CV_8U);
+  low(cv::Rect(10, 2, 80, 20)).setTo(255);
+  EXPECT_TRUE(std::isnan(score(frame, low).heading_error));
+  // No blob: no coverage and no region scores.
+  frame.found = false;
+  frame.blob.setTo(0);
+  frame.region.setTo(0);
+  o = score(frame, trail);
+  EXPECT_FALSE(o.success);
+  EXPECT_EQ(o.coverage, 0.0f);
+  EXPECT_EQ(o.iou, 0.0f);
+  EXPECT_EQ(o.precision, -1.0f);
+}
+
+TEST(Score, EvidenceIsEachMapsMassOnTheTrail) {
+  const cv::Size map(16, 12), frame_size(64, 48);
+  cv::Mat trail = cv::Mat::zeros(frame_size, CV_8U);
+  trail(cv::Rect(0, 0, 16, 48)).setTo(255);  // map columns 0-3: a quarter of the area
+  DebugMaps maps;
+  cv::Mat uniform(map, CV_32F, cv::Scalar(1)), on_trail = cv::Mat::zeros(map, CV_32F),
+                                               empty = cv::Mat::zeros(map, CV_32F);
+  on_trail(cv::Rect(0, 0, 4, 12)).setTo(0.5f);
+  maps.conspicuity_intensity = uniform;
+  maps.conspicuity_colour = on_trail;
+  maps.backprojection = empty;
+  maps.pheromone_intensity = maps.pheromone_colour = maps.saliency = maps.field = uniform;
+  MethodFrame frame;
+  frame.blob = frame.region = cv::Mat::zeros(frame_size, CV_8U);
+  frame.maps = &maps;
+  const FrameOutcome o = score(frame, trail);
+  EXPECT_NEAR(o.trail_share, 0.25, 1e-6);
+  EXPECT_NEAR(o.evidence[0], 0.25, 1e-6);  // C^I uniform
+  EXPECT_NEAR(o.evidence[1], 1.0, 1e-6);   // C^C all on the trail
+  EXPECT_TRUE(std::isnan(o.evidence[2]));  // B empty
+}
+
+// colour-seg finds the synthetic still's wedge from its bottom-centre patch; constant is the
+// fixed ellipse with heading 0.
+TEST(Baselines, ColourSegFindsTheTrailAndConstantStaysPut) {
+  const SyntheticStill still = synthetic_still();
+  cv::Mat frame, trail;
+  sway_frame(sway_camera(kSource, {}, 3), 0, still.image, still.trail, {640, 480}, frame, trail);
+  const Sequence sequence{{frame}, {trail}};
+  const FrameOutcome seg =
+      run_variant(sequence, {"colour-seg", Method::kColourSeg, Config{}}, 0).front();
+  EXPECT_TRUE(seg.found);
+  EXPECT_GT(seg.iou, 0.8f);
+  EXPECT_LT(seg.heading_error, 5.0f);
+  const FrameOutcome constant =
+      run_variant(sequence, {"constant", Method::kConstant, Config{}}, 0).front();
+  EXPECT_TRUE(constant.found);
+  EXPECT_EQ(constant.heading, 0.0f);
+  EXPECT_NEAR(constant.area, CV_PI * 0.04 * 640 * 0.05 * 480, 0.08 * constant.area);
+  EXPECT_FLOAT_EQ(constant.precision, constant.inside_fraction);  // its region is its blob
 }
 
 // Two sequences, two variants, two runs, hand-made outcomes.
 Results hand_made_results() {
   Results r;
   r.sequences = {"a", "b"};
-  r.variants = {"adaptive", "prior"};
+  r.variants = {"adaptive", "constant"};
   r.runs = 2;
   auto frames = [](int successes, int failures, int uncounted) {
     std::vector<FrameOutcome> unit;
-    for (int i = 0; i < successes; ++i) unit.push_back({true, true, true, 1.0f, 10, 5, 5, 0});
-    for (int i = 0; i < failures; ++i) unit.push_back({true, false, false, 0, 0, -1, -1, -1});
-    for (int i = 0; i < uncounted; ++i) unit.push_back({false, true, false, 0, 10, 5, 5, 0.1f});
+    // A success: region IoU 0.8, all on the trail, blob 10% of the trail, heading 4 degrees off.
+    // A failure: no blob, a region of IoU 0.2 half on the trail, no heading (90 degrees).
+    auto outcome = [](bool counted, bool found, bool success) {
+      FrameOutcome o;
+      o.counted = counted;
+      o.found = found;
+      o.success = success;
+      o.inside_fraction = success ? 1.0f : 0.0f;
+      o.area = found ? 10 : 0;
+      if (!counted) return o;
+      o.iou = success ? 0.8f : 0.2f;
+      o.precision = success ? 1.0f : 0.5f;
+      o.coverage = success ? 0.1f : 0.0f;
+      o.heading_error = success ? 4.0f : 90.0f;
+      o.evidence[5] = 0.8f;  // S
+      o.trail_share = 0.4f;
+      return o;
+    };
+    for (int i = 0; i < successes; ++i) unit.push_back(outcome(true, true, true));
+    for (int i = 0; i < failures; ++i) unit.push_back(outcome(true, false, false));
+    for (int i = 0; i < uncounted; ++i) unit.push_back(outcome(false, true, false));
     return unit;
   };
   // [(s * variants + v) * runs + r]
@@ -198,32 +302,45 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
   write_frames_csv(dir / "f.csv", results);
   write_plot(dir / "p.png", results, summaries);
 
-  cv::FileStorage json(read_text(dir / "r.json"), cv::FileStorage::READ | cv::FileStorage::MEMORY |
-                                                      cv::FileStorage::FORMAT_JSON);
-  ASSERT_TRUE(json.isOpened());
-  const cv::FileNode adaptive = json["methods"]["adaptive"];
-  ASSERT_TRUE(adaptive.isMap());
-  EXPECT_DOUBLE_EQ(static_cast<double>(adaptive["success_mean"]), 55.0);
-  EXPECT_NEAR(static_cast<double>(adaptive["success_std"]), std::sqrt(50.0), 1e-4);
-  EXPECT_EQ(static_cast<int>(adaptive["frames"]), 20);
-  const cv::FileNode per_sequence = adaptive["per_sequence"];
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  const nlohmann::json& adaptive = json["methods"]["adaptive"];
+  ASSERT_TRUE(adaptive.is_object());
+  EXPECT_DOUBLE_EQ(adaptive["success_mean"].get<double>(), 55.0);
+  EXPECT_NEAR(adaptive["success_std"].get<double>(), std::sqrt(50.0), 1e-12);
+  EXPECT_EQ(adaptive["frames"].get<int>(), 20);
+  // IoU per run: (12 x 0.8 + 8 x 0.2) / 20 = 0.56 and (10 x 0.8 + 10 x 0.2) / 20 = 0.5.
+  EXPECT_NEAR(adaptive["iou_mean"].get<double>(), 0.53, 1e-6);
+  EXPECT_NEAR(adaptive["precision"].get<double>(), (22 * 1.0 + 18 * 0.5) / 40, 1e-6);
+  // 22 successes and 18 failures pooled: medians 4 degrees and 10% coverage; 22 / 40 within 10.
+  EXPECT_DOUBLE_EQ(adaptive["heading_error_median_deg"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(adaptive["heading_within_10deg_percent"].get<double>(), 55.0);
+  EXPECT_NEAR(adaptive["coverage_median_percent"].get<double>(), 10.0, 1e-5);
+  EXPECT_NEAR(adaptive["evidence"]["S"].get<double>(), 0.8, 1e-6);
+  EXPECT_TRUE(adaptive["evidence"]["C^I"].is_null());
+  EXPECT_NEAR(adaptive["evidence"]["trail_area_share"].get<double>(), 0.4, 1e-6);
+  const nlohmann::json& per_sequence = adaptive["per_sequence"];
   ASSERT_EQ(per_sequence.size(), 2u);
-  EXPECT_EQ(static_cast<std::string>(per_sequence[1]["name"]), "b");
-  EXPECT_DOUBLE_EQ(static_cast<double>(per_sequence[1]["success_mean"]), 40.0);
-  EXPECT_TRUE(per_sequence[1]["success_std"].isReal() || per_sequence[1]["success_std"].isInt());
+  EXPECT_EQ(per_sequence[1]["name"].get<std::string>(), "b");
+  EXPECT_DOUBLE_EQ(per_sequence[1]["success_mean"].get<double>(), 40.0);
+  EXPECT_TRUE(per_sequence[1]["success_std"].is_number());
 
   const std::string markdown = read_text(dir / "r.md");
-  EXPECT_NE(markdown.find("| a | 10 | 70.00 ± 14.14 | 100.00 ± 0.00 |"), std::string::npos)
+  EXPECT_NE(markdown.find("| a | 10 | 70.00 ± 14.14 / 0.62 | 100.00 ± 0.00 / 0.80 |"),
+            std::string::npos)
       << markdown;
-  EXPECT_NE(markdown.find("| **all** | 20 | **55.00 ± 7.07** | **50.00 ± 0.00** |"),
-            std::string::npos);
+  EXPECT_NE(markdown.find("| **all** | 20 | **55.00 ± 7.07 / 0.53** | **50.00 ± 0.00 / 0.50** |"),
+            std::string::npos)
+      << markdown;
+  EXPECT_NE(markdown.find("| adaptive | 0.400 | — | — | — | — | — | 0.800 | — |"),
+            std::string::npos)
+      << markdown;
 
   std::istringstream csv(read_text(dir / "f.csv"));
   std::string header, line;
   std::getline(csv, header);
   EXPECT_EQ(header,
             "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
-            "centroid_error");
+            "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 11 * 4 + 10 * 4);
@@ -292,7 +409,8 @@ TEST(Evaluate, OnlyTheSwarmMethodsDependOnTheSeed) {
     for (std::size_t t = 0; t < a.size(); ++t) n += a[t].cx != b[t].cx || a[t].area != b[t].area;
     return n;
   };
-  for (Method m : {Method::kClassic, Method::kOpencvSr, Method::kOpencvFg, Method::kPrior})
+  for (Method m : {Method::kClassic, Method::kOpencvSr, Method::kOpencvFg, Method::kConstant,
+                   Method::kColourSeg})
     EXPECT_EQ(differing(m), 0) << method_name(m);
   EXPECT_GT(differing(Method::kAdaptive), 0);
   fs::remove_all(dir);
@@ -326,19 +444,20 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
   fs::remove_all(dir);
 }
 
-TEST(EvalCli, SweepReportsOneColumnPerValueAndPriorOnce) {
+TEST(EvalCli, SweepReportsOneColumnPerValueAndConstantOnce) {
   const fs::path dir = write_seq_dataset("trailswarm_test_eval_sweep");
   const fs::path json = dir / "sweep.json";
-  const CliResult r = cli("eval --dataset seq:" + dir.string() +
-                          " --methods prior,classic --runs 1 --quiet --sweep field.input_gain=3,8"
-                          " --json " +
-                          json.string());
+  const CliResult r =
+      cli("eval --dataset seq:" + dir.string() +
+          " --methods constant,classic --runs 1 --quiet --sweep field.input_gain=3,8"
+          " --json " +
+          json.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = read_text(json);
   for (const char* label :
-       {"\"prior\"", "\"classic field.input_gain=3\"", "\"classic field.input_gain=8\""})
+       {"\"constant\"", "\"classic field.input_gain=3\"", "\"classic field.input_gain=8\""})
     EXPECT_NE(text.find(label), std::string::npos) << label << "\n" << text;
-  EXPECT_EQ(text.find("prior field.input_gain"), std::string::npos);
+  EXPECT_EQ(text.find("constant field.input_gain"), std::string::npos);
   fs::remove_all(dir);
 }
 
@@ -351,7 +470,7 @@ TEST(EvalRealData, AdaptiveBeatsPriorAndMatchesBaseOnTenSwayedStills) {
   ASSERT_EQ(specs.size(), 10u);
   const std::vector<Variant> variants = {{"adaptive", Method::kAdaptive, Config{}},
                                          {"base", Method::kBase, Config{}},
-                                         {"prior", Method::kPrior, Config{}}};
+                                         {"constant", Method::kConstant, Config{}}};
   const auto summaries = summarise(evaluate(specs, variants, 1, false));
   std::cout << summary_table(summaries);
   const double adaptive = summaries[0].success.mean, base = summaries[1].success.mean,

@@ -177,6 +177,30 @@ TEST(NeuralField, LocalisedInputRaisesTheFieldThere) {
   EXPECT_LT(f.at<float>(20, 140), 0.01f);
 }
 
+// field.input_blur spreads S before it drives the field: a thin line of input lights a band.
+TEST(NeuralField, InputBlurSpreadsTheInput) {
+  cv::Mat s = cv::Mat::zeros(120, 160, CV_32F);
+  s.col(80).setTo(1.0f);
+  auto width_above_half = [&](float blur) {
+    Config config;
+    config.field.input_blur = blur;
+    NeuralField field(config, 160, 120);
+    for (int frame = 0; frame < 30; ++frame) field.update(s);
+    cv::Mat f;
+    field.activation(f);
+    return cv::countNonZero(f.row(60) > 0.5f);
+  };
+  const int sharp = width_above_half(0.0f), blurred = width_above_half(0.03f);
+  EXPECT_GT(blurred, sharp + 4) << sharp << " " << blurred;
+  // Without evidence the normalised input is zero whatever the saliency.
+  Config config;
+  NeuralField field(config, 160, 120);
+  for (int frame = 0; frame < 30; ++frame) field.update(s, false);
+  cv::Mat f;
+  field.activation(f);
+  EXPECT_EQ(cv::countNonZero(f), 0);
+}
+
 // A field with a Gaussian-ish bump of U around (x, y), by driving it with a disc.
 NeuralField bump_field(const Config& config, cv::Point centre, float background = 0.0f) {
   NeuralField field(config, 160, 120);

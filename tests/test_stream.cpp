@@ -19,12 +19,6 @@ const demo::DemoSequence& sequence() {
   return s;
 }
 
-std::string without_timing(const std::string& row) {
-  std::size_t at = 0;
-  for (int comma = 0; comma < 9; ++comma) at = row.find(',', at) + 1;
-  return row.substr(0, at);
-}
-
 std::vector<std::string> sync_rows() {
   Detector detector{Config{}};
   std::vector<std::string> rows;

@@ -69,7 +69,7 @@ std::vector<Variant> make_variants(const std::vector<Method>& methods, const Con
   }
   const auto configs = sweep_configs(*sweep, base);
   for (Method m : methods) {
-    if (m == Method::kPrior) {  // does not depend on the configuration
+    if (!uses_config(m)) {
       variants.push_back({method_name(m), m, base});
       continue;
     }
@@ -102,7 +102,7 @@ int command_eval(int argc, char** argv) {
       parse(argc, argv,
             {"--dataset", "--protocol", "--methods", "--runs", "--select", "--frames", "--size",
              "--config", "--seed", "--threads", "--json", "--markdown", "--frames-csv", "--plot",
-             "--gallery", "--export", "--sweep"},
+             "--tradeoff", "--gallery", "--export", "--sweep"},
             {"--force", "--quiet"});
   const std::string dataset = args.require("--dataset");
   const Config config = load_config(args);
@@ -118,7 +118,8 @@ int command_eval(int argc, char** argv) {
   const std::string selector = args.get("--select").value_or("all");
   const std::vector<Method> methods = usage_checked([&] {
     return parse_methods(
-        args.get("--methods").value_or("adaptive,base,classic,opencv-sr,opencv-fg,prior"));
+        args.get("--methods")
+            .value_or("adaptive,base,classic,opencv-sr,opencv-fg,constant,colour-seg"));
   });
   const int runs = args.integer("--runs", 5, 1, 100);
   const ThreadLimit threads(args.integer("--threads", 0, 1, 256));
@@ -138,12 +139,13 @@ int command_eval(int argc, char** argv) {
                variants.size(), runs, info.protocol.c_str());
   const Results results = evaluate(specs, variants, runs, !args.has("--quiet"));
   const std::vector<VariantSummary> summaries = summarise(results);
-  std::cout << summary_table(summaries);
+  std::cout << summary_table(summaries) << "\n" << evidence_table(summaries);
   std::fprintf(stderr, "eval: %.1f s wall time\n", results.seconds);
   if (auto file = args.get("--json")) write_json(*file, info, results, summaries);
   if (auto file = args.get("--markdown")) write_markdown(*file, info, results, summaries);
   if (auto file = args.get("--frames-csv")) write_frames_csv(*file, results);
   if (auto file = args.get("--plot")) write_plot(*file, results, summaries);
+  if (auto file = args.get("--tradeoff")) write_tradeoff_plot(*file, summaries);
   if (auto dir = args.get("--gallery")) {
     const auto files = write_gallery(*dir, specs, variants.front(), summaries.front());
     std::fprintf(stderr, "eval: %zu gallery images in %s\n", files.size(), dir->c_str());

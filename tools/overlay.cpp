@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -24,6 +25,17 @@ void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out)
   const int thickness = std::max(1, out.rows / 160);
   cv::line(out, c - axis, c + axis, cv::Scalar(255, 255, 0), thickness, cv::LINE_AA);
   cv::circle(out, c, 2 * thickness + 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+  // The trail region's outline in yellow, its heading as a green arrow from the bottom centre.
+  std::vector<std::vector<cv::Point>> outline;
+  cv::findContours(result.region_input, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::drawContours(out, outline, -1, cv::Scalar(0, 255, 255), thickness, cv::LINE_AA);
+  if (result.heading_deg) {
+    const double heading = *result.heading_deg * std::numbers::pi / 180.0;
+    const cv::Point2d base(0.5 * out.cols, out.rows - 1.0);
+    const cv::Point2d tip =
+        base + cv::Point2d(std::sin(heading), -std::cos(heading)) * 0.3 * out.rows;
+    cv::arrowedLine(out, base, tip, cv::Scalar(0, 220, 0), 2 * thickness, cv::LINE_AA, 0, 0.12);
+  }
 }
 
 void draw_mosaic(const cv::Mat& overlay, const DebugMaps& maps, cv::Mat& out) {

@@ -95,9 +95,10 @@ const CommandInfo kCommands[] = {
 )"},
     {"eval", trailswarm::cli::command_eval,
      R"(eval    --dataset <ycor:DIR | seq:DIR> [--protocol sway|static|runs] [--select SELECTOR]
-          [--methods adaptive,base,classic,opencv-sr,opencv-fg,prior] [--runs N] [--seed N]
+          [--methods adaptive,base,classic,opencv-sr,opencv-fg,constant,colour-seg] [--runs N] [--seed N]
           [--frames N] [--size WxH] [--config F] [--threads N] [--sweep KEY=V1,V2,...]
-          [--json F] [--markdown F] [--frames-csv F] [--plot F.png] [--gallery DIR] [--quiet]
+          [--json F] [--markdown F] [--frames-csv F] [--plot F.png] [--tradeoff F.png]
+          [--gallery DIR] [--quiet]
           | --export seq:DIR [--force]
           Scores every method on the dataset's sequences (spec section 9) and prints the
           summary table; --export writes the protocol's sequences instead (docs/results.md).

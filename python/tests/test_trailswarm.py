@@ -89,6 +89,15 @@ class DetectorTest(unittest.TestCase):
         self.assertEqual(field.shape, (120, 160))
         self.assertAlmostEqual(float(field.max()), result.max_activation, places=5)
         self.assertGreater(result.times["total"], 0)
+        self.assertEqual(result.region.shape, (480, 640))
+        self.assertEqual(result.region_map.shape, (120, 160))
+        self.assertFalse(np.any((result.mask > 0) & (result.region == 0)))  # region holds the blob
+        self.assertAlmostEqual(result.region_area, np.count_nonzero(result.region),
+                               delta=0.05 * np.count_nonzero(result.region))
+        self.assertIsInstance(result.heading_deg, float)
+        self.assertLess(abs(result.heading_deg), 90)
+        self.assertGreaterEqual(result.confidence, 0)
+        self.assertLessEqual(result.confidence, 1)
 
     def test_same_seed_same_results_and_reset(self):
         a, b = trailswarm.Detector(), trailswarm.Detector(trailswarm.Config())

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/saliency.hpp>
 
+#include "pipeline/blob.hpp"
 #include "pipeline/detector.hpp"
 #include "tools/evaluation.hpp"
 
@@ -20,9 +21,10 @@ namespace trailswarm::eval {
 namespace {
 
 constexpr std::pair<Method, const char*> kMethods[] = {
-    {Method::kAdaptive, "adaptive"},  {Method::kBase, "base"},
-    {Method::kClassic, "classic"},    {Method::kOpencvSr, "opencv-sr"},
-    {Method::kOpencvFg, "opencv-fg"}, {Method::kPrior, "prior"}};
+    {Method::kAdaptive, "adaptive"},   {Method::kBase, "base"},
+    {Method::kClassic, "classic"},     {Method::kOpencvSr, "opencv-sr"},
+    {Method::kOpencvFg, "opencv-fg"},  {Method::kConstant, "constant"},
+    {Method::kColourSeg, "colour-seg"}};
 
 // Only the swarm draws random numbers: the other methods give the same result for every seed.
 bool uses_seed(Method method) {
@@ -38,47 +40,94 @@ Config method_config(const Variant& variant, int run) {
   return config;
 }
 
-FrameOutcome score(const cv::Mat& blob, bool found, const cv::Mat& trail, cv::Point2d centroid,
-                   double area) {
-  const FrameScore s = score_frame(blob, found, trail);
-  FrameOutcome o;
-  o.counted = s.counted;
-  o.found = found;
-  o.success = s.success;
-  o.inside_fraction = static_cast<float>(s.inside_fraction);
-  if (!found) return o;
-  o.area = static_cast<float>(area);
-  o.cx = static_cast<float>(centroid.x);
-  o.cy = static_cast<float>(centroid.y);
+// Distance from p to the nearest trail pixel, fraction of the width (0 on the trail, -1 without).
+float centroid_error(cv::Point2d centroid, const cv::Mat& trail) {
   const cv::Point p(std::clamp(cvRound(centroid.x), 0, trail.cols - 1),
                     std::clamp(cvRound(centroid.y), 0, trail.rows - 1));
-  if (trail.at<std::uint8_t>(p)) {
-    o.centroid_error = 0;
-  } else if (cv::countNonZero(trail) > 0) {
-    cv::Mat distance;
-    cv::distanceTransform(~trail, distance, cv::DIST_L2, cv::DIST_MASK_5);
-    o.centroid_error = distance.at<float>(p) / trail.cols;
-  }
-  return o;
+  if (trail.at<std::uint8_t>(p)) return 0;
+  if (cv::countNonZero(trail) == 0) return -1;
+  cv::Mat distance;
+  cv::distanceTransform(~trail, distance, cv::DIST_L2, cv::DIST_MASK_5);
+  return distance.at<float>(p) / trail.cols;
 }
 
-std::vector<FrameOutcome> run_prior(const Sequence& sequence, const FrameObserver& observer) {
-  std::vector<FrameOutcome> outcomes;
-  cv::Mat blob;
-  for (std::size_t t = 0; t < sequence.frames.size(); ++t) {
-    const cv::Size size = sequence.frames[t].size();
-    if (blob.size() != size) {
-      blob = cv::Mat::zeros(size, CV_8UC1);
-      cv::ellipse(blob, cv::Point(size.width / 2, size.height * 3 / 4),
-                  cv::Size(cvRound(0.04 * size.width), cvRound(0.05 * size.height)), 0, 0, 360, 255,
-                  cv::FILLED);
-    }
-    outcomes.push_back(score(blob, true, sequence.trails[t], {0.5 * size.width, 0.75 * size.height},
-                             cv::countNonZero(blob)));
-    if (observer) observer(static_cast<int>(t), blob, cv::Mat());
+// Each map's mass on the trail over its total, with the trail as a per-pixel share at map size.
+void score_evidence(const DebugMaps& maps, const cv::Mat& trail, FrameOutcome& o) {
+  const cv::Mat* list[] = {&maps.conspicuity_intensity,
+                           &maps.conspicuity_colour,
+                           &maps.backprojection,
+                           &maps.pheromone_intensity,
+                           &maps.pheromone_colour,
+                           &maps.saliency,
+                           &maps.field};
+  cv::Mat share;
+  cv::resize(trail, share, list[0]->size(), 0, 0, cv::INTER_AREA);
+  share.convertTo(share, CV_32F, 1.0 / 255);
+  o.trail_share = static_cast<float>(cv::mean(share)[0]);
+  for (std::size_t i = 0; i < kEvidenceMaps.size(); ++i) {
+    const double total = cv::sum(*list[i])[0];
+    if (total > 0) o.evidence[i] = static_cast<float>(list[i]->dot(share) / total);
   }
-  return outcomes;
 }
+
+MethodFrame constant_frame(cv::Size size) {
+  MethodFrame f;
+  f.found = true;
+  f.blob = cv::Mat::zeros(size, CV_8UC1);
+  cv::ellipse(f.blob, cv::Point(size.width / 2, size.height * 3 / 4),
+              cv::Size(cvRound(0.04 * size.width), cvRound(0.05 * size.height)), 0, 0, 360, 255,
+              cv::FILLED);
+  f.region = f.blob;
+  f.blob_area = cv::countNonZero(f.blob);
+  f.centroid = {0.5 * size.width, 0.75 * size.height};
+  f.heading = 0.0;
+  return f;
+}
+
+// The classic alternative (see evaluate.hpp), written plainly with OpenCV.
+class ColourSegmentation {
+ public:
+  MethodFrame segment(const cv::Mat& bgr) {
+    cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
+    const cv::Rect patch(cvRound(0.4 * bgr.cols), cvRound(0.75 * bgr.rows), cvRound(0.2 * bgr.cols),
+                         cvRound(0.15 * bgr.rows));
+    const int channels[] = {0, 1}, bins[] = {12, 8};  // the detector's histogram
+    const float hue[] = {0, 180}, saturation[] = {0, 256};
+    const float* ranges[] = {hue, saturation};
+    const cv::Mat patch_hsv = hsv_(patch);
+    cv::calcHist(&patch_hsv, 1, channels, cv::Mat(), histogram_, 2, bins, ranges);
+    cv::normalize(histogram_, histogram_, 0, 255, cv::NORM_MINMAX);
+    cv::calcBackProject(&hsv_, 1, channels, histogram_, likelihood_, ranges);
+    cv::threshold(likelihood_, mask_, kThreshold, 255, cv::THRESH_BINARY);
+    const cv::Mat round = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
+    cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, round);
+    cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, round);
+    const int count = cv::connectedComponents(mask_, labels_, 8, CV_32S);
+    std::vector<bool> touches(count, false);
+    for (int y = patch.y; y < patch.y + patch.height; ++y)
+      for (int x = patch.x; x < patch.x + patch.width; ++x) touches[labels_.at<int>(y, x)] = true;
+    MethodFrame f;
+    f.region = cv::Mat::zeros(bgr.size(), CV_8UC1);
+    for (int y = 0; y < bgr.rows; ++y)
+      for (int x = 0; x < bgr.cols; ++x) {
+        const int label = labels_.at<int>(y, x);
+        if (label > 0 && touches[label]) f.region.at<std::uint8_t>(y, x) = 255;
+      }
+    f.blob = f.region;
+    f.blob_area = cv::countNonZero(f.region);
+    f.found = f.blob_area > 0;
+    if (f.found) {
+      const cv::Moments m = cv::moments(f.region, true);
+      f.centroid = {m.m10 / m.m00, m.m01 / m.m00};
+    }
+    f.heading = centreline_heading_deg(f.region);
+    return f;
+  }
+
+ private:
+  static constexpr double kThreshold = 25;  // of the back-projection's 0-255
+  cv::Mat hsv_, histogram_, likelihood_, mask_, labels_;
+};
 
 // OpenCV's static saliency of the frame at twice the map size, min-max scaled to [0,1].
 class OpencvSaliency {
@@ -106,6 +155,37 @@ class OpencvSaliency {
 
 }  // namespace
 
+FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
+  const FrameScore s = score_frame(frame.blob, frame.found, trail);
+  FrameOutcome o;
+  o.counted = s.counted;
+  o.found = frame.found;
+  o.success = s.success;
+  o.inside_fraction = static_cast<float>(s.inside_fraction);
+  const double trail_area = cv::countNonZero(trail);
+  if (const auto t = centreline_heading_deg(trail, trail.rows / 3)) o.trail_heading = *t;
+  if (frame.heading) o.heading = static_cast<float>(*frame.heading);
+  if (!std::isnan(o.trail_heading))
+    o.heading_error = frame.heading ? std::min(90.0f, std::fabs(o.heading - o.trail_heading)) : 90;
+  o.confidence = frame.confidence;
+  if (frame.maps) score_evidence(*frame.maps, trail, o);
+  if (!frame.found) return o;
+  o.area = static_cast<float>(frame.blob_area);
+  o.cx = static_cast<float>(frame.centroid.x);
+  o.cy = static_cast<float>(frame.centroid.y);
+  o.centroid_error = centroid_error(frame.centroid, trail);
+  o.coverage = trail_area > 0 ? static_cast<float>(frame.blob_area / trail_area) : 0;
+  const double region_area = cv::countNonZero(frame.region);
+  if (region_area > 0) {
+    cv::Mat on_trail;
+    cv::bitwise_and(frame.region, trail, on_trail);
+    const double intersection = cv::countNonZero(on_trail);
+    o.precision = static_cast<float>(intersection / region_area);
+    o.iou = static_cast<float>(intersection / (region_area + trail_area - intersection));
+  }
+  return o;
+}
+
 std::vector<Method> parse_methods(const std::string& list) {
   std::vector<Method> methods;
   std::size_t begin = 0;
@@ -114,15 +194,21 @@ std::vector<Method> parse_methods(const std::string& list) {
     const std::string name = list.substr(begin, end - begin);
     const auto it = std::find_if(std::begin(kMethods), std::end(kMethods),
                                  [&](const auto& m) { return name == m.second; });
-    if (it == std::end(kMethods))
-      throw std::invalid_argument("unknown method '" + name +
-                                  "' (adaptive, base, classic, opencv-sr, opencv-fg, prior)");
+    if (it == std::end(kMethods)) {
+      std::string known;
+      for (const auto& [m, n] : kMethods) known += (known.empty() ? "" : ", ") + std::string(n);
+      throw std::invalid_argument("unknown method '" + name + "' (" + known + ")");
+    }
     if (std::find(methods.begin(), methods.end(), it->first) != methods.end())
       throw std::invalid_argument("method '" + name + "' listed twice");
     methods.push_back(it->first);
     begin = end + 1;
   }
   return methods;
+}
+
+bool uses_config(Method method) {
+  return method != Method::kConstant && method != Method::kColourSeg;
 }
 
 const char* method_name(Method method) {
@@ -133,7 +219,22 @@ const char* method_name(Method method) {
 
 std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& variant, int run,
                                       const FrameObserver& observer) {
-  if (variant.method == Method::kPrior) return run_prior(sequence, observer);
+  std::vector<FrameOutcome> outcomes;
+  auto record = [&](std::size_t t, const MethodFrame& frame) {
+    outcomes.push_back(score(frame, sequence.trails[t]));
+    if (observer) observer(static_cast<int>(t), frame);
+  };
+  if (variant.method == Method::kConstant) {
+    for (std::size_t t = 0; t < sequence.frames.size(); ++t)
+      record(t, constant_frame(sequence.frames[t].size()));
+    return outcomes;
+  }
+  if (variant.method == Method::kColourSeg) {
+    ColourSegmentation segmentation;
+    for (std::size_t t = 0; t < sequence.frames.size(); ++t)
+      record(t, segmentation.segment(sequence.frames[t]));
+    return outcomes;
+  }
   const Config config = method_config(variant, run);
   Detector detector(config);
   const bool external = variant.method == Method::kOpencvSr || variant.method == Method::kOpencvFg;
@@ -141,14 +242,21 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
   if (external)
     saliency.emplace(variant.method,
                      cv::Size(2 * config.frame.map_width, 2 * config.frame.map_height));
-  std::vector<FrameOutcome> outcomes;
   for (std::size_t t = 0; t < sequence.frames.size(); ++t) {
-    const cv::Mat& frame = sequence.frames[t];
+    const cv::Mat& image = sequence.frames[t];
     const FrameResult& r =
-        external ? detector.process(frame, saliency->compute(frame)) : detector.process(frame);
-    outcomes.push_back(
-        score(r.mask_input, r.found, sequence.trails[t], r.centroid_input, r.area_input_px));
-    if (observer) observer(static_cast<int>(t), r.mask_input, detector.debug_maps().field);
+        external ? detector.process(image, saliency->compute(image)) : detector.process(image);
+    const DebugMaps maps = detector.debug_maps();
+    MethodFrame frame;
+    frame.found = r.found;
+    frame.blob = r.mask_input;
+    frame.region = r.region_input;
+    frame.blob_area = r.area_input_px;
+    frame.centroid = r.centroid_input;
+    frame.heading = r.heading_deg;
+    frame.confidence = r.confidence;
+    frame.maps = &maps;
+    record(t, frame);
   }
   return outcomes;
 }

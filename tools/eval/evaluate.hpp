@@ -7,15 +7,22 @@
 //              (320x240), min-max scaled to [0,1] per frame and fed to the same field and blob
 //              rule (Detector::process with an external saliency map)
 //   opencv-fg  the same with cv::saliency::StaticSaliencyFineGrained
-//   prior      a constant blob: the ellipse centred at (0.5 W, 0.75 H) with semi-axes 0.04 W and
-//              0.05 H (0.6% of the frame), where the YCOR labels put the trail most often, above
-//              the vehicle hood (the bottom 10% of the image in a quarter of the stills)
+//   constant   a constant blob and region: the ellipse centred at (0.5 W, 0.75 H) with semi-axes
+//              0.04 W and 0.05 H (0.6% of the frame), where the YCOR labels put the trail most
+//              often, above the vehicle hood (the bottom 10% of the image in a quarter of the
+//              stills); heading 0 (straight ahead)
+//   colour-seg the classic alternative, per frame and without tracking: the H-S histogram of a
+//              bottom-centre patch back-projected over the frame, thresholded, and the connected
+//              region touching the patch as blob and region
 // Every unit is deterministic: run r uses the detector seed config.seed + r. Only the swarm
 // (adaptive, base) draws random numbers; the other methods are run once and their result is
 // reported for every run.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,10 +34,12 @@
 
 namespace trailswarm::eval {
 
-enum class Method { kAdaptive, kBase, kClassic, kOpencvSr, kOpencvFg, kPrior };
+enum class Method { kAdaptive, kBase, kClassic, kOpencvSr, kOpencvFg, kConstant, kColourSeg };
 // A comma-separated list; throws std::invalid_argument naming an unknown method.
 std::vector<Method> parse_methods(const std::string& list);
 const char* method_name(Method method);
+// Whether the method runs the detector, and so depends on the configuration.
+bool uses_config(Method method);
 
 // One column of the report: a method with a configuration.
 struct Variant {
@@ -38,6 +47,9 @@ struct Variant {
   Method method = Method::kAdaptive;
   Config config;  // the method sets model and saliency itself
 };
+
+// The maps whose mass on the trail the evidence diagnostic reports, in DebugMaps order.
+constexpr std::array<const char*, 7> kEvidenceMaps = {"C^I", "C^C", "B", "P^I", "P^C", "S", "F"};
 
 struct FrameOutcome {
   bool counted = false;       // the ground truth holds at least 1% trail
@@ -49,11 +61,37 @@ struct FrameOutcome {
   // Distance from the centroid to the nearest trail pixel, fraction of the frame width
   // (0 when the centroid is on the trail; -1 without a blob or without trail).
   float centroid_error = -1;
+  float iou = 0;              // region with the trail (0 without a region)
+  float precision = -1;       // share of the region on the trail (-1 without a region)
+  float coverage = 0;         // blob area / trail area (0 without a blob or trail)
+  float heading = NAN;        // the method's heading, degrees (NaN without one)
+  float trail_heading = NAN;  // the trail's centreline heading (NaN: fewer than 5 rows)
+  // |heading - trail_heading| clamped to 90, and 90 without a heading; NaN without a trail one.
+  float heading_error = NAN;
+  float confidence = NAN;  // the detector's confidence (NaN for the baselines)
+  // Per map of kEvidenceMaps: its mass on the trail over its total (NaN for an empty map or a
+  // method without maps); and the trail's share of the map area.
+  std::array<float, kEvidenceMaps.size()> evidence;
+  float trail_share = NAN;
+  FrameOutcome() { evidence.fill(NAN); }
 };
 
-// Per frame, for the gallery: the frame index, the blob mask at frame size, and the field
-// (CV_32F map, empty for the prior).
-using FrameObserver = std::function<void(int t, const cv::Mat& blob, const cv::Mat& field)>;
+// What a method gives for one frame, at frame size.
+struct MethodFrame {
+  bool found = false;
+  cv::Mat blob, region;  // CV_8U, 255 inside
+  double blob_area = 0;  // frame pixels
+  cv::Point2d centroid{-1, -1};
+  std::optional<double> heading;
+  float confidence = NAN;
+  const DebugMaps* maps = nullptr;  // the detector's maps (nullptr for the plain baselines)
+};
+
+// Scores one frame against its trail mask (CV_8U, frame size).
+FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail);
+
+// Per frame, for the gallery: the frame index and what the method gave.
+using FrameObserver = std::function<void(int t, const MethodFrame& frame)>;
 
 std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& variant, int run,
                                       const FrameObserver& observer = {});

@@ -1,8 +1,9 @@
 // The failure gallery: for the worst sequences of the first variant, its run 0 is replayed and
 // failing frames are saved as one PNG each, three panels side by side:
-//   the frame with the ground-truth outline (green) and the blob (red, filled and outlined);
-//   the ground truth (white = trail);
-//   the field F (colour map, blue 0 to red 1) with the blob outline.
+//   the frame with the ground-truth outline (green), the blob (red, filled and outlined), the
+//   trail region's outline and the heading arrow from the bottom centre (yellow);
+//   the ground truth (white = trail) with the blob and region outlines;
+//   the field F (colour map, blue 0 to red 1) with the blob and region outlines.
 #pragma once
 
 #include <filesystem>

@@ -1,11 +1,13 @@
 #include "tools/eval/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -33,19 +35,6 @@ std::string mean_std(const Stat& s, const char* plus_minus = " ± ") {
   return format("%.2f", s.mean) + plus_minus + format("%.2f", s.std);
 }
 
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\')
-      out += std::string("\\") + c;
-    else if (static_cast<unsigned char>(c) < 0x20)
-      out += format("\\u%04x", static_cast<unsigned char>(c));
-    else
-      out += c;
-  }
-  return out + "\"";
-}
-
 std::ofstream open_output(const std::filesystem::path& file) {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   std::ofstream out(file);
@@ -58,6 +47,14 @@ void check_written(std::ofstream& out, const std::filesystem::path& file) {
   if (!out) throw std::runtime_error("writing '" + file.string() + "' failed");
 }
 
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  const auto middle = values.begin() + values.size() / 2;
+  std::nth_element(values.begin(), middle, values.end());
+  if (values.size() % 2) return *middle;
+  return 0.5 * (*middle + *std::max_element(values.begin(), middle));
+}
+
 }  // namespace
 
 std::vector<VariantSummary> summarise(const Results& results) {
@@ -65,11 +62,15 @@ std::vector<VariantSummary> summarise(const Results& results) {
   for (std::size_t v = 0; v < results.variants.size(); ++v) {
     VariantSummary summary;
     summary.label = results.variants[v];
-    std::vector<double> run_rates;
+    std::vector<double> run_rates, run_ious, coverages, heading_errors;
     long long with_blob = 0, counted_all = 0, uncounted_all = 0, alarms = 0, with_error = 0;
-    double inside = 0, error = 0;
+    long long with_region = 0, with_evidence = 0;
+    double inside = 0, error = 0, precision = 0, trail_share = 0;
+    std::array<double, kEvidenceMaps.size()> evidence{};
+    std::array<long long, kEvidenceMaps.size()> evidence_frames{};
     for (int r = 0; r < results.runs; ++r) {
       int counted = 0, successes = 0, uncounted = 0;
+      double iou = 0;
       for (std::size_t s = 0; s < results.sequences.size(); ++s) {
         for (const FrameOutcome& o : results.unit(s, v, r)) {
           if (!o.counted) {
@@ -79,6 +80,22 @@ std::vector<VariantSummary> summarise(const Results& results) {
           }
           ++counted;
           successes += o.success;
+          iou += o.iou;
+          coverages.push_back(100.0 * o.coverage);
+          if (!std::isnan(o.heading_error)) heading_errors.push_back(o.heading_error);
+          if (o.precision >= 0) {
+            ++with_region;
+            precision += o.precision;
+          }
+          if (!std::isnan(o.trail_share)) {
+            ++with_evidence;
+            trail_share += o.trail_share;
+          }
+          for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
+            if (!std::isnan(o.evidence[m])) {
+              ++evidence_frames[m];
+              evidence[m] += o.evidence[m];
+            }
           if (!o.found) continue;
           ++with_blob;
           inside += o.inside_fraction;
@@ -89,29 +106,48 @@ std::vector<VariantSummary> summarise(const Results& results) {
         }
       }
       run_rates.push_back(counted ? 100.0 * successes / counted : 0.0);
+      run_ious.push_back(counted ? iou / counted : 0.0);
       summary.frames = counted;
       summary.uncounted = uncounted;
       counted_all += counted;
       uncounted_all += uncounted;
     }
     summary.success = statistics(run_rates);
+    summary.iou = statistics(run_ious);
+    summary.precision = with_region ? precision / with_region : 0.0;
+    summary.coverage_median = median(coverages);
+    summary.heading_median = median(heading_errors);
+    summary.heading_within10 =
+        heading_errors.empty()
+            ? 0.0
+            : 100.0 * std::count_if(heading_errors.begin(), heading_errors.end(), [](double e) {
+                return e <= 10;
+              }) / heading_errors.size();
     summary.false_alarm_percent = uncounted_all ? 100.0 * alarms / uncounted_all : 0.0;
     summary.no_blob_percent = counted_all ? 100.0 * (counted_all - with_blob) / counted_all : 0.0;
     summary.inside_percent = with_blob ? 100.0 * inside / with_blob : 0.0;
     summary.centroid_error_percent = with_error ? 100.0 * error / with_error : 0.0;
+    for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
+      summary.evidence[m] = evidence_frames[m] ? evidence[m] / evidence_frames[m] : NAN;
+    summary.trail_share = with_evidence ? trail_share / with_evidence : NAN;
     for (std::size_t s = 0; s < results.sequences.size(); ++s) {
       SequenceSummary sequence;
       std::vector<double> rates;
+      double iou = 0;
+      int counted_runs = 0;
       for (int r = 0; r < results.runs; ++r) {
         int counted = 0, successes = 0;
         for (const FrameOutcome& o : results.unit(s, v, r)) {
           counted += o.counted;
           successes += o.success;
+          if (o.counted) iou += o.iou;
         }
         sequence.frames = counted;
+        counted_runs += counted;
         if (counted) rates.push_back(100.0 * successes / counted);
       }
       if (!rates.empty()) sequence.success = statistics(rates);
+      sequence.iou = counted_runs ? iou / counted_runs : 0.0;
       summary.per_sequence.push_back(sequence);
     }
     summaries.push_back(std::move(summary));
@@ -121,47 +157,83 @@ std::vector<VariantSummary> summarise(const Results& results) {
 
 std::string summary_table(const std::vector<VariantSummary>& summaries) {
   std::ostringstream out;
-  out << "| method | success % (mean ± std) | counted frames | no blob % | blob on trail % | "
-         "centroid error % of width | uncounted frames | false alarms % |\n"
-         "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  out << "| method | success % (mean ± std) | region IoU | region precision | heading error "
+         "median ° | heading ≤ 10° % | blob coverage median % | no blob % | counted frames | "
+         "false alarms % |\n"
+         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const VariantSummary& s : summaries)
-    out << "| " << s.label << " | " << mean_std(s.success) << " | " << s.frames << " | "
-        << format("%.1f", s.no_blob_percent) << " | " << format("%.1f", s.inside_percent) << " | "
-        << format("%.1f", s.centroid_error_percent) << " | " << s.uncounted << " | "
+    out << "| " << s.label << " | " << mean_std(s.success) << " | " << format("%.3f", s.iou.mean)
+        << " | " << format("%.3f", s.precision) << " | " << format("%.1f", s.heading_median)
+        << " | " << format("%.1f", s.heading_within10) << " | " << format("%.2f", s.coverage_median)
+        << " | " << format("%.1f", s.no_blob_percent) << " | " << s.frames << " | "
         << format("%.1f", s.false_alarm_percent) << " |\n";
+  return out.str();
+}
+
+std::string evidence_table(const std::vector<VariantSummary>& summaries) {
+  std::ostringstream out;
+  out << "| method | trail area share |";
+  for (const char* map : kEvidenceMaps) out << " " << map << " |";
+  out << "\n|---|---:|";
+  for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m) out << "---:|";
+  out << "\n";
+  for (const VariantSummary& s : summaries) {
+    if (std::isnan(s.trail_share)) continue;
+    out << "| " << s.label << " | " << format("%.3f", s.trail_share) << " |";
+    for (double e : s.evidence) out << " " << (std::isnan(e) ? "—" : format("%.3f", e)) << " |";
+    out << "\n";
+  }
   return out.str();
 }
 
 void write_json(const std::filesystem::path& file, const ReportInfo& info, const Results& results,
                 const std::vector<VariantSummary>& summaries) {
-  std::ofstream out = open_output(file);
-  out << "{\n  \"command\": " << json_string(info.command)
-      << ",\n  \"dataset\": " << json_string(info.dataset)
-      << ",\n  \"protocol\": " << json_string(info.protocol)
-      << ",\n  \"selector\": " << json_string(info.selector) << ",\n  \"seed\": " << info.seed
-      << ",\n  \"runs\": " << results.runs << ",\n  \"sequences\": " << results.sequences.size()
-      << ",\n  \"wall_seconds\": " << format("%.1f", results.seconds) << ",\n  \"methods\": {";
-  for (std::size_t v = 0; v < summaries.size(); ++v) {
-    const VariantSummary& s = summaries[v];
-    out << (v ? "," : "") << "\n    " << json_string(s.label) << ": {"
-        << "\"success_mean\": " << format("%.4f", s.success.mean)
-        << ", \"success_std\": " << format("%.4f", s.success.std) << ", \"frames\": " << s.frames
-        << ", \"uncounted_frames\": " << s.uncounted
-        << ", \"false_alarm_percent\": " << format("%.4f", s.false_alarm_percent)
-        << ", \"no_blob_percent\": " << format("%.4f", s.no_blob_percent)
-        << ", \"inside_percent\": " << format("%.4f", s.inside_percent)
-        << ", \"centroid_error_percent\": " << format("%.4f", s.centroid_error_percent)
-        << ",\n      \"per_sequence\": [";
+  // NaN (no value) is written as null.
+  auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  nlohmann::json methods = nlohmann::json::object();
+  for (const VariantSummary& s : summaries) {
+    nlohmann::json per_sequence = nlohmann::json::array();
     for (std::size_t i = 0; i < s.per_sequence.size(); ++i) {
       const SequenceSummary& q = s.per_sequence[i];
-      out << (i ? "," : "") << "\n        {\"name\": " << json_string(results.sequences[i])
-          << ", \"frames\": " << q.frames
-          << ", \"success_mean\": " << (q.success ? format("%.4f", q.success->mean) : "null")
-          << ", \"success_std\": " << (q.success ? format("%.4f", q.success->std) : "null") << "}";
+      per_sequence.push_back({{"name", results.sequences[i]},
+                              {"frames", q.frames},
+                              {"success_mean", q.success ? number(q.success->mean) : nullptr},
+                              {"success_std", q.success ? number(q.success->std) : nullptr},
+                              {"iou", q.iou}});
     }
-    out << "]}";
+    nlohmann::json evidence = nlohmann::json::object();
+    for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
+      evidence[kEvidenceMaps[m]] = number(s.evidence[m]);
+    evidence["trail_area_share"] = number(s.trail_share);
+    methods[s.label] = {{"success_mean", s.success.mean},
+                        {"success_std", s.success.std},
+                        {"iou_mean", s.iou.mean},
+                        {"iou_std", s.iou.std},
+                        {"precision", s.precision},
+                        {"coverage_median_percent", s.coverage_median},
+                        {"heading_error_median_deg", s.heading_median},
+                        {"heading_within_10deg_percent", s.heading_within10},
+                        {"frames", s.frames},
+                        {"uncounted_frames", s.uncounted},
+                        {"false_alarm_percent", s.false_alarm_percent},
+                        {"no_blob_percent", s.no_blob_percent},
+                        {"inside_percent", s.inside_percent},
+                        {"centroid_error_percent", s.centroid_error_percent},
+                        {"evidence", evidence},
+                        {"per_sequence", per_sequence}};
   }
-  out << "\n  }\n}\n";
+  const nlohmann::json report = {{"command", info.command},
+                                 {"dataset", info.dataset},
+                                 {"protocol", info.protocol},
+                                 {"selector", info.selector},
+                                 {"seed", info.seed},
+                                 {"runs", results.runs},
+                                 {"sequences", results.sequences.size()},
+                                 {"wall_seconds", results.seconds},
+                                 {"methods", methods}};
+  std::ofstream out = open_output(file);
+  // Invalid UTF-8 in a name is replaced rather than thrown on.
+  out << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   check_written(out, file);
 }
 
@@ -175,7 +247,10 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
       << info.seed + results.runs - 1 << "; wall time " << format("%.0f", results.seconds)
       << " s.\n\n"
       << summary_table(summaries)
-      << "\n## Per sequence (success %, mean ± std over runs; the paper's Table 1 layout)\n\n"
+      << "\n## Evidence: each map's mass on the trail over its total\n\n"
+      << evidence_table(summaries)
+      << "\n## Per sequence (success %, mean ± std over runs, the paper's Table 1 layout; then "
+         "region IoU)\n\n"
       << "| sequence | frames |";
   for (const VariantSummary& s : summaries) out << " " << s.label << " |";
   out << "\n|---|---:|";
@@ -186,12 +261,14 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
         << " |";
     for (const VariantSummary& s : summaries) {
       const auto& success = s.per_sequence[i].success;
-      out << " " << (success ? mean_std(*success) : "—") << " |";
+      out << " " << (success ? mean_std(*success) : "—") << " / "
+          << format("%.2f", s.per_sequence[i].iou) << " |";
     }
     out << "\n";
   }
   out << "| **all** | " << summaries.front().frames << " |";
-  for (const VariantSummary& s : summaries) out << " **" << mean_std(s.success) << "** |";
+  for (const VariantSummary& s : summaries)
+    out << " **" << mean_std(s.success) << " / " << format("%.2f", s.iou.mean) << "** |";
   out << "\n";
   check_written(out, file);
 }
@@ -199,17 +276,20 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
 void write_frames_csv(const std::filesystem::path& file, const Results& results) {
   std::ofstream out = open_output(file);
   out << "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
-         "centroid_error\n";
-  char row[160];
+         "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence\n";
+  char row[320];
   for (std::size_t s = 0; s < results.sequences.size(); ++s)
     for (std::size_t v = 0; v < results.variants.size(); ++v)
       for (int r = 0; r < results.runs; ++r) {
         const auto& unit = results.unit(s, v, r);
         for (std::size_t t = 0; t < unit.size(); ++t) {
           const FrameOutcome& o = unit[t];
-          std::snprintf(row, sizeof row, ",%zu,%s,%d,%d,%d,%d,%.4f,%.0f,%.1f,%.1f,%.4f\n", t,
-                        results.variants[v].c_str(), r, o.counted, o.success, o.found,
-                        o.inside_fraction, o.area, o.cx, o.cy, o.centroid_error);
+          std::snprintf(row, sizeof row,
+                        ",%zu,%s,%d,%d,%d,%d,%.4f,%.0f,%.1f,%.1f,%.4f,%.4f,%.4f,%.5f,%.3f,%.3f,"
+                        "%.3f,%.4f\n",
+                        t, results.variants[v].c_str(), r, o.counted, o.success, o.found,
+                        o.inside_fraction, o.area, o.cx, o.cy, o.centroid_error, o.iou, o.precision,
+                        o.coverage, o.heading, o.trail_heading, o.heading_error, o.confidence);
           out << results.sequences[s] << row;
         }
       }
@@ -247,6 +327,48 @@ void write_plot(const std::filesystem::path& file, const Results& results,
                   cv::FILLED);
     cv::putText(image, summaries[v].label + ": " + mean_std(summaries[v].success, " +- ") + " %",
                 {left + 22, y + 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+  }
+  if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
+  if (!cv::imwrite(file.string(), image))
+    throw std::runtime_error("cannot write '" + file.string() + "'");
+}
+
+void write_tradeoff_plot(const std::filesystem::path& file,
+                         const std::vector<VariantSummary>& summaries) {
+  const int left = 60, top = 20, size = 400, legend = 22 * static_cast<int>(summaries.size()) + 20;
+  cv::Mat image(top + size + 50 + legend, left + size + 30, CV_8UC3, cv::Scalar(255, 255, 255));
+  double max_coverage = 1;
+  for (const VariantSummary& s : summaries)
+    max_coverage = std::max(max_coverage, s.coverage_median);
+  max_coverage = 10 * std::ceil(max_coverage / 10);
+  auto point = [&](const VariantSummary& s) {
+    return cv::Point(left + cvRound(size * s.coverage_median / max_coverage),
+                     top + cvRound(size * (1 - s.success.mean / 100)));
+  };
+  const cv::Scalar grey(220, 220, 220), black(0, 0, 0);
+  for (int i = 0; i <= 4; ++i) {
+    const int y = top + size * i / 4, x = left + size * i / 4;
+    cv::line(image, {left, y}, {left + size, y}, grey);
+    cv::line(image, {x, top}, {x, top + size}, grey);
+    cv::putText(image, std::to_string(100 - 25 * i), {5, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                black);
+    cv::putText(image, format("%.0f", max_coverage * i / 4), {x - 8, top + size + 18},
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, black);
+  }
+  cv::putText(image, "success % against blob coverage median % of the trail",
+              {left, top + size + 40}, cv::FONT_HERSHEY_SIMPLEX, 0.45, black);
+  for (std::size_t v = 0; v < summaries.size(); ++v) {
+    const cv::Point p = point(summaries[v]);
+    if (v > 0) cv::line(image, point(summaries[v - 1]), p, grey, 1, cv::LINE_AA);
+    cv::circle(image, p, 4, cv::Scalar(40, 40, 220), cv::FILLED, cv::LINE_AA);
+    cv::putText(image, std::to_string(v + 1), p + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                black);
+    cv::putText(image,
+                std::to_string(v + 1) + ": " + summaries[v].label + " (" +
+                    mean_std(summaries[v].success, " +- ") + " %, coverage " +
+                    format("%.2f", summaries[v].coverage_median) + " %)",
+                {left, top + size + 60 + 22 * static_cast<int>(v)}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                black);
   }
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
   if (!cv::imwrite(file.string(), image))

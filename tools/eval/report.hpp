@@ -5,6 +5,7 @@
 // trail are not counted); mean and sample standard deviation over the runs, in percent.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -21,17 +22,28 @@ struct Stat {
 struct SequenceSummary {
   int frames = 0;               // counted frames
   std::optional<Stat> success;  // none when no frame is counted
+  double iou = 0;               // mean over the counted frames of every run
 };
 
+// Over the counted frames of every run, unless said otherwise.
 struct VariantSummary {
   std::string label;
   Stat success;
+  Stat iou;                        // region IoU with the trail: mean per run, then over runs
+  double precision = 0;            // mean share of the region on the trail (frames with one)
+  double coverage_median = 0;      // blob area / trail area, percent (0 without a blob)
+  double heading_median = 0;       // heading error, degrees (frames whose trail has a heading)
+  double heading_within10 = 0;     // of those, percent with an error of at most 10 degrees
   int frames = 0;                  // counted frames per run
   int uncounted = 0;               // frames per run with under 1% trail
   double false_alarm_percent = 0;  // of uncounted frames, those with a blob (pooled over runs)
   double no_blob_percent = 0;      // of counted frames, those without a blob
   double inside_percent = 0;       // mean share of the blob on the trail (counted frames with one)
   double centroid_error_percent = 0;  // mean centroid error, percent of the frame width
+  // Mean per map (kEvidenceMaps) of its mass on the trail over its total, and the trail's mean
+  // share of the map area; NaN for methods without maps.
+  std::array<double, kEvidenceMaps.size()> evidence{};
+  double trail_share = 0;
   std::vector<SequenceSummary> per_sequence;
 };
 
@@ -51,8 +63,14 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
 void write_frames_csv(const std::filesystem::path& file, const Results& results);
 void write_plot(const std::filesystem::path& file, const Results& results,
                 const std::vector<VariantSummary>& summaries);
+// Success against blob coverage, one labelled point per variant (with --sweep
+// output.threshold=..., the trade-off a user chooses the blob threshold from).
+void write_tradeoff_plot(const std::filesystem::path& file,
+                         const std::vector<VariantSummary>& summaries);
 
-// The summary table (one row per variant) as Markdown, also printed by the command.
+// The summary table (one row per variant) as Markdown, also printed by the command; and the
+// evidence table (mass on the trail per map) for the variants that have maps.
 std::string summary_table(const std::vector<VariantSummary>& summaries);
+std::string evidence_table(const std::vector<VariantSummary>& summaries);
 
 }  // namespace trailswarm::eval
