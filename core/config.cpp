@@ -267,6 +267,10 @@ const std::vector<Row>& rows() {
                               kProposed, "weight of the ahead behaviour"));
     t.push_back(number<float>("swarm.alpha_commit", TS_FIELD(swarm.alpha_commit), 0.0f, 100.0f,
                               kProposed, "weight of the commit behaviour"));
+    t.push_back(number<float>("swarm.alpha_appearance", TS_FIELD(swarm.alpha_appearance), 0.0f,
+                              100.0f, kProposed,
+                              "weight of the appearance behaviour (towards trail-coloured pixels, "
+                              "B(R_a); adaptive model only)"));
     t.push_back(number<float>("swarm.gamma0", TS_FIELD(swarm.gamma0), 0.0f, 100.0f, kProposed,
                               "initial weight gamma of the random fluctuation"));
     t.push_back(number<float>("swarm.gamma_decay", TS_FIELD(swarm.gamma_decay), 0.0f, 1.0f,
@@ -282,6 +286,19 @@ const std::vector<Row>& rows() {
                               "adaptive deposit weight of p(T|V) (ignored by the base model)"));
     t.push_back(number<float>("swarm.upsilon", TS_FIELD(swarm.upsilon), 0.0f, 1.0f, kProposed,
                               "fraction of the deposit also laid on the other feature's map"));
+    t.push_back(enumeration<CentreBoundary>(
+        "swarm.centre_boundary", TS_FIELD(swarm.centre_boundary),
+        {{CentreBoundary::kDrop, "drop"},
+         {CentreBoundary::kContrast, "contrast"},
+         {CentreBoundary::kAppearance, "appearance"}},
+        kProposed,
+        "centre's boundary: C < threshold c-bar (drop), |C - c-bar| > threshold c-bar (contrast), "
+        "or B < threshold b-bar, its path mean (appearance)"));
+    t.push_back(enumeration<DepositSpan>(
+        "swarm.deposit", TS_FIELD(swarm.deposit),
+        {{DepositSpan::kPath, "path"}, {DepositSpan::kHypothesis, "hypothesis"}}, kProposed,
+        "path: pheromone on the visited pixels (paper); hypothesis: on each visited pixel's row "
+        "span between the centre behaviour's boundaries"));
     // bootstrap
     t.push_back(number<float>("bootstrap.band_initial", TS_FIELD(bootstrap.band_initial), 0.0f,
                               1.0f, kPaper,

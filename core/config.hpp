@@ -30,6 +30,13 @@ enum class BlobThreshold { kAbsolute, kRelative };
 // The trail region: the blob grown through F above output.region_threshold, or through the
 // back-projection B above it (the learned trail colours; the field's variant for the base model).
 enum class RegionSource { kField, kAppearance };
+// Where a p-ant lays its pheromone: on the pixels it visited (paper), or on each visited row's
+// trail hypothesis, the span between the centre behaviour's boundaries.
+enum class DepositSpan { kPath, kHypothesis };
+// The centre behaviour's trail boundary on a row: where C drops below centre_threshold times the
+// path mean c-bar, where |C - c-bar| exceeds centre_threshold c-bar (either polarity), or where the
+// back-projection B drops below centre_threshold times its path mean (adaptive model).
+enum class CentreBoundary { kDrop, kContrast, kAppearance };
 // The field's input: S as it is, or S divided by its maximum (a gain that adapts to how much
 // pheromone the swarm laid this frame).
 enum class FieldInput { kRaw, kMaxNormalised };
@@ -67,6 +74,7 @@ struct SwarmConfig {
   float alpha_centre = 2.0f;  // the spec proposes 1, see docs/architecture.md
   float alpha_ahead = 0.5f;
   float alpha_commit = 0.5f;
+  float alpha_appearance = 0.0f;
   float gamma0 = 0.5f;
   float gamma_decay = 0.98f;
   float centre_threshold = 0.5f;
@@ -74,6 +82,8 @@ struct SwarmConfig {
   float epsilon0 = 0.008f;
   float beta = 0.01f;
   float upsilon = 0.2f;
+  DepositSpan deposit = DepositSpan::kPath;
+  CentreBoundary centre_boundary = CentreBoundary::kDrop;
 };
 
 struct BootstrapConfig {

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 
+#include "core/config.hpp"
 #include "core/map.hpp"
 
 namespace trailswarm::kernels {
@@ -92,6 +94,23 @@ inline void interior_field_sums(MapView map, int x, int y, int step, float out[k
   out[2] = up1[x] + up2[x];
   out[3] = up1[x + s] + up2[x + 2 * s];
   out[4] = row[x + s] + row[x + 2 * s] + row[x + 3 * s];
+}
+
+// The centre behaviour's boundary test on the p-ant's row (swarm.centre_boundary): a pixel lies
+// outside the trail hypothesis when its value on C (or, for appearance, on B) is below lo or above
+// hi. c_mean, b_mean: C and B averaged over the path so far; appearance falls back to drop while
+// the path has no trail colour (b_mean 0: no model yet, or the base model).
+struct CentreBounds {
+  bool on_appearance;
+  float lo, hi;
+};
+inline CentreBounds centre_bounds(CentreBoundary mode, float threshold, float c_mean,
+                                  float b_mean) {
+  if (mode == CentreBoundary::kContrast)
+    return {false, c_mean - threshold * c_mean, c_mean + threshold * c_mean};
+  if (mode == CentreBoundary::kAppearance && b_mean > 0)
+    return {true, threshold * b_mean, INFINITY};
+  return {false, threshold * c_mean, INFINITY};
 }
 
 }  // namespace trailswarm::kernels

@@ -21,24 +21,26 @@ namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
 // How many pixels at distances 1, 2, ... from row[x] towards kDirection (+1 right, -1 left) in
-// a row are not below boundary, counting at most reach (all inside the row).
+// a row lie within [lo, hi], counting at most reach (all inside the row).
 template <int kDirection>
-HWY_INLINE int run_length(const float* row, int x, int reach, float boundary) {
+HWY_INLINE int run_length(const float* row, int x, int reach, float lo, float hi) {
   const hn::ScalableTag<float> d;
   const int lanes = static_cast<int>(hn::Lanes(d));
   if (reach < lanes) {
-    for (int distance = 1; distance <= reach; ++distance)
-      if (row[x + kDirection * distance] < boundary) return distance - 1;
+    for (int distance = 1; distance <= reach; ++distance) {
+      const float v = row[x + kDirection * distance];
+      if (v < lo || v > hi) return distance - 1;
+    }
     return reach;
   }
-  const auto threshold = hn::Set(d, boundary);
+  const auto low = hn::Set(d, lo), high = hn::Set(d, hi);
   for (int first = 1;; first += lanes) {
     // The last vector ends exactly at reach; it may overlap the one before, whose pixels passed.
     first = std::min(first, reach - lanes + 1);
     const auto v = kDirection > 0 ? hn::LoadU(d, row + x + first)
                                   : hn::Reverse(d, hn::LoadU(d, row + x - first - lanes + 1));
-    const intptr_t below = hn::FindFirstTrue(d, hn::Lt(v, threshold));
-    if (below >= 0) return first + static_cast<int>(below) - 1;
+    const intptr_t outside = hn::FindFirstTrue(d, hn::Or(hn::Lt(v, low), hn::Gt(v, high)));
+    if (outside >= 0) return first + static_cast<int>(outside) - 1;
     if (first + lanes > reach) return reach;
   }
 }
@@ -106,13 +108,15 @@ HWY_INLINE void scalar_field_sums(MapView map, int x, int y, int step, bool insi
 // One p-ant of a batch, in registers while it walks.
 struct AntState {
   int x, y, prev_action;
-  float path_sum;
+  float path_sum, path_appearance_sum;
   int path_length;
   PathPixel* path;
 };
 
-HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& ant,
+HWY_INLINE void walk(const WalkParams& params, const WalkMaps& maps, AntState& ant,
                      BufferedRngStream& rng) {
+  const MapView c = maps.c, p = maps.p, b = maps.b;
+  const bool appearance = params.alpha_appearance != 0;  // skipped: + 0 B is exact
   alignas(32) static constexpr auto kDx = [] {
     std::array<std::int32_t, kActionLanes> dx{};
     for (int a = 0; a < kActions; ++a) dx[a] = kMove[a].dx;
@@ -127,19 +131,26 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     const int x = ant.x, y = ant.y, prev = ant.prev_action;
     // Field sums (means near the map's edges), divided by count in the lanes below.
-    float c_field[kActions], p_field[kActions];
+    float c_field[kActions], p_field[kActions], b_field[kActions];
     const bool inside = fields_inside(c, x, y, params.field_step);
     const float* const count = inside ? kInteriorCount : kMeanCount;
     const bool segments = kSegmentFields && inside && params.field_step == 1;  // summed below
     if (!segments) {
       scalar_field_sums(c, x, y, params.field_step, inside, c_field);
       scalar_field_sums(p, x, y, params.field_step, inside, p_field);
+      if (appearance) scalar_field_sums(b, x, y, params.field_step, inside, b_field);
     }
-    const float c_mean = ant.path_sum / static_cast<float>(ant.path_length);
-    const float boundary = params.centre_threshold * c_mean;
-    const float* row = c.row(y);
-    const int to_left = run_length<-1>(row, x, std::min(scan, x), boundary);
-    const int to_right = run_length<+1>(row, x, std::min(scan, c.width - 1 - x), boundary);
+    const float length = static_cast<float>(ant.path_length);
+    const float c_mean = ant.path_sum / length;
+    const CentreBounds bounds = centre_bounds(params.centre_boundary, params.centre_threshold,
+                                              c_mean, ant.path_appearance_sum / length);
+    const float* row = (bounds.on_appearance ? b : c).row(y);
+    const int to_left = run_length<-1>(row, x, std::min(scan, x), bounds.lo, bounds.hi);
+    const int to_right =
+        run_length<+1>(row, x, std::min(scan, c.width - 1 - x), bounds.lo, bounds.hi);
+    PathPixel& here = ant.path[ant.path_length - 1];
+    here.x0 = x - to_left;
+    here.x1 = x + to_right;
     const std::uint32_t* draws = rng.take(kActions);
     // The utilities of spec 4.5, lane per action, in the reference's order of operations.
     alignas(32) float utility[kActionLanes];
@@ -173,6 +184,9 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_centre), centre));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_ahead), hn::LoadU(d, kAhead + i)));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_commit), commit));
+      if (appearance)
+        sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_appearance),
+                                   hn::Div(field_sums(b, b_field), field_count)));
       sum = hn::Add(sum, hn::Div(field_sums(p, p_field), field_count));
       sum = hn::Add(sum, hn::Mul(hn::Set(d, gamma), q));
       hn::StoreU(sum, d, utility + i);
@@ -193,21 +207,28 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
     ant.y = ny;
     ant.prev_action = best_action;
     ant.path_sum += c.at(nx, ny);
-    ant.path[ant.path_length++] = {nx, ny};
+    ant.path_appearance_sum += b.at(nx, ny);
+    ant.path[ant.path_length++] = {nx, ny, nx, nx};
     gamma *= params.gamma_decay;
   }
 }
 
-void WalkBatch(const WalkParams& params, MapView c, MapView p, const AntBatch& batch) {
+void WalkBatch(const WalkParams& params, const WalkMaps& maps, const AntBatch& batch) {
   for (int i = 0; i < batch.count; ++i) {
     PathPixel* const path = batch.paths + static_cast<std::ptrdiff_t>(i) * batch.path_stride;
-    AntState ant{batch.x[i],        batch.y[i],           batch.prev_action[i],
-                 batch.path_sum[i], batch.path_length[i], path};
-    walk(params, c, p, ant, batch.rng[i]);
+    AntState ant{batch.x[i],
+                 batch.y[i],
+                 batch.prev_action[i],
+                 batch.path_sum[i],
+                 batch.path_appearance_sum[i],
+                 batch.path_length[i],
+                 path};
+    walk(params, maps, ant, batch.rng[i]);
     batch.x[i] = ant.x;
     batch.y[i] = ant.y;
     batch.prev_action[i] = ant.prev_action;
     batch.path_sum[i] = ant.path_sum;
+    batch.path_appearance_sum[i] = ant.path_appearance_sum;
     batch.path_length[i] = ant.path_length;
   }
 }
@@ -220,8 +241,8 @@ namespace trailswarm::kernels {
 
 HWY_EXPORT(WalkBatch);
 
-void walk_batch(const WalkParams& params, MapView c, MapView p, const AntBatch& batch) {
-  HWY_DYNAMIC_DISPATCH(WalkBatch)(params, c, p, batch);
+void walk_batch(const WalkParams& params, const WalkMaps& maps, const AntBatch& batch) {
+  HWY_DYNAMIC_DISPATCH(WalkBatch)(params, maps, batch);
 }
 
 }  // namespace trailswarm::kernels

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "kernels/receptive_field.hpp"
+
 namespace trailswarm {
 namespace {
 
@@ -81,25 +83,37 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
       // Iterations (4.4-4.6).
       Pixel at{k, r};
       std::vector<Pixel> path = {at};
+      std::vector<std::pair<int, int>> spans;  // per path pixel: its row's [x - dL, x + dR]
       float visited_conspicuity = C.at(at.x, at.y);
+      float visited_appearance = frame.backprojection.at(at.x, at.y);
       int previous = 3;  // "up" at creation
       float gamma = plan.gamma0;
       for (int iteration = 0; iteration < plan.iterations; ++iteration) {
         const float c_bar = visited_conspicuity / static_cast<float>(path.size());
+        const float b_bar = visited_appearance / static_cast<float>(path.size());
+        const kernels::CentreBounds bounds =
+            kernels::centre_bounds(plan.centre_boundary, plan.centre_threshold, c_bar, b_bar);
+        const MapView boundary_map = bounds.on_appearance ? frame.backprojection : C;
+        auto outside = [&](int x) {
+          if (x < 0 || x >= w) return true;
+          const float v = boundary_map.at(x, at.y);
+          return v < bounds.lo || v > bounds.hi;
+        };
         // centre: distances to the trail hypothesis' boundaries on this row
         int dL = plan.centre_max_scan, dR = plan.centre_max_scan;
         for (int d = 1; d <= plan.centre_max_scan; ++d) {
-          if (at.x - d < 0 || C.at(at.x - d, at.y) < plan.centre_threshold * c_bar) {
+          if (outside(at.x - d)) {
             dL = d - 1;
             break;
           }
         }
         for (int d = 1; d <= plan.centre_max_scan; ++d) {
-          if (at.x + d >= w || C.at(at.x + d, at.y) < plan.centre_threshold * c_bar) {
+          if (outside(at.x + d)) {
             dR = d - 1;
             break;
           }
         }
+        spans.emplace_back(at.x - dL, at.x + dR);
         int chosen = 1;
         float best = -INFINITY;
         for (int a = 1; a <= 5; ++a) {
@@ -112,10 +126,11 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
           centre = std::clamp(centre, 0.0f, 1.0f);
           const float ahead = (a == 3) ? 1.0f : (a == 2 || a == 4) ? 0.5f : 0.0f;
           const float commit = 1.0f - static_cast<float>(std::abs(a - previous)) / 4.0f;
-          const float utility = plan.alpha_greedy * greedy + plan.alpha_track * track +
-                                plan.alpha_centre * centre + plan.alpha_ahead * ahead +
-                                plan.alpha_commit * commit + field_mean(P, at, plan.field_step, a) +
-                                gamma * q;
+          const float utility =
+              plan.alpha_greedy * greedy + plan.alpha_track * track + plan.alpha_centre * centre +
+              plan.alpha_ahead * ahead + plan.alpha_commit * commit +
+              plan.alpha_appearance * field_mean(frame.backprojection, at, plan.field_step, a) +
+              field_mean(P, at, plan.field_step, a) + gamma * q;
           if (utility > best) {  // ties keep the lowest action
             best = utility;
             chosen = a;
@@ -128,14 +143,27 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
         at = next;
         path.push_back(at);
         visited_conspicuity += C.at(at.x, at.y);
+        visited_appearance += frame.backprojection.at(at.x, at.y);
         previous = chosen;
         gamma *= plan.gamma_decay;
       }
 
-      // Deposition (4.7) over the distinct visited pixels V, in first-visit order.
+      // Deposition (4.7) over the distinct visited pixels V, in first-visit order (or their
+      // rows' trail hypotheses: the last pixel's boundaries were not scanned, it gets its own).
       std::vector<Pixel> distinct;
-      for (const Pixel& p : path)
-        if (std::find(distinct.begin(), distinct.end(), p) == distinct.end()) distinct.push_back(p);
+      std::vector<bool> seen(static_cast<std::size_t>(w) * h);
+      auto add = [&](Pixel p) {
+        if (seen[static_cast<std::size_t>(p.y) * w + p.x]) return;
+        seen[static_cast<std::size_t>(p.y) * w + p.x] = true;
+        distinct.push_back(p);
+      };
+      for (std::size_t i = 0; i < path.size(); ++i) {
+        if (plan.deposit == DepositSpan::kPath || i >= spans.size()) {
+          add(path[i]);
+          continue;
+        }
+        for (int x = spans[i].first; x <= spans[i].second; ++x) add({x, path[i].y});
+      }
       float trail_probability = 0;
       for (const Pixel& p : distinct) trail_probability += frame.backprojection.at(p.x, p.y);
       trail_probability /= static_cast<float>(distinct.size());

@@ -27,12 +27,15 @@ SwarmPlan::SwarmPlan(const Config& config, int map_width, int map_height) {
   alpha_centre = s.alpha_centre;
   alpha_ahead = s.alpha_ahead;
   alpha_commit = s.alpha_commit;
+  alpha_appearance = config.adaptive() ? s.alpha_appearance : 0.0f;
   gamma0 = s.gamma0;
   gamma_decay = s.gamma_decay;
   centre_threshold = s.centre_threshold;
+  centre_boundary = s.centre_boundary;
   epsilon0 = s.epsilon0;
   beta = config.adaptive() ? s.beta : 0.0f;
   upsilon = s.upsilon;
+  deposit = s.deposit;
   bootstrap = config.adaptive();
   band_initial = config.bootstrap.band_initial;
   band_growth = config.bootstrap.band_growth;
@@ -57,7 +60,11 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
   creation_band_top_ = std::max(0, map_height - 1 - plan_.creation_rows - plan_.window_height);
   for (auto* lane_values : {&x_, &y_, &prev_action_, &path_length_}) lane_values->resize(lanes);
   path_sum_.resize(lanes);
+  path_appearance_sum_.resize(lanes);
   path_.resize(static_cast<std::size_t>(lanes) * (plan_.iterations + 1));
+  if (plan_.deposit == DepositSpan::kHypothesis)  // a span per path pixel, at most
+    hypothesis_.resize(static_cast<std::size_t>(plan_.iterations + 1) *
+                       (2 * std::min(plan_.centre_max_scan, map_width) + 1));
   rng_.assign(lanes, kernels::BufferedRngStream(0, 0, Feature::kIntensity, 0));
 }
 
@@ -122,19 +129,25 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     y_[lane] = row;
     prev_action_[lane] = 2;  // "up", so commit favours going straight at the first step
     path_sum_[lane] = c.at(column, row);
+    path_appearance_sum_[lane] = frame.backprojection.at(column, row);
     path_length_[lane] = 1;
-    path_[static_cast<std::size_t>(lane) * stride] = {column, row};
+    path_[static_cast<std::size_t>(lane) * stride] = {column, row, column, column};
   }
 
   // Walk (spec 4.4-4.6): the p-ants of a batch do not interact until they deposit.
-  kernels::walk_batch(plan_, c, p,
-                      {lanes, x_.data(), y_.data(), prev_action_.data(), path_sum_.data(),
-                       path_length_.data(), path_.data(), stride, rng_.data()});
+  kernels::walk_batch(
+      plan_, {c, p, frame.backprojection},
+      {lanes, x_.data(), y_.data(), prev_action_.data(), path_sum_.data(),
+       path_appearance_sum_.data(), path_length_.data(), path_.data(), stride, rng_.data()});
 
   // Deposit (spec 4.7), lane by lane in p-ant order, over the distinct visited pixels.
   for (int lane = 0; lane < lanes; ++lane) {
     kernels::PathPixel* path = &path_[static_cast<std::size_t>(lane) * stride];
-    const int distinct = kernels::compact_distinct(path, path_length_[lane]);
+    const int distinct =
+        plan_.deposit == DepositSpan::kPath
+            ? kernels::compact_distinct(path, path_length_[lane])
+            : kernels::hypothesis_pixels(path, path_length_[lane], hypothesis_.data());
+    if (plan_.deposit == DepositSpan::kHypothesis) path = hypothesis_.data();
     float trail_sum = 0;
     for (int i = 0; i < distinct; ++i) trail_sum += frame.backprojection.at(path[i].x, path[i].y);
     const float epsilon = plan_.epsilon0 + plan_.beta * (trail_sum / static_cast<float>(distinct));

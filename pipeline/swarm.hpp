@@ -32,6 +32,7 @@ struct SwarmPlan : kernels::WalkParams {
   int max_rejections;
   float rho0, rho_step;  // rho of creation c = rho0 + c * rho_step
   float epsilon0, beta, upsilon;
+  DepositSpan deposit;
   bool bootstrap;  // adaptive model: creation restricted to a growing central band
   float band_initial, band_growth;
   std::uint64_t seed;
@@ -70,8 +71,9 @@ class Swarm {
   std::array<float, 2> creation_band_max_{};  // per feature: >= P^m in rows creation_band_top_..
   // The batch, structure of arrays (kernels::AntBatch).
   std::vector<int> x_, y_, prev_action_, path_length_;
-  std::vector<float> path_sum_;
-  std::vector<kernels::PathPixel> path_;  // ant-major: iterations + 1 per p-ant of the batch
+  std::vector<float> path_sum_, path_appearance_sum_;
+  std::vector<kernels::PathPixel> path_;        // ant-major: iterations + 1 per p-ant of the batch
+  std::vector<kernels::PathPixel> hypothesis_;  // deposit: a path's trail-hypothesis pixels
   std::vector<kernels::BufferedRngStream> rng_;
 };
 

@@ -83,6 +83,26 @@ TEST(Swarm, BatchOneIsBitIdenticalToReferenceForOtherGeometries) {
   simd::force_target(0);
 }
 
+// The appearance behaviour, the contrast and appearance boundaries (B read in the walk) and the
+// trail-hypothesis deposit, at field steps 1 (row segments) and 2, with scans on both sides of a
+// vector's length.
+TEST(Swarm, BatchOneIsBitIdenticalToReferenceWithTheAppearanceBehaviourAndBoundaries) {
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    for (const CentreBoundary boundary : {CentreBoundary::kContrast, CentreBoundary::kAppearance})
+      for (const int step : {1, 2})
+        expect_batch_one_matches_reference([&](Config& config) {
+          config.swarm.alpha_appearance = 2.5f;
+          config.swarm.centre_boundary = boundary;
+          config.swarm.field_step = step;
+          config.swarm.centre_max_scan = step == 1 ? 41 : 5;
+          config.swarm.iterations = 60;
+          config.swarm.deposit = step == 1 ? DepositSpan::kHypothesis : DepositSpan::kPath;
+        });
+  }
+  simd::force_target(0);
+}
+
 // Utilities drowned in noise and no commit: walks turn back often, so paths revisit pixels and
 // the deposit's de-duplication is exercised.
 TEST(Swarm, BatchOneIsBitIdenticalToReferenceForWanderingWalks) {
@@ -108,7 +128,8 @@ TEST(CompactDistinct, DropsRevisitsKeepingFirstVisitOrder) {
   std::vector<kernels::PathPixel> path = {{5, 5}, {6, 5}, {5, 5}, {5, 4}, {4, 4},
                                           {5, 4}, {6, 4}, {5, 4}, {4, 3}};
   const int n = kernels::compact_distinct(path.data(), static_cast<int>(path.size()));
-  const std::vector<kernels::PathPixel> expected = {{5, 5}, {6, 5}, {5, 4}, {4, 4}, {6, 4}, {4, 3}};
+  const std::vector<kernels::PathPixel> expected = {{5, 5, 5, 5}, {6, 5, 6, 6}, {5, 4, 5, 5},
+                                                    {4, 4, 4, 4}, {6, 4, 6, 6}, {4, 3, 4, 4}};
   ASSERT_EQ(n, static_cast<int>(expected.size()));
   for (int i = 0; i < n; ++i)
     EXPECT_TRUE(path[i].x == expected[i].x && path[i].y == expected[i].y) << "pixel " << i;
@@ -117,19 +138,52 @@ TEST(CompactDistinct, DropsRevisitsKeepingFirstVisitOrder) {
 TEST(CompactDistinct, AgreesWithSearchOnRandomWalks) {
   std::mt19937 random(7);
   for (int trial = 0; trial < 2000; ++trial) {
-    std::vector<kernels::PathPixel> path = {{50, 50}};
+    std::vector<kernels::PathPixel> path = {{50, 50, 50, 50}};
     const int steps = static_cast<int>(random() % 40);
     for (int i = 0; i < steps; ++i) {
       // Mostly sideways, so rows hold long runs with many revisits.
       const int action = random() % 4 ? (random() % 2 ? 0 : 4) : static_cast<int>(random() % 5);
       const kernels::Offset move = kernels::kMove[action];
-      path.push_back({path.back().x + move.dx, path.back().y + move.dy});
+      const int x = path.back().x + move.dx;
+      path.push_back({x, path.back().y + move.dy, x, x});
     }
     const std::vector<kernels::PathPixel> expected = distinct_by_search(path);
     const int n = kernels::compact_distinct(path.data(), static_cast<int>(path.size()));
     ASSERT_EQ(n, static_cast<int>(expected.size())) << "trial " << trial;
     for (int i = 0; i < n; ++i)
       ASSERT_TRUE(path[i].x == expected[i].x && path[i].y == expected[i].y)
+          << "trial " << trial << " pixel " << i;
+  }
+}
+
+// Each row's spans, scanned from x0 to x1 in path order, skipping pixels seen before.
+TEST(HypothesisPixels, AgreesWithAScanOfEverySpanOnRandomWalks) {
+  std::mt19937 random(11);
+  for (int trial = 0; trial < 2000; ++trial) {
+    std::vector<kernels::PathPixel> path = {{50, 50, 50, 50}};
+    const int steps = static_cast<int>(random() % 40);
+    for (int i = 0; i <= steps; ++i) {
+      kernels::PathPixel& here = path.back();
+      here.x0 = here.x - static_cast<int>(random() % 6);  // each span holds its pixel
+      here.x1 = here.x + static_cast<int>(random() % 6);
+      if (i == steps) break;
+      const int action = random() % 4 ? (random() % 2 ? 0 : 4) : static_cast<int>(random() % 5);
+      const kernels::Offset move = kernels::kMove[action];
+      path.push_back({here.x + move.dx, here.y + move.dy, 0, 0});
+      path.back().x0 = path.back().x1 = path.back().x;
+    }
+    std::vector<kernels::PathPixel> expected;
+    for (const kernels::PathPixel& p : path)
+      for (int x = p.x0; x <= p.x1; ++x)
+        if (std::none_of(expected.begin(), expected.end(),
+                         [&](const kernels::PathPixel& q) { return q.x == x && q.y == p.y; }))
+          expected.push_back({x, p.y, x, x});
+    std::vector<kernels::PathPixel> out(path.size() * 11);
+    const int n =
+        kernels::hypothesis_pixels(path.data(), static_cast<int>(path.size()), out.data());
+    ASSERT_EQ(n, static_cast<int>(expected.size())) << "trial " << trial;
+    for (int i = 0; i < n; ++i)
+      ASSERT_TRUE(out[i].x == expected[i].x && out[i].y == expected[i].y)
           << "trial " << trial << " pixel " << i;
   }
 }
