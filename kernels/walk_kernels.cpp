@@ -68,8 +68,9 @@ HWY_INLINE hn::Vec<D> action_vector(D d, int i, const float (&per_action)[kActio
   return v;
 }
 
-// Whether whole field-sum vectors come from row segments (interior, field step 1): needs all
-// action lanes in one vector.
+// Whether whole field-sum vectors can come from row segments (interior, field step 1): needs all
+// action lanes in one vector, which the target's vectors can hold (on SVE, whether they do depends
+// on the CPU's vector length: see walk).
 constexpr bool kSegmentFields = hn::MaxLanes(ActionTag()) >= kActionLanes;
 
 // interior_field_sums at field step 1 as one vector: three row segments permuted into the action
@@ -123,6 +124,8 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
   alignas(32) static constexpr float kInteriorCount[kActionLanes] = {3, 2, 2, 2, 3, 1, 1, 1};
   alignas(32) static constexpr float kMeanCount[kActionLanes] = {1, 1, 1, 1, 1, 1, 1, 1};
   const int scan = params.centre_max_scan;
+  // All action lanes in one vector of this CPU (SVE's vector length is known at run time only).
+  const bool segments_fit = kSegmentFields && hn::Lanes(ActionTag()) >= kActionLanes;
   float gamma = params.gamma0;
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     const int x = ant.x, y = ant.y, prev = ant.prev_action;
@@ -130,7 +133,7 @@ HWY_INLINE void walk(const WalkParams& params, MapView c, MapView p, AntState& a
     float c_field[kActions], p_field[kActions];
     const bool inside = fields_inside(c, x, y, params.field_step);
     const float* const count = inside ? kInteriorCount : kMeanCount;
-    const bool segments = kSegmentFields && inside && params.field_step == 1;  // summed below
+    const bool segments = segments_fit && inside && params.field_step == 1;  // summed below
     if (!segments) {
       scalar_field_sums(c, x, y, params.field_step, inside, c_field);
       scalar_field_sums(p, x, y, params.field_step, inside, p_field);
