@@ -47,6 +47,9 @@ add_library(trailswarm
   pipeline/detector.cpp
   pipeline/stream.cpp)
 target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+# Highway's scalar target in every build, so TRAILSWARM_SIMD=scalar and the identity tests have it:
+# by default Highway leaves out targets below the compiler's baseline, which on arm64 is NEON.
+target_compile_definitions(trailswarm PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
 target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
   OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)
 # Header-only, fixed-size matrices inside the motion estimator: not part of the interface.
