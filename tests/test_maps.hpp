@@ -42,10 +42,12 @@ inline cv::Mat textured_bgr(int w, int h, std::uint32_t seed, int discs = 250) {
   rng.fill(image, cv::RNG::UNIFORM, 0, 256);
   cv::GaussianBlur(image, image, cv::Size(), 2.0);
   for (int i = 0; i < discs; ++i) {
-    const cv::Point centre(rng.uniform(0, w), rng.uniform(0, h));
+    // One draw per statement, in the order GCC on x86-64 drew them as constructor arguments
+    // (right to left; the order is unspecified, and arm64 takes them left to right).
+    const int y = rng.uniform(0, h), x = rng.uniform(0, w);
     const int radius = rng.uniform(3, 1 + std::max(4, w / 25));
-    const cv::Scalar colour(rng.uniform(0, 256), rng.uniform(0, 256), rng.uniform(0, 256));
-    cv::circle(image, centre, radius, colour, cv::FILLED, cv::LINE_AA);
+    const int red = rng.uniform(0, 256), green = rng.uniform(0, 256), blue = rng.uniform(0, 256);
+    cv::circle(image, {x, y}, radius, cv::Scalar(blue, green, red), cv::FILLED, cv::LINE_AA);
   }
   cv::GaussianBlur(image, image, cv::Size(), 1.5);
   return image;

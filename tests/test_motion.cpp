@@ -289,9 +289,14 @@ TEST(MotionRansac, RecoversTheHomographyAndFlagsTheOutliers) {
   std::vector<cv::Point2f> from, to;
   cv::RNG rng(31);
   for (int i = 0; i < 100; ++i) {
-    const cv::Point2d p(rng.uniform(5.0, 155.0), rng.uniform(5.0, 115.0));
+    // y before x: the order GCC on x86-64 evaluated them in as arguments (testing_maps).
+    const double y = rng.uniform(5.0, 115.0), x = rng.uniform(5.0, 155.0);
+    const cv::Point2d p(x, y);
     cv::Point2d q = apply(truth, p);
-    if (i % 5 == 0) q += cv::Point2d(rng.uniform(6.0, 30.0), rng.uniform(-30.0, -6.0));
+    if (i % 5 == 0) {
+      const double dy = rng.uniform(-30.0, -6.0), dx = rng.uniform(6.0, 30.0);
+      q += cv::Point2d(dx, dy);
+    }
     from.emplace_back(p);
     to.emplace_back(q);
   }

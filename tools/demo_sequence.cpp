@@ -117,7 +117,11 @@ DemoSequence::DemoSequence(const DemoOptions& options) : options_(options) {
   for (int i = 0, n = cw * ch / 150; i < n; ++i) {
     const float y = rng.uniform(vanish, static_cast<float>(ch));
     const int r = std::max(1, cvRound(2.5f * (y - vanish) / (ch - vanish)));
-    cv::circle(specks, {rng.uniform(0, cw), cvRound(y)}, r, rng.uniform(0.6f, 1.3f), cv::FILLED);
+    // One draw per statement: C++ leaves the order of arguments unspecified (GCC takes them
+    // right to left on x86-64, left to right on arm64). This is the order x86-64 drew them in.
+    const float value = rng.uniform(0.6f, 1.3f);
+    const int x = rng.uniform(0, cw);
+    cv::circle(specks, {x, cvRound(y)}, r, value, cv::FILLED);
   }
 
   const cv::Vec3f sky_top(205, 178, 155), sky_low(214, 208, 202);  // BGR
