@@ -11,20 +11,9 @@ cd "$(dirname "$0")/.."
 stage=${1:?usage: robustness.sh asan|tsan|fuzz}
 jobs=$(nproc)
 
-# Debian packages only CI's sanitizer stages need (the build itself needs scripts/install-deps.sh).
-need_packages() {
-  local missing=()
-  for p in "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  [ ${#missing[@]} -eq 0 ] && return 0
-  echo "robustness: installing ${missing[*]}" >&2
-  local sudo_cmd=()
-  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
-    "${missing[@]}" >/dev/null
-}
+# need_packages: installs Debian packages only CI's sanitizer stages need (the build itself needs
+# scripts/install-deps.sh).
+source scripts/lib/packages.sh
 
 # The test executables listed in tests/CMakeLists.txt (so new test files are picked up).
 test_targets() {

@@ -1,0 +1,26 @@
+# Sourced by the scripts that need Debian 12 packages: the libraries trailswarm builds and tests
+# against, and the one helper that installs what is missing.
+
+# The engine's, the command line's and the tests' libraries: installed for the native build
+# (scripts/install-deps.sh) and unpacked into the arm64 sysroot (scripts/test-arm64.sh).
+TRAILSWARM_LIBRARY_PACKAGES=(
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
+  libopencv-video-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-contrib-dev
+  libeigen3-dev libtbb-dev libhwy-dev libgtest-dev
+)
+
+# need_packages PACKAGE...: installs those not yet installed with apt-get (via sudo when not
+# root), saying which on stderr; prints nothing and changes nothing when all are present.
+need_packages() {
+  local missing=() package
+  for package in "$@"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
+      missing+=("$package")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "$(basename "$0" .sh): installing ${missing[*]}" >&2
+  local apt=(env DEBIAN_FRONTEND=noninteractive apt-get -qq -o DPkg::Lock::Timeout=600)
+  [ "$(id -u)" -ne 0 ] && apt=(sudo "${apt[@]}")
+  "${apt[@]}" update
+  "${apt[@]}" install -y --no-install-recommends "${missing[@]}" >/dev/null
+}
