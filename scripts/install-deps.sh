@@ -2,6 +2,7 @@
 # Installs the Debian 12 packages trailswarm needs to build and test. Idempotent: prints nothing
 # and changes nothing when every package is already present.
 set -euo pipefail
+# shellcheck source-path=SCRIPTDIR
 source "$(dirname "$0")/lib/packages.sh"
 need_packages build-essential cmake ninja-build pkg-config clang-format \
   "${TRAILSWARM_LIBRARY_PACKAGES[@]}" libbenchmark-dev pybind11-dev python3-dev python3-numpy

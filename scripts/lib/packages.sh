@@ -1,8 +1,10 @@
+# shellcheck shell=bash
 # Sourced by the scripts that need Debian 12 packages: the libraries trailswarm builds and tests
 # against, and the one helper that installs what is missing.
 
 # The engine's, the command line's and the tests' libraries: installed for the native build
 # (scripts/install-deps.sh) and unpacked into the arm64 sysroot (scripts/test-arm64.sh).
+# shellcheck disable=SC2034 # used by the scripts that source this file
 TRAILSWARM_LIBRARY_PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libopencv-video-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-contrib-dev
