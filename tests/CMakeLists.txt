@@ -32,5 +32,6 @@ foreach(name IN LISTS TRAILSWARM_TESTS)
     TRAILSWARM_DATA_DIR="${TRAILSWARM_DATA_DIR}"
     TRAILSWARM_CLI="$<TARGET_FILE:trailswarm_cli>")
   add_dependencies(${name} trailswarm_cli)  # the CLI tests run the built tool
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  # Labelled by executable, so a run can pick executables (ctest -L; scripts/test-arm64.sh does).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS ${name})
 endforeach()

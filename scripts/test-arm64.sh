@@ -1,0 +1,123 @@
+#!/usr/bin/env bash
+# Cross-builds trailswarm for arm64 and tests it under qemu-user on the NEON and SVE targets
+# (docs/platforms.md). A second run installs and downloads nothing.
+#   host     Debian's aarch64 cross compiler, qemu-user and mmdebstrap (installed when missing)
+#   sysroot  the Debian 12 arm64 packages of scripts/lib/packages.sh, unpacked once by mmdebstrap
+#            into $TRAILSWARM_ARM64_SYSROOT (default ~/.cache/trailswarm/sysroot-arm64)
+#   build    build-arm64/: Release, cmake/aarch64-linux-gnu.cmake, the emulated tests only
+#   checks   per emulated CPU: ctest (the NEON CPU the emulated suite, the SVE CPUs the SIMD
+#            identity tests), then the demo's frames.csv and a real sequence's frames.jsonl
+#            against the native build's, timing columns aside
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/lib/packages.sh
+need_packages g++-aarch64-linux-gnu qemu-user mmdebstrap
+bash scripts/build.sh # the native build the outputs are compared with
+jobs=$(nproc)
+stage() { echo "== test-arm64 ($((SECONDS / 60)) min $((SECONDS % 60)) s): $*"; }
+
+# The arm64 libraries live in a sysroot: installed beside the amd64 ones (multiarch), apt would
+# remove the native OpenCV, as libopencv-imgcodecs406 depends through libgdal32 on packages that
+# are not Multi-Arch: same (gdal-plugins, libarmadillo11, ...).
+sysroot=${TRAILSWARM_ARM64_SYSROOT:-$HOME/.cache/trailswarm/sysroot-arm64}
+sysroot_packages=(libc6-dev libstdc++-12-dev "${TRAILSWARM_LIBRARY_PACKAGES[@]}")
+if [ "$(cat "$sysroot/.packages" 2>/dev/null)" != "${sysroot_packages[*]}" ]; then
+  echo "test-arm64: unpacking Debian 12 arm64 packages into $sysroot: ${sysroot_packages[*]}" >&2
+  partial=$sysroot.partial
+  rm -rf "$partial"
+  mkdir -p "$(dirname "$sysroot")"
+  mmdebstrap --variant=extract --architectures=arm64 \
+    --include="$(IFS=,; echo "${sysroot_packages[*]}")" bookworm "$partial" \
+    >"$sysroot.log" 2>&1 || {
+    cat "$sysroot.log"
+    exit 1
+  }
+  # The extract variant runs no maintainer scripts: make the links update-alternatives would.
+  for library in blas/libblas.so.3 lapack/liblapack.so.3; do
+    ln -s "$library" "$partial/usr/lib/aarch64-linux-gnu/${library#*/}"
+  done
+  echo "${sysroot_packages[*]}" >"$partial/.packages"
+  rm -rf "$sysroot"
+  mv "$partial" "$sysroot"
+fi
+
+# The test executables run emulated: the kernels', the stages' and the detector's. Left out:
+# test_cli, test_bench, test_eval and test_robustness_inputs start the CLI as a child process,
+# which an emulated program cannot do without binfmt_misc; test_real_data, test_robustness_scenes
+# and test_robustness_soak run for minutes emulated.
+emulated=(test_swarm test_receptive_field test_config test_rng test_conspicuity test_field
+  test_motion test_appearance test_blob test_detector test_simd test_resample test_stream
+  test_allocations)
+stage "cross-building build-arm64"
+cmake -S . -B build-arm64 -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_TOOLCHAIN_FILE=cmake/aarch64-linux-gnu.cmake -DCMAKE_SYSROOT="$sysroot" \
+  -DTRAILSWARM_BUILD_BENCH=OFF >build-arm64.configure.log 2>&1 || {
+  cat build-arm64.configure.log
+  exit 1
+}
+cmake --build build-arm64 --parallel "$jobs" --target trailswarm_cli "${emulated[@]}"
+
+# The emulated suite: those executables' tests (ctest labels them by executable), less the runs
+# of a hundred frames or iterations and more (accuracy, determinism, thread counts, pipelining,
+# steady-state allocations, field convergence), minutes each emulated and independent of the SIMD
+# target: the output comparisons below check whole runs against x86-64 instead.
+suite=(-L "^($(IFS='|'; echo "${emulated[*]}"))\$" -E '^(Stream\.PipelinedResultsEqual|Allocations\.PrepareAndFinish|NeuralField\.(ConstantInputConverges|NegativeRestingLevel)|Detector\.(DemoSuccess|TwoRunsAreIdentical|DifferentSeeds|ResultsDoNotDependOnTheThreadCount|BaseModelNeverLearns|ResetStartsTheSequenceAgain))')
+# The SIMD identity tests: every kernel and the whole detector on every target this CPU has
+# against the scalar target, the Philox kernel against philox4x32, the swarm against the
+# sequential reference.
+identity=(-R '^(Simd|PhiloxBlocks|BufferedRngStream)\.|^Swarm\.BatchOneIsBitIdenticalToReference')
+
+# Emulated CPUs: name, QEMU_CPU, the target Highway dispatches to there, the tests. cortex-a72
+# (Raspberry Pi 4) has NEON only; qemu's max has SVE2, at 512 bits or at the length given (also
+# running the SVE and SVE2 targets at that length in the identity tests).
+cpus=(
+  "neon cortex-a72 NEON suite"
+  "sve2-512 max SVE2 identity"
+  "sve-256 max,sve256=on SVE_256 identity"
+  "sve2-128 max,sve128=on SVE2_128 identity"
+)
+
+# The outputs compared with x86-64's, timing aside: the demo's frames.csv, and frames.jsonl
+# (all values, the homography to 9 digits) of the real ORFD frames when the data are there. The
+# demo's own frames differ in the last bits between the architectures (OpenCV's bicubic resize,
+# docs/platforms.md), so its JSON homographies do too.
+data=${TRAILSWARM_DATA_DIR:-../shared/data}/orfd_sequence
+outputs() { # trailswarm command..., out dir: frames.csv and, for real data, frames.jsonl
+  local out=${*: -1} trailswarm=("${@:1:$#-1}")
+  if ! { "${trailswarm[@]}" demo --frames 60 --no-video --out "$out/demo" && { [ ! -d "$data" ] ||
+    "${trailswarm[@]}" run --input "$data" --no-video --out "$out/orfd" \
+      --jsonl "$out/orfd/frames.jsonl"; }; } >"$out.log" 2>&1; then
+    cat "$out.log"
+    return 1
+  fi
+  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) keep[i] = $i !~ /^ms_/ }
+    { row = ""; for (i = 1; i <= NF; ++i) if (keep[i]) row = row (row == "" ? "" : ",") $i
+      print row }' "$out/demo/frames.csv" >"$out.csv"
+  [ ! -d "$data" ] || sed 's/,"ms":{[^}]*}//' "$out/orfd/frames.jsonl" >"$out.jsonl"
+}
+compare=build-arm64/compare
+rm -rf "$compare"
+mkdir -p "$compare"
+outputs build/trailswarm "$compare/x86-64"
+[ -d "$data" ] || echo "test-arm64: $data is absent: frames.jsonl not compared" >&2
+
+for cpu in "${cpus[@]}"; do
+  read -r name qemu_cpu target tests <<<"$cpu"
+  stage "arm64 $name (qemu-aarch64 -cpu $qemu_cpu, dispatching to $target): the $tests tests"
+  export QEMU_CPU=$qemu_cpu
+  selection=("${identity[@]}")
+  [ "$tests" = suite ] && selection=("${suite[@]}")
+  ctest --test-dir build-arm64 --output-on-failure --parallel "$jobs" "${selection[@]}"
+  # TRAILSWARM_SIMD fails if this CPU lacks the target, so the comparison runs on it.
+  outputs env TRAILSWARM_SIMD="$target" qemu-aarch64 -L "$sysroot" build-arm64/trailswarm \
+    "$compare/$name"
+  for kind in csv jsonl; do
+    [ -f "$compare/x86-64.$kind" ] || continue
+    diff -u "$compare/x86-64.$kind" "$compare/$name.$kind" || {
+      echo "test-arm64: frames.$kind on $name ($target) differs from x86-64's" >&2
+      exit 1
+    }
+  done
+  echo "arm64 $name: frames.csv$([ -d "$data" ] && echo " and frames.jsonl") equal x86-64's"
+done
+stage "done"
