@@ -6,8 +6,8 @@
 #            into $TRAILSWARM_ARM64_SYSROOT (default ~/.cache/trailswarm/sysroot-arm64)
 #   build    build-arm64/: Release, cmake/aarch64-linux-gnu.cmake, the emulated tests only
 #   checks   per emulated CPU: ctest (the NEON CPU the emulated suite, the SVE CPUs the SIMD
-#            identity tests), then the demo's frames.csv and a real sequence's frames.jsonl
-#            against the native build's, timing columns aside
+#            identity tests), then a real sequence's frames.jsonl and (NEON, SVE2) the demo's
+#            frames.csv against the native build's, timing aside
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
@@ -67,14 +67,15 @@ suite=(-L "^($(IFS='|'; echo "${emulated[*]}"))\$" -E '^(Stream\.PipelinedResult
 # sequential reference.
 identity=(-R '^(Simd|PhiloxBlocks|BufferedRngStream)\.|^Swarm\.BatchOneIsBitIdenticalToReference')
 
-# Emulated CPUs: name, QEMU_CPU, the target Highway dispatches to there, the tests. cortex-a72
-# (Raspberry Pi 4) has NEON only; qemu's max has SVE2, at 512 bits or at the length given (also
-# running the SVE and SVE2 targets at that length in the identity tests).
+# Emulated CPUs: name, QEMU_CPU, the target Highway dispatches to there, the tests, the outputs
+# compared. cortex-a72 (Raspberry Pi 4) has NEON only; qemu's max has SVE2, at 512 bits or at
+# the length given (the identity tests also run the SVE and SVE2 targets at that length). The
+# demo (a minute emulated) runs on NEON and SVE2, the real frames on every CPU.
 cpus=(
-  "neon cortex-a72 NEON suite"
-  "sve2-512 max SVE2 identity"
-  "sve-256 max,sve256=on SVE_256 identity"
-  "sve2-128 max,sve128=on SVE2_128 identity"
+  "neon cortex-a72 NEON suite demo,real"
+  "sve2-512 max SVE2 identity demo,real"
+  "sve-256 max,sve256=on SVE_256 identity real"
+  "sve2-128 max,sve128=on SVE2_128 identity real"
 )
 
 # The outputs compared with x86-64's, timing aside: the demo's frames.csv, and frames.jsonl
@@ -82,42 +83,51 @@ cpus=(
 # demo's own frames differ in the last bits between the architectures (OpenCV's bicubic resize,
 # docs/platforms.md), so its JSON homographies do too.
 data=${TRAILSWARM_DATA_DIR:-../shared/data}/orfd_sequence
-outputs() { # trailswarm command..., out dir: frames.csv and, for real data, frames.jsonl
-  local out=${*: -1} trailswarm=("${@:1:$#-1}")
-  if ! { "${trailswarm[@]}" demo --frames 60 --no-video --out "$out/demo" && { [ ! -d "$data" ] ||
-    "${trailswarm[@]}" run --input "$data" --no-video --out "$out/orfd" \
-      --jsonl "$out/orfd/frames.jsonl"; }; } >"$out.log" 2>&1; then
-    cat "$out.log"
-    return 1
+outputs() { # which (demo, real or both), out dir, trailswarm command...
+  local which=$1 out=$2
+  shift 2
+  : >"$out.log"
+  if [[ $which == *demo* ]]; then
+    "$@" demo --frames 60 --no-video --out "$out/demo" >>"$out.log" 2>&1 || {
+      cat "$out.log"
+      return 1
+    }
+    awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) keep[i] = $i !~ /^ms_/ }
+      { row = ""; for (i = 1; i <= NF; ++i) if (keep[i]) row = row (row == "" ? "" : ",") $i
+        print row }' "$out/demo/frames.csv" >"$out.csv"
   fi
-  awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) keep[i] = $i !~ /^ms_/ }
-    { row = ""; for (i = 1; i <= NF; ++i) if (keep[i]) row = row (row == "" ? "" : ",") $i
-      print row }' "$out/demo/frames.csv" >"$out.csv"
-  [ ! -d "$data" ] || sed 's/,"ms":{[^}]*}//' "$out/orfd/frames.jsonl" >"$out.jsonl"
+  if [[ $which == *real* && -d $data ]]; then
+    "$@" run --input "$data" --no-video --out "$out/real" --jsonl "$out/real/frames.jsonl" \
+      >>"$out.log" 2>&1 || {
+      cat "$out.log"
+      return 1
+    }
+    sed 's/,"ms":{[^}]*}//' "$out/real/frames.jsonl" >"$out.jsonl"
+  fi
 }
 compare=build-arm64/compare
 rm -rf "$compare"
 mkdir -p "$compare"
-outputs build/trailswarm "$compare/x86-64"
-[ -d "$data" ] || echo "test-arm64: $data is absent: frames.jsonl not compared" >&2
+outputs demo,real "$compare/x86-64" build/trailswarm
+[ -d "$data" ] || echo "test-arm64: $data is absent: no real frames compared" >&2
 
 for cpu in "${cpus[@]}"; do
-  read -r name qemu_cpu target tests <<<"$cpu"
+  read -r name qemu_cpu target tests which <<<"$cpu"
   stage "arm64 $name (qemu-aarch64 -cpu $qemu_cpu, dispatching to $target): the $tests tests"
   export QEMU_CPU=$qemu_cpu
   selection=("${identity[@]}")
   [ "$tests" = suite ] && selection=("${suite[@]}")
   ctest --test-dir build-arm64 --output-on-failure --parallel "$jobs" "${selection[@]}"
   # TRAILSWARM_SIMD fails if this CPU lacks the target, so the comparison runs on it.
-  outputs env TRAILSWARM_SIMD="$target" qemu-aarch64 -L "$sysroot" build-arm64/trailswarm \
-    "$compare/$name"
-  for kind in csv jsonl; do
-    [ -f "$compare/x86-64.$kind" ] || continue
-    diff -u "$compare/x86-64.$kind" "$compare/$name.$kind" || {
-      echo "test-arm64: frames.$kind on $name ($target) differs from x86-64's" >&2
+  outputs "$which" "$compare/$name" env TRAILSWARM_SIMD="$target" qemu-aarch64 -L "$sysroot" \
+    build-arm64/trailswarm
+  for file in frames.csv frames.jsonl; do
+    [ -f "$compare/$name.${file#*.}" ] || continue
+    diff -u "$compare/x86-64.${file#*.}" "$compare/$name.${file#*.}" || {
+      echo "test-arm64: $file on $name ($target) differs from x86-64's" >&2
       exit 1
     }
+    echo "arm64 $name: $file equals x86-64's"
   done
-  echo "arm64 $name: frames.csv$([ -d "$data" ] && echo " and frames.jsonl") equal x86-64's"
 done
 stage "done"
