@@ -11,20 +11,7 @@ cd "$(dirname "$0")/.."
 stage=${1:?usage: robustness.sh asan|tsan|fuzz}
 jobs=$(nproc)
 
-# Debian packages only CI's sanitizer stages need (the build itself needs scripts/install-deps.sh).
-need_packages() {
-  local missing=()
-  for p in "$@"; do
-    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-  done
-  [ ${#missing[@]} -eq 0 ] && return 0
-  echo "robustness: installing ${missing[*]}" >&2
-  local sudo_cmd=()
-  [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends \
-    "${missing[@]}" >/dev/null
-}
+source scripts/lib/packages.sh  # need_packages
 
 # The test executables listed in tests/CMakeLists.txt (so new test files are picked up).
 test_targets() {
@@ -104,7 +91,7 @@ case $stage in
     ;;
   fuzz)
     echo "== libFuzzer + ASan + UBSan: ${FUZZ_SECONDS:-60} s per target (build-fuzz)"
-    need_packages clang-14 libclang-rt-14-dev
+    need_packages robustness clang-14 libclang-rt-14-dev  # only this stage needs them
     cmake -S fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 >build-fuzz.configure.log \
       2>&1 || {
       cat build-fuzz.configure.log
