@@ -5,7 +5,7 @@
 set -euo pipefail
 source "$(dirname "$0")/lib/packages.sh"
 packages=(
-  build-essential cmake ninja-build pkg-config clang-format
+  build-essential cmake ninja-build pkg-config
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libopencv-video-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-contrib-dev
   libeigen3-dev libtbb-dev libhwy-dev libbenchmark-dev libgtest-dev
