@@ -1,0 +1,140 @@
+#!/usr/bin/env bash
+# CI stage "bare root": the README's two commands, exactly, as root in a bare Debian 12 root made
+# by `mmdebstrap --variant=apt bookworm` (apt, dpkg and Debian's essential packages: no compiler,
+# no git, no sudo, no python3), on a clean copy of the commit under test (`git archive`), with the
+# real data bind-mounted read-only at ../shared/data beside the checkout. Whatever the build or
+# the tests need beyond that root must come from scripts/install-deps.sh, so a package missing
+# from its list fails this stage even when the CI machine happens to have it.
+#
+# Cache (${XDG_CACHE_HOME:-$HOME/.cache}/trailswarm-ci, or $TRAILSWARM_CI_CACHE):
+#   bookworm-apt.tar  the bare mmdebstrap root, remade when older than BARE_ROOT_MAX_AGE_DAYS (7)
+#   apt-archives/     downloaded .deb files, bind-mounted at the root's /var/cache/apt/archives
+# Neither can hide a missing package. The tarball is mmdebstrap's output and nothing else: no
+# project package is ever installed into it (each run unpacks it into a new scratch folder and
+# throws that away). The .deb files are only a download cache: dpkg knows nothing of them, apt
+# installs one only when install-deps.sh asks for it or for something that depends on it, and
+# install-deps.sh decides what to ask for from the root's dpkg database, which starts bare every
+# run. So every package is still *installed* from scratch each run; it is just not re-downloaded.
+#
+# Mounts (/proc, /sys, /dev, the data, the apt cache) are made inside a private mount and PID
+# namespace (unshare), so they exist only for the processes of this stage and vanish with them:
+# a failure, Ctrl-C or kill cannot leave a mounted /proc or data folder behind on the host, and
+# no process from the root outlives the stage. The EXIT trap removes the scratch root.
+#
+# Usage: bash .ci/bare-root.sh   (root; BARE_ROOT_REV=<commit> to test another commit than HEAD)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+repo=$PWD
+source scripts/lib/packages.sh
+
+say() { echo "bare-root: $*" >&2; }
+[ "$(id -u)" -eq 0 ] || { say "needs root (mmdebstrap, mount, chroot)"; exit 1; }
+need_packages bare-root mmdebstrap
+
+rev=${BARE_ROOT_REV:-HEAD}
+commit=$(git rev-parse --verify "$rev^{commit}")
+cache=${TRAILSWARM_CI_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/trailswarm-ci}
+tarball=$cache/bookworm-apt.tar
+archives=$cache/apt-archives
+data=${TRAILSWARM_DATA_DIR:-$repo/../shared/data}
+mkdir -p "$cache" "$archives"
+
+# The bare root, made once a week (under a lock, so two CI runs on one machine do not both make it).
+(
+  flock 9
+  if [ ! -s "$tarball" ] || [ -n "$(find "$tarball" -mtime +"${BARE_ROOT_MAX_AGE_DAYS:-7}")" ]; then
+    say "making the bare root: mmdebstrap --variant=apt bookworm ($tarball)"
+    rm -f "$cache/bookworm-apt.partial.tar"
+    mmdebstrap --quiet --variant=apt --format=tar bookworm "$cache/bookworm-apt.partial.tar" || {
+      say "mmdebstrap failed"
+      exit 1
+    }
+    mv "$cache/bookworm-apt.partial.tar" "$tarball"
+  fi
+) 9>"$cache/lock"
+
+work=$(mktemp -d "$cache/run.XXXXXX")
+root=$work/root
+child=
+cleanup() {
+  # Stop the stage if it still runs (Ctrl-C, SIGTERM): killing unshare kills the namespace's first
+  # process (--kill-child), and with it every process in the namespace and its mounts.
+  if [ -n "$child" ] && kill -0 "$child" 2>/dev/null; then
+    kill -KILL "$child" 2>/dev/null || true
+    wait "$child" 2>/dev/null || true
+  fi
+  # On the host nothing may be mounted under the scratch root. Should something be, leave it (and
+  # say so) rather than remove files through a mount.
+  if findmnt -rn -o TARGET | grep -qF "$work"; then
+    say "something is still mounted under $work; not removing it"
+  else
+    rm -rf "$work"
+  fi
+}
+trap cleanup EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+mkdir -p "$root"
+tar -xf "$tarball" -C "$root" --numeric-owner
+cp -L /etc/resolv.conf "$root/etc/resolv.conf"  # the machine's network setting, not a package
+mkdir -p "$root/work/trailswarm" "$root/work/shared/data"
+git archive --format=tar "$commit" | tar -x -C "$root/work/trailswarm"
+if [ "$rev" = HEAD ] && [ -n "$(git status --porcelain --untracked-files=no)" ]; then
+  say "testing commit ${commit:0:12}; uncommitted changes in the checkout are not part of the test"
+fi
+if [ -d "$data" ]; then
+  data=$(cd "$data" && pwd)
+else
+  say "no real data at $data: the real-data tests will skip (set TRAILSWARM_DATA_DIR)"
+  data=
+fi
+
+say "commit ${commit:0:12} in a bare Debian 12 root ($root)"
+# In the new namespaces: mount, then each README command, then check the demo's video. unshare
+# runs in the background so that the INT and TERM traps run at once, not when it has finished.
+# shellcheck disable=SC2016  # the script in quotes expands its own variables
+nice unshare --mount --propagation private --pid --fork --kill-child -- \
+  bash -euo pipefail -c '
+    root=$1 archives=$2 data=$3
+    mount -t proc proc "$root/proc"
+    mount --rbind /sys "$root/sys"
+    mount --rbind /dev "$root/dev"
+    mount --bind "$archives" "$root/var/cache/apt/archives"
+    if [ -n "$data" ]; then
+      mount --bind "$data" "$root/work/shared/data"
+      mount -o remount,bind,ro "$root/work/shared/data"
+      if [ -w "$root/work/shared/data" ]; then echo "bare-root: data mount is writable" >&2; exit 1; fi
+    fi
+    for cmd in "bash scripts/demo.sh" "bash scripts/test.sh"; do
+      echo "== bare-root: $cmd" >&2
+      t=$SECONDS
+      chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+        /bin/bash -c "cd /work/trailswarm && $cmd" || {
+        echo "bare-root: FAILED in the bare Debian 12 root: \`$cmd\` (exit $?). A package missing" \
+          "from scripts/install-deps.sh, or a script or test assuming something the machine" \
+          "does not have, is the likely cause; see the messages above." >&2
+        exit 1
+      }
+      echo "== bare-root: $cmd passed ($((SECONDS - t)) s)" >&2
+    done
+    # The demo video must be a real MP4 (OpenCV videoio with FFmpeg from the packages; the demo
+    # fails if the writer cannot open, CliTest.DemoWritesCsvVideoAndReportsSuccess decodes it).
+    video=$root/work/trailswarm/out/demo/overlay.mp4
+    if [ "$(head -c 8 "$video" 2>/dev/null | tail -c 4)" != ftyp ] || [ "$(stat -c %s "$video")" -lt 100000 ]; then
+      echo "bare-root: out/demo/overlay.mp4 is missing or not an MP4 file" >&2
+      exit 1
+    fi
+    echo "== bare-root: out/demo/overlay.mp4: MP4, $(stat -c %s "$video") bytes" >&2
+    # Drop .deb files that the archive no longer offers (older versions), so the cache stays small.
+    chroot "$root" apt-get autoclean -qq
+  ' bare-root "$root" "$archives" "$data" &
+child=$!
+status=0
+wait "$child" || status=$?
+child=
+if [ "$status" -ne 0 ]; then
+  say "failed after $((SECONDS / 60)) min $((SECONDS % 60)) s"
+  exit "$status"
+fi
+say "the README's two commands passed in a bare Debian 12 root ($((SECONDS / 60)) min $((SECONDS % 60)) s)"
