@@ -72,8 +72,8 @@ cleanup() {
   fi
 }
 trap cleanup EXIT
-trap 'exit 130' INT
-trap 'exit 143' TERM
+trap 'say "interrupted"; exit 130' INT
+trap 'say "terminated"; exit 143' TERM
 
 mkdir -p "$root"
 tar -xf "$tarball" -C "$root" --numeric-owner
