@@ -97,6 +97,7 @@ say "commit ${commit:0:12} in a bare Debian 12 root ($root)"
 nice unshare --mount --propagation private --pid --fork --kill-child -- \
   bash -euo pipefail -c '
     root=$1 archives=$2 data=$3
+    fail() { echo "bare-root: FAILED in the bare Debian 12 root: $*" >&2; exit 1; }
     mount -t proc proc "$root/proc"
     mount --rbind /sys "$root/sys"
     mount --rbind /dev "$root/dev"
@@ -104,26 +105,36 @@ nice unshare --mount --propagation private --pid --fork --kill-child -- \
     if [ -n "$data" ]; then
       mount --bind "$data" "$root/work/shared/data"
       mount -o remount,bind,ro "$root/work/shared/data"
-      if [ -w "$root/work/shared/data" ]; then echo "bare-root: data mount is writable" >&2; exit 1; fi
+      [ ! -w "$root/work/shared/data" ] || fail "the data mount is writable"
     fi
     for cmd in "bash scripts/demo.sh" "bash scripts/test.sh"; do
       echo "== bare-root: $cmd" >&2
       t=$SECONDS
       chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-        /bin/bash -c "cd /work/trailswarm && $cmd" || {
-        echo "bare-root: FAILED in the bare Debian 12 root: \`$cmd\` (exit $?). A package missing" \
-          "from scripts/install-deps.sh, or a script or test assuming something the machine" \
-          "does not have, is the likely cause; see the messages above." >&2
-        exit 1
-      }
+        /bin/bash -c "cd /work/trailswarm && $cmd" 2>&1 | tee "$root/work/last.log" ||
+        fail "\`$cmd\` (exit $?). A package missing from scripts/install-deps.sh, or a script or" \
+          "test assuming something the machine does not have, is the likely cause; see above."
       echo "== bare-root: $cmd passed ($((SECONDS - t)) s)" >&2
     done
+    # Two ways a missing package passes quietly: CMake skips the Python bindings without
+    # python3-numpy, python3-dev or pybind11-dev, and a test skips (GTEST_SKIP) what it cannot run.
+    # So their test must have passed and, with the real data mounted (the only skips outside
+    # sanitizer builds are real-data tests without the data), no test may skip.
+    log=$root/work/last.log
+    grep -qE "Test +#[0-9]+: python_bindings \.+ +Passed" "$log" ||
+      fail "the Python bindings were not built and tested (CMake skips them when python3-dev," \
+        "python3-numpy or pybind11-dev is missing)"
+    skipped=$(sed -n "/The following tests did not run:/,\$p" "$log" | grep -c "(Skipped)" || true)
+    if [ -n "$data" ] && [ "$skipped" -gt 0 ]; then
+      fail "$skipped tests skipped although the real data are mounted (listed above)"
+    fi
+    echo "== bare-root: $(grep -E "tests passed, [0-9]+ tests failed out of" "$log" | tail -1)," \
+      "$skipped skipped" >&2
     # The demo video must be a real MP4 (OpenCV videoio with FFmpeg from the packages; the demo
     # fails if the writer cannot open, CliTest.DemoWritesCsvVideoAndReportsSuccess decodes it).
     video=$root/work/trailswarm/out/demo/overlay.mp4
     if [ "$(head -c 8 "$video" 2>/dev/null | tail -c 4)" != ftyp ] || [ "$(stat -c %s "$video")" -lt 100000 ]; then
-      echo "bare-root: out/demo/overlay.mp4 is missing or not an MP4 file" >&2
-      exit 1
+      fail "out/demo/overlay.mp4 is missing or not an MP4 file"
     fi
     echo "== bare-root: out/demo/overlay.mp4: MP4, $(stat -c %s "$video") bytes" >&2
     # Drop .deb files that the archive no longer offers (older versions), so the cache stays small.
