@@ -19,7 +19,8 @@
 # Mounts (/proc, /sys, /dev, the data, the apt cache) are made inside a private mount and PID
 # namespace (unshare), so they exist only for the processes of this stage and vanish with them:
 # a failure, Ctrl-C or kill cannot leave a mounted /proc or data folder behind on the host, and
-# no process from the root outlives the stage. The EXIT trap removes the scratch root.
+# no process from the root outlives the stage (not even a kill -9 of this script). The EXIT trap
+# removes the scratch root.
 #
 # Usage: bash .ci/bare-root.sh   (root; BARE_ROOT_REV=<commit> to test another commit than HEAD)
 set -euo pipefail
@@ -53,6 +54,9 @@ mkdir -p "$cache" "$archives"
   fi
 ) 9>"$cache/lock"
 
+# Scratch roots of runs killed with SIGKILL (which no trap sees), a day old. Their mounts were
+# only ever in their own namespace, so this removes files only.
+find "$cache" -maxdepth 1 -name 'run.*' -mmin +1440 -exec rm -rf {} +
 work=$(mktemp -d "$cache/run.XXXXXX")
 root=$work/root
 child=
@@ -92,9 +96,10 @@ fi
 
 say "commit ${commit:0:12} in a bare Debian 12 root ($root)"
 # In the new namespaces: mount, then each README command, then check the demo's video. unshare
-# runs in the background so that the INT and TERM traps run at once, not when it has finished.
+# runs in the background so that the INT and TERM traps run at once, not when it has finished,
+# and gets SIGKILL should this script die without its traps (setpriv --pdeathsig).
 # shellcheck disable=SC2016  # the script in quotes expands its own variables
-nice unshare --mount --propagation private --pid --fork --kill-child -- \
+setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --fork --kill-child -- \
   bash -euo pipefail -c '
     root=$1 archives=$2 data=$3
     fail() { echo "bare-root: FAILED in the bare Debian 12 root: $*" >&2; exit 1; }
