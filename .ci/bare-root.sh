@@ -10,8 +10,8 @@
 #   bookworm-apt.tar  the bare mmdebstrap root, remade when older than BARE_ROOT_MAX_AGE_DAYS (7)
 #   apt-archives/     downloaded .deb files, bind-mounted at the root's /var/cache/apt/archives
 # Neither can hide a missing package. The tarball is mmdebstrap's output and nothing else: no
-# project package is ever installed into it (each run unpacks it into a new scratch folder and
-# throws that away). The .deb files are only a download cache: dpkg knows nothing of them, apt
+# project package is ever installed into it (each run unpacks it into a new tmpfs and throws that
+# away). The .deb files are only a download cache: dpkg knows nothing of them, apt
 # installs one only when install-deps.sh asks for it or for something that depends on it, and
 # install-deps.sh decides what to ask for from the root's dpkg database, which starts bare every
 # run. So every package is still *installed* from scratch each run; it is just not re-downloaded.
@@ -19,8 +19,8 @@
 # Mounts (/proc, /sys, /dev, the data, the apt cache) are made inside a private mount and PID
 # namespace (unshare), so they exist only for the processes of this stage and vanish with them:
 # a failure, Ctrl-C or kill cannot leave a mounted /proc or data folder behind on the host, and
-# no process from the root outlives the stage (not even a kill -9 of this script). The EXIT trap
-# removes the scratch root.
+# no process from the root outlives the stage (not even a kill -9 of this script). The root itself
+# is a tmpfs mounted in that namespace, so it is gone with it too.
 #
 # Usage: bash .ci/bare-root.sh   (root; BARE_ROOT_REV=<commit> to test another commit than HEAD)
 set -euo pipefail
@@ -54,21 +54,17 @@ mkdir -p "$cache" "$archives"
   fi
 ) 9>"$cache/lock"
 
-# Scratch roots of runs killed with SIGKILL (which no trap sees), a day old. Their mounts were
-# only ever in their own namespace, so this removes files only.
-find "$cache" -maxdepth 1 -name 'run.*' -mmin +1440 -exec rm -rf {} +
-work=$(mktemp -d "$cache/run.XXXXXX")
-root=$work/root
+work=$(mktemp -d "${TMPDIR:-/tmp}/trailswarm-bare-root.XXXXXX")
 child=
 cleanup() {
   # Stop the stage if it still runs (Ctrl-C, SIGTERM): killing unshare kills the namespace's first
-  # process (--kill-child), and with it every process in the namespace and its mounts.
+  # process (--kill-child), and with it every process in the namespace, its mounts and the root.
   if [ -n "$child" ] && kill -0 "$child" 2>/dev/null; then
     kill -KILL "$child" 2>/dev/null || true
     wait "$child" 2>/dev/null || true
   fi
-  # On the host nothing may be mounted under the scratch root. Should something be, leave it (and
-  # say so) rather than remove files through a mount.
+  # Only the namespace ever mounts anything under $work; should the host see a mount there all
+  # the same, leave it (and say so) rather than remove files through it.
   if findmnt -rn -o TARGET | grep -qF "$work"; then
     say "something is still mounted under $work; not removing it"
   else
@@ -79,11 +75,7 @@ trap cleanup EXIT
 trap 'say "interrupted"; exit 130' INT
 trap 'say "terminated"; exit 143' TERM
 
-mkdir -p "$root"
-tar -xf "$tarball" -C "$root" --numeric-owner
-cp -L /etc/resolv.conf "$root/etc/resolv.conf"  # the machine's network setting, not a package
-mkdir -p "$root/work/trailswarm" "$root/work/shared/data"
-git archive --format=tar "$commit" | tar -x -C "$root/work/trailswarm"
+git archive --format=tar -o "$work/src.tar" "$commit"
 if [ "$rev" = HEAD ] && [ -n "$(git status --porcelain --untracked-files=no)" ]; then
   say "testing commit ${commit:0:12}; uncommitted changes in the checkout are not part of the test"
 fi
@@ -93,16 +85,24 @@ else
   say "no real data at $data: the real-data tests will skip (set TRAILSWARM_DATA_DIR)"
   data=
 fi
+mkdir "$work/root"
 
-say "commit ${commit:0:12} in a bare Debian 12 root ($root)"
-# In the new namespaces: mount, then each README command, then check the demo's video. unshare
+say "commit ${commit:0:12} in a bare Debian 12 root"
+# In the new namespaces: the root on a tmpfs (about 2 GB used; gone with the namespace, and no
+# disk writes to wait for: dpkg syncs every file it unpacks), then the mounts, then each README
+# command, then the checks. unshare
 # runs in the background so that the INT and TERM traps run at once, not when it has finished,
 # and gets SIGKILL should this script die without its traps (setpriv --pdeathsig).
 # shellcheck disable=SC2016  # the script in quotes expands its own variables
 setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --fork --kill-child -- \
   bash -euo pipefail -c '
-    root=$1 archives=$2 data=$3
+    root=$1 tarball=$2 src=$3 archives=$4 data=$5
     fail() { echo "bare-root: FAILED in the bare Debian 12 root: $*" >&2; exit 1; }
+    mount -t tmpfs -o size=8g,mode=0755 bare-root "$root"
+    tar -xf "$tarball" -C "$root" --numeric-owner
+    cp -L /etc/resolv.conf "$root/etc/resolv.conf"  # the network setting of this machine, not a package
+    mkdir -p "$root/work/trailswarm" "$root/work/shared/data"
+    tar -xf "$src" -C "$root/work/trailswarm"
     mount -t proc proc "$root/proc"
     mount --rbind /sys "$root/sys"
     mount --rbind /dev "$root/dev"
@@ -144,7 +144,7 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
     echo "== bare-root: out/demo/overlay.mp4: MP4, $(stat -c %s "$video") bytes" >&2
     # Drop .deb files that the archive no longer offers (older versions), so the cache stays small.
     chroot "$root" apt-get autoclean -qq
-  ' bare-root "$root" "$archives" "$data" &
+  ' bare-root "$work/root" "$tarball" "$work/src.tar" "$archives" "$data" &
 child=$!
 status=0
 wait "$child" || status=$?
