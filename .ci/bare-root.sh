@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# CI stage "bare root": the README's two commands, exactly, as root in a bare Debian 12 root made
-# by `mmdebstrap --variant=apt bookworm` (apt, dpkg and Debian's essential packages: no compiler,
-# no git, no sudo, no python3), on a clean copy of the commit under test (`git archive`), with the
-# real data bind-mounted read-only at ../shared/data beside the checkout. Whatever the build or
+# CI stage "bare root": the README's two commands (its Quick start block: `bash scripts/demo.sh`
+# then `bash scripts/test.sh`), exactly, as root in a bare Debian 12 root made by `mmdebstrap
+# --variant=apt bookworm` (apt, dpkg and Debian's essential packages: no compiler, no git, no
+# sudo, no python3), on a clean copy of the commit under test (`git archive`), with the real data
+# bind-mounted read-only at ../shared/data beside the checkout. Whatever the build or
 # the tests need beyond that root must come from scripts/install-deps.sh, so a package missing
 # from its list fails this stage even when the CI machine happens to have it.
 #
@@ -76,6 +77,11 @@ trap 'say "interrupted"; exit 130' INT
 trap 'say "terminated"; exit 143' TERM
 
 git archive --format=tar -o "$work/src.tar" "$commit"
+# The commands: the README's quick-start block, as the commit under test has it.
+mapfile -t commands < <(git show "$commit:README.md" |
+  awk '/^## Quick start/ { q = 1 } q && /^```sh/ { b = 1; next } b && /^```/ { exit } b' |
+  sed -E 's/[[:space:]]+#.*$//; /^[[:space:]]*$/d')
+[ ${#commands[@]} -gt 0 ] || { say "no commands found in the README's Quick start block"; exit 1; }
 if [ "$rev" = HEAD ] && [ -n "$(git status --porcelain --untracked-files=no)" ]; then
   say "testing commit ${commit:0:12}; uncommitted changes in the checkout are not part of the test"
 fi
@@ -90,13 +96,14 @@ mkdir "$work/root"
 say "commit ${commit:0:12} in a bare Debian 12 root"
 # In the new namespaces: the root on a tmpfs (about 2 GB used; gone with the namespace, and no
 # disk writes to wait for: dpkg syncs every file it unpacks), then the mounts, then each README
-# command, then the checks. unshare
-# runs in the background so that the INT and TERM traps run at once, not when it has finished,
-# and gets SIGKILL should this script die without its traps (setpriv --pdeathsig).
+# command, then the checks. unshare runs in the background so that the INT and TERM traps run at
+# once, not when it has finished, and gets SIGKILL should this script die without its traps
+# (setpriv --pdeathsig).
 # shellcheck disable=SC2016  # the script in quotes expands its own variables
 setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --fork --kill-child -- \
   bash -euo pipefail -c '
     root=$1 tarball=$2 src=$3 archives=$4 data=$5
+    shift 5
     fail() { echo "bare-root: FAILED in the bare Debian 12 root: $*" >&2; exit 1; }
     mount -t tmpfs -o size=8g,mode=0755 bare-root "$root"
     tar -xf "$tarball" -C "$root" --numeric-owner
@@ -112,7 +119,7 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
       mount -o remount,bind,ro "$root/work/shared/data"
       [ ! -w "$root/work/shared/data" ] || fail "the data mount is writable"
     fi
-    for cmd in "bash scripts/demo.sh" "bash scripts/test.sh"; do
+    for cmd in "$@"; do
       echo "== bare-root: $cmd" >&2
       t=$SECONDS
       chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
@@ -123,8 +130,9 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
     done
     # Two ways a missing package passes quietly: CMake skips the Python bindings without
     # python3-numpy, python3-dev or pybind11-dev, and a test skips (GTEST_SKIP) what it cannot run.
-    # So their test must have passed and, with the real data mounted (the only skips outside
-    # sanitizer builds are real-data tests without the data), no test may skip.
+    # So their test must have passed in the last command (the test suite) and, with the real data
+    # mounted (the only skips outside sanitizer builds are real-data tests without the data), no
+    # test may skip.
     log=$root/work/last.log
     grep -qE "Test +#[0-9]+: python_bindings \.+ +Passed" "$log" ||
       fail "the Python bindings were not built and tested (CMake skips them when python3-dev," \
@@ -144,7 +152,7 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
     echo "== bare-root: out/demo/overlay.mp4: MP4, $(stat -c %s "$video") bytes" >&2
     # Drop .deb files that the archive no longer offers (older versions), so the cache stays small.
     chroot "$root" apt-get autoclean -qq
-  ' bare-root "$work/root" "$tarball" "$work/src.tar" "$archives" "$data" &
+  ' bare-root "$work/root" "$tarball" "$work/src.tar" "$archives" "$data" "${commands[@]}" &
 child=$!
 status=0
 wait "$child" || status=$?
