@@ -93,7 +93,7 @@ case $stage in
     ;;
   fuzz)
     echo "== libFuzzer + ASan + UBSan: ${FUZZ_SECONDS:-60} s per target (build-fuzz)"
-    need_packages clang-14 libclang-rt-14-dev
+    need_packages clang-14 libclang-rt-14-dev  # only this stage needs them
     cmake -S fuzz -B build-fuzz -G Ninja -DCMAKE_CXX_COMPILER=clang++-14 >build-fuzz.configure.log \
       2>&1 || {
       cat build-fuzz.configure.log

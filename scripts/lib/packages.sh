@@ -14,15 +14,23 @@ TRAILSWARM_LIBRARY_PACKAGES=(
 # need_packages PACKAGE...: installs those not yet installed with apt-get (via sudo when not
 # root), saying which on stderr; prints nothing and changes nothing when all are present.
 need_packages() {
-  local missing=() package
+  local missing=() package label
+  label=$(basename "$0" .sh)
   for package in "$@"; do
     dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" ||
       missing+=("$package")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
-  echo "$(basename "$0" .sh): installing ${missing[*]}" >&2
+  echo "$label: installing ${missing[*]}" >&2
+  # env after sudo: sudo's env_reset would drop an exported DEBIAN_FRONTEND
   local apt=(env DEBIAN_FRONTEND=noninteractive apt-get -qq -o DPkg::Lock::Timeout=600)
-  [ "$(id -u)" -ne 0 ] && apt=(sudo "${apt[@]}")
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || {
+      echo "$label: not root and sudo is not installed; as root run: apt-get install ${missing[*]}" >&2
+      return 1
+    }
+    apt=(sudo "${apt[@]}")
+  fi
   "${apt[@]}" update
   "${apt[@]}" install -y --no-install-recommends "${missing[@]}" >/dev/null
 }
