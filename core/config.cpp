@@ -338,6 +338,15 @@ const std::vector<Row>& rows() {
         {{FieldInput::kRaw, "raw"}, {FieldInput::kMaxNormalised, "max-normalised"}}, kProposed,
         "raw: the field is driven by g S; max-normalised: by g S / max(S) (0 on featureless "
         "frames)"));
+    t.push_back(enumeration<FieldEvidence>(
+        "field.evidence", TS_FIELD(field.evidence),
+        {{FieldEvidence::kNone, "none"}, {FieldEvidence::kAppearance, "appearance"}}, kProposed,
+        "max-normalised input scaled by nothing, or by the frame's trail evidence: the contrast of "
+        "B on the pixels the p-ants marked against the whole frame (adaptive model)"));
+    t.push_back(number<float>("field.evidence_floor", TS_FIELD(field.evidence_floor), 0.0f, 1.0f,
+                              kProposed, "evidence at and below which the field gets no input"));
+    t.push_back(number<float>("field.evidence_full", TS_FIELD(field.evidence_full), 0.0f, 1.0f,
+                              kProposed, "evidence from which the field gets its whole input"));
     t.push_back(number<float>("field.input_blur", TS_FIELD(field.input_blur), 0.0f, 0.5f, kProposed,
                               "sigma of a Gaussian blur of S before it drives the field, fraction "
                               "of w (0: none)"));

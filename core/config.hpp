@@ -40,6 +40,9 @@ enum class CentreBoundary { kDrop, kContrast, kAppearance };
 // The field's input: S as it is, or S divided by its maximum (a gain that adapts to how much
 // pheromone the swarm laid this frame).
 enum class FieldInput { kRaw, kMaxNormalised };
+// What scales the normalised input: nothing, or the frame's trail evidence, how much more
+// trail-coloured (B) the pixels the p-ants marked are than the frame as a whole (adaptive model).
+enum class FieldEvidence { kNone, kAppearance };
 
 struct FrameConfig {
   int processing_width = 640;
@@ -109,6 +112,8 @@ struct FieldConfig {
   float coupling = 1.0f;
   float input_gain = 2.5f;
   FieldInput input = FieldInput::kMaxNormalised;
+  FieldEvidence evidence = FieldEvidence::kNone;
+  float evidence_floor = 0.1f, evidence_full = 0.3f;  // evidence mapped to the input weight 0..1
   float input_blur = 0.0f;  // sigma of a Gaussian blur of S before it drives the field, / w
   float resting_level = -0.3f;
   float dt_over_tau = 0.15f;

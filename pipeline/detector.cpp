@@ -207,7 +207,8 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   // E: the dynamic neural field integrates S.
   {
     const StageScope stage("E field", r.times.field, trace_, frame_index_);
-    field_.update(saliency_, has_evidence());
+    evidence_ = trail_evidence();
+    field_.update(saliency_, field_input_weight());
     field_.activation(field_activation_);
   }
 
@@ -240,7 +241,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
     r.region_area_input_px = r.region_area_map_px * sx * sy;
     r.heading_deg = centreline_heading_deg(r.region_map, 0, sx, sy);
     scale_mask_nearest(r.region_map, r.region_input, input);
-    r.confidence = blob.found ? r.max_activation : 0.0f;  // placeholder: see issue 12
+    r.confidence = blob.found ? evidence_ : 0.0f;
   }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
@@ -262,11 +263,29 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   return r;
 }
 
-bool Detector::has_evidence() const {
+float Detector::field_input_weight() const {
+  // A featureless frame (both conspicuity maps zero) carries no evidence at all.
   double intensity_peak = 0, colour_peak = 0;
   cv::minMaxLoc(last_conspicuity_[0], nullptr, &intensity_peak);
   cv::minMaxLoc(last_conspicuity_[1], nullptr, &colour_peak);
-  return intensity_peak > 0 || colour_peak > 0;
+  if (intensity_peak <= 0 && colour_peak <= 0) return 0;
+  if (config_.field.evidence == FieldEvidence::kNone) return 1;
+  const float floor = config_.field.evidence_floor, full = config_.field.evidence_full;
+  return std::clamp((evidence_ - floor) / std::max(full - floor, 1e-6f), 0.0f, 1.0f);
+}
+
+float Detector::trail_evidence() const {
+  if (!config_.adaptive() || appearance_.empty()) return 1;
+  // The S-weighted mean of B against B's frame mean, as a share of what is left above it: 1 when
+  // the pheromone lies on the most trail-coloured pixels only, 0 when it is no more trail-coloured
+  // than the frame (a view without the trail it learned, or one colour everywhere).
+  const double marked = cv::sum(saliency_)[0];
+  if (marked <= 0) return 0;
+  const double on_marked = saliency_.dot(backprojection_) / marked;
+  const double overall = cv::mean(backprojection_)[0];
+  return overall < 1
+             ? static_cast<float>(std::clamp((on_marked - overall) / (1 - overall), 0.0, 1.0))
+             : 0.0f;
 }
 
 DebugMaps Detector::debug_maps() const {

@@ -85,7 +85,11 @@ class Detector {
   const AppearanceModel& appearance() const { return appearance_; }
 
  private:
-  bool has_evidence() const;  // the frame has structure: a conspicuity map is not all zero
+  // How much this frame's pheromone lies on trail colours, in [0, 1]: 1 without a model.
+  float trail_evidence() const;
+  // The weight of the field's normalised input: 0 on a featureless frame, else 1 or (with
+  // field.evidence) the evidence mapped from [evidence_floor, evidence_full] to [0, 1].
+  float field_input_weight() const;
   // The input frame at processing size (area when shrinking, bilinear when growing, per axis).
   void to_processing_size(const cv::Mat& bgr, cv::Mat& processing);
 
@@ -97,7 +101,8 @@ class Detector {
   Swarm swarm_;
   NeuralField field_;
   BlobExtractor blobs_;
-  int frame_index_ = 0;      // frames finished since reset
+  int frame_index_ = 0;  // frames finished since reset
+  float evidence_ = 0;
   int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
   Trace* trace_ = nullptr;
 

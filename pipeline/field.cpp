@@ -58,7 +58,7 @@ void NeuralField::warp(const cv::Matx33d& h) {
   cv::swap(u_, warped_);
 }
 
-void NeuralField::update(const cv::Mat& saliency, bool evidence) {
+void NeuralField::update(const cv::Mat& saliency, float evidence) {
   const cv::Mat* input = &saliency;
   if (!input_taps_.empty()) {
     kernels::separable_convolve(view(saliency), input_taps_, scratch_, span(input_));
@@ -67,7 +67,7 @@ void NeuralField::update(const cv::Mat& saliency, bool evidence) {
   if (params_.input == FieldInput::kMaxNormalised) {
     double peak = 0;
     cv::minMaxLoc(*input, nullptr, &peak);
-    kernels::scale(view(*input), evidence && peak > 0 ? static_cast<float>(1 / peak) : 0.0f,
+    kernels::scale(view(*input), peak > 0 ? static_cast<float>(evidence / peak) : 0.0f,
                    span(input_));
     input = &input_;
   }

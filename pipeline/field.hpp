@@ -20,10 +20,10 @@ class NeuralField {
   // The identity is an exact copy.
   void warp(const cv::Matx33d& h);
   // K Euler steps driven by the saliency map S (CV_32F, map size), blurred first when
-  // field.input_blur > 0: by g S, or with field.input max-normalised by g S / max S. Without
-  // evidence (a featureless frame) the normalised input is 0: deposits that carry no evidence
-  // must not be amplified into a blob.
-  void update(const cv::Mat& saliency, bool evidence = true);
+  // field.input_blur > 0: by g S, or with field.input max-normalised by g e S / max S, where
+  // evidence e in [0, 1] says how much the frame supports a trail (0 on a featureless frame:
+  // deposits that carry no evidence must not be amplified into a blob).
+  void update(const cv::Mat& saliency, float evidence = 1);
   // F = f(U), CV_32F map size.
   void activation(cv::Mat& f) const;
   const cv::Mat& potential() const { return u_; }

@@ -259,6 +259,7 @@ Results hand_made_results() {
     for (int i = 0; i < successes; ++i) unit.push_back(outcome(true, true, true));
     for (int i = 0; i < failures; ++i) unit.push_back(outcome(true, false, false));
     for (int i = 0; i < uncounted; ++i) unit.push_back(outcome(false, true, false));
+    for (std::size_t t = 0; t < unit.size(); ++t) unit[t].view_frame = static_cast<int>(t);
     return unit;
   };
   // [(s * variants + v) * runs + r]
@@ -282,6 +283,40 @@ TEST(Report, SummaryComputesMeanAndSampleStdOverRuns) {
   EXPECT_DOUBLE_EQ(adaptive.per_sequence[0].success->mean, 70.0);
   EXPECT_DOUBLE_EQ(summaries[1].success.mean, 50.0);
   EXPECT_DOUBLE_EQ(summaries[1].success.std, 0.0);
+}
+
+// False alarms count only after a view's first 10 frames; recovery is the frames from a cut back
+// to a trail view until the first success.
+TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {
+  Results r;
+  r.sequences = {"cut"};
+  r.variants = {"adaptive"};
+  std::vector<FrameOutcome> unit;
+  auto add = [&](int frames, bool trail, auto success_from) {
+    for (int t = 0; t < frames; ++t) {
+      FrameOutcome o;
+      o.counted = trail;
+      o.found = true;  // a blob on every frame
+      o.success = trail && t >= success_from;
+      o.view_frame = t;
+      unit.push_back(o);
+    }
+  };
+  add(20, true, 0);   // a trail view
+  add(20, false, 0);  // a cut to a view without trail: blobs on its 10 settled frames
+  add(30, true, 4);   // back: the first success 4 frames after the cut
+  add(20, false, 0);
+  add(20, true, 99);  // back, never a success: counts as its 20 frames
+  r.units = {unit};
+  const VariantSummary s = summarise(r).front();
+  EXPECT_EQ(s.uncounted, 40);
+  EXPECT_DOUBLE_EQ(s.false_alarm_percent, 100.0);
+  unit[30].found = unit[31].found = false;  // 2 of the 20 settled frames without a blob
+  r.units = {unit};
+  EXPECT_DOUBLE_EQ(summarise(r).front().false_alarm_percent, 90.0);
+  EXPECT_EQ(s.returns, 2);
+  EXPECT_DOUBLE_EQ(s.recovery_median, 12.0);  // 4 and 20
+  EXPECT_DOUBLE_EQ(s.recovered_percent, 50.0);
 }
 
 std::string read_text(const fs::path& file) {
@@ -459,6 +494,31 @@ TEST(EvalCli, SweepReportsOneColumnPerValueAndConstantOnce) {
     EXPECT_NE(text.find(label), std::string::npos) << label << "\n" << text;
   EXPECT_EQ(text.find("constant field.input_gain"), std::string::npos);
   fs::remove_all(dir);
+}
+
+// no-trail: the 22 stills with under 0.1% trail; cut: the others, trail / no trail / trail.
+TEST(EvalRealData, NoTrailAndCutProtocolsFromTheClassFractions) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  ProtocolOptions options;
+  options.protocol = Protocol::kNoTrail;
+  options.sway.frames = 12;
+  const auto without = open_dataset(ycor, options);
+  EXPECT_EQ(without.size(), 22u);
+  const Sequence quiet = without.front().load();
+  ASSERT_EQ(quiet.frames.size(), 12u);
+  for (const cv::Mat& trail : quiet.trails)
+    EXPECT_LT(cv::countNonZero(trail), 0.001 * trail.total());
+  options.protocol = Protocol::kCut;
+  const auto cuts = open_dataset(ycor, options);
+  EXPECT_EQ(cuts.size(), 931u - 22u);
+  const Sequence cut = select(cuts, "name:iid000000").front().load();
+  ASSERT_EQ(cut.frames.size(), 36u);
+  ASSERT_EQ(cut.view_frame.size(), 36u);
+  for (int t = 0; t < 36; ++t) EXPECT_EQ(cut.view_frame[t], t % 12) << t;
+  EXPECT_GT(cv::countNonZero(cut.trails[0]), 0.1 * cut.trails[0].total());
+  EXPECT_LT(cv::countNonZero(cut.trails[12]), 0.001 * cut.trails[12].total());
+  EXPECT_GT(cv::countNonZero(cut.trails[24]), 0.1 * cut.trails[24].total());
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

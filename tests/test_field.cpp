@@ -195,7 +195,7 @@ TEST(NeuralField, InputBlurSpreadsTheInput) {
   // Without evidence the normalised input is zero whatever the saliency.
   Config config;
   NeuralField field(config, 160, 120);
-  for (int frame = 0; frame < 30; ++frame) field.update(s, false);
+  for (int frame = 0; frame < 30; ++frame) field.update(s, 0.0f);
   cv::Mat f;
   field.activation(f);
   EXPECT_EQ(cv::countNonZero(f), 0);

@@ -92,28 +92,95 @@ std::vector<SequenceSpec> ycor_runs(const fs::path& dir, const std::map<int, fs:
   return specs;
 }
 
+// The stills' trail fractions (smooth + rough) from class_fractions.csv in dir or its parent.
+std::map<int, double> ycor_trail_fractions(const fs::path& dir) {
+  fs::path csv = dir / "class_fractions.csv";
+  if (!fs::exists(csv)) csv = dir.parent_path() / "class_fractions.csv";
+  std::ifstream in(csv);
+  if (!in)
+    throw DatasetError("protocols no-trail and cut need class_fractions.csv in '" + dir.string() +
+                       "' or its parent");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  std::stringstream names(line);
+  for (std::string name; std::getline(names, name, ',');) header.push_back(name);
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw DatasetError(csv.string() + ": no column '" + name + "'");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t iid = column("iid"), smooth = column("smooth_trail"),
+                    rough = column("rough_trail");
+  std::map<int, double> fractions;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    try {
+      fractions[std::stoi(cells.at(iid).substr(3))] =
+          std::stod(cells.at(smooth)) + std::stod(cells.at(rough));
+    } catch (const std::exception&) {
+      throw DatasetError(csv.string() + ": malformed line '" + line + "'");
+    }
+  }
+  return fractions;
+}
+
+constexpr double kNoTrailFraction = 0.001;  // a still "without a trail": under 0.1%
+
+// Appends frames [first, first + count) of the still's sway to the sequence, as one view.
+void append_sway(const Still& still, const SwayOptions& sway, std::uint64_t key, int first,
+                 int count, Sequence& sequence) {
+  SwayOptions options = sway;
+  options.frames = first + count;
+  const SwayCamera camera = sway_camera(still.image.size(), options, key);
+  for (int t = first; t < first + count; ++t) {
+    sequence.frames.emplace_back();
+    sequence.trails.emplace_back();
+    sway_frame(camera, t, still.image, still.trail, sway.size, sequence.frames.back(),
+               sequence.trails.back());
+    sequence.view_frame.push_back(t - first);
+  }
+}
+
 std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& options) {
   const std::map<int, fs::path> stills = ycor_stills(dir);
   if (options.protocol == Protocol::kRuns) return ycor_runs(dir, stills);
+  std::map<int, double> fractions;
+  std::vector<int> without_trail;
+  if (options.protocol == Protocol::kNoTrail || options.protocol == Protocol::kCut) {
+    fractions = ycor_trail_fractions(dir);
+    for (const auto& [iid, folder] : stills)
+      if (fractions.count(iid) && fractions[iid] < kNoTrailFraction) without_trail.push_back(iid);
+    if (without_trail.empty())
+      throw DatasetError("no still in '" + dir.string() + "' has under 0.1% trail");
+  }
   std::vector<SequenceSpec> specs;
+  const SwayOptions sway = options.sway;
+  const Protocol protocol = options.protocol;
   for (const auto& [iid, folder] : stills) {
-    const SwayOptions sway = options.sway;
-    const bool still_view = options.protocol == Protocol::kStatic;
-    specs.push_back({folder.filename().string(), iid, [folder, sway, still_view, iid] {
+    const bool trail = !fractions.count(iid) || fractions[iid] >= kNoTrailFraction;
+    if ((protocol == Protocol::kNoTrail && trail) || (protocol == Protocol::kCut && !trail))
+      continue;
+    fs::path cut_to;
+    if (protocol == Protocol::kCut)
+      cut_to = stills.at(without_trail[static_cast<std::size_t>(iid) % without_trail.size()]);
+    specs.push_back({folder.filename().string(), iid, [folder, cut_to, sway, protocol, iid] {
                        const Still still = read_ycor_still(folder);
                        Sequence sequence;
-                       if (still_view) {  // the same image, shared by every frame
+                       const auto key = static_cast<std::uint64_t>(iid);
+                       if (protocol == Protocol::kStatic) {  // the image, shared by every frame
                          sequence.frames.assign(sway.frames, still.image);
                          sequence.trails.assign(sway.frames, still.trail);
                          return sequence;
                        }
-                       const SwayCamera camera =
-                           sway_camera(still.image.size(), sway, static_cast<std::uint64_t>(iid));
-                       sequence.frames.resize(sway.frames);
-                       sequence.trails.resize(sway.frames);
-                       for (int t = 0; t < sway.frames; ++t)
-                         sway_frame(camera, t, still.image, still.trail, sway.size,
-                                    sequence.frames[t], sequence.trails[t]);
+                       append_sway(still, sway, key, 0, sway.frames, sequence);
+                       if (protocol == Protocol::kCut) {
+                         const Still other = read_ycor_still(cut_to);
+                         append_sway(other, sway, key, 0, sway.frames, sequence);
+                         append_sway(still, sway, key, sway.frames, sway.frames, sequence);
+                       }
                        return sequence;
                      }});
   }
@@ -178,9 +245,11 @@ int parse_count(const std::string& text, const std::string& term, int lo) {
 }  // namespace
 
 Protocol parse_protocol(const std::string& name) {
-  for (Protocol p : {Protocol::kSway, Protocol::kStatic, Protocol::kRuns})
+  for (Protocol p :
+       {Protocol::kSway, Protocol::kStatic, Protocol::kRuns, Protocol::kNoTrail, Protocol::kCut})
     if (name == protocol_name(p)) return p;
-  throw std::invalid_argument("unknown protocol '" + name + "' (sway, static or runs)");
+  throw std::invalid_argument("unknown protocol '" + name +
+                              "' (sway, static, runs, no-trail or cut)");
 }
 
 const char* protocol_name(Protocol protocol) {
@@ -191,6 +260,10 @@ const char* protocol_name(Protocol protocol) {
       return "static";
     case Protocol::kRuns:
       return "runs";
+    case Protocol::kNoTrail:
+      return "no-trail";
+    case Protocol::kCut:
+      return "cut";
   }
   return "?";
 }

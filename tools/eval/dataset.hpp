@@ -30,6 +30,8 @@ class DatasetError : public std::runtime_error {
 struct Sequence {
   std::vector<cv::Mat> frames;  // CV_8UC3 BGR
   std::vector<cv::Mat> trails;  // CV_8UC1, 255 = trail, frame size
+  // Per frame, frames since its view began: t, or since the last cut (protocol cut). Empty: t.
+  std::vector<int> view_frame;
 };
 
 // A sequence not yet loaded: load() reads (and for sway, generates) its frames.
@@ -39,7 +41,13 @@ struct SequenceSpec {
   std::function<Sequence()> load;
 };
 
-enum class Protocol { kSway, kStatic, kRuns };
+//   sway      each still as a sequence seen by a swaying virtual camera (sway.hpp)
+//   static    each still repeated
+//   runs      YCOR's consecutive iids (runs.csv) as low-frame-rate sequences
+//   no-trail  the stills with under 0.1% trail (class_fractions.csv) as sway sequences
+//   cut       each still with a trail swayed for `frames` frames, then a cut to a still without
+//             a trail (chosen by iid) for `frames` frames, then back to the first still's sway
+enum class Protocol { kSway, kStatic, kRuns, kNoTrail, kCut };
 Protocol parse_protocol(const std::string& name);  // throws std::invalid_argument
 const char* protocol_name(Protocol protocol);
 

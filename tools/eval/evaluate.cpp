@@ -222,6 +222,8 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
   std::vector<FrameOutcome> outcomes;
   auto record = [&](std::size_t t, const MethodFrame& frame) {
     outcomes.push_back(score(frame, sequence.trails[t]));
+    outcomes.back().view_frame =
+        sequence.view_frame.empty() ? static_cast<int>(t) : sequence.view_frame[t];
     if (observer) observer(static_cast<int>(t), frame);
   };
   if (variant.method == Method::kConstant) {

@@ -69,6 +69,7 @@ struct FrameOutcome {
   // |heading - trail_heading| clamped to 90, and 90 without a heading; NaN without a trail one.
   float heading_error = NAN;
   float confidence = NAN;  // the detector's confidence (NaN for the baselines)
+  int view_frame = 0;      // frames since the view began (Sequence::view_frame)
   // Per map of kEvidenceMaps: its mass on the trail over its total (NaN for an empty map or a
   // method without maps); and the trail's share of the map area.
   std::array<float, kEvidenceMaps.size()> evidence;

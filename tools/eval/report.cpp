@@ -62,8 +62,8 @@ std::vector<VariantSummary> summarise(const Results& results) {
   for (std::size_t v = 0; v < results.variants.size(); ++v) {
     VariantSummary summary;
     summary.label = results.variants[v];
-    std::vector<double> run_rates, run_ious, coverages, heading_errors;
-    long long with_blob = 0, counted_all = 0, uncounted_all = 0, alarms = 0, with_error = 0;
+    std::vector<double> run_rates, run_ious, coverages, heading_errors, recoveries;
+    long long with_blob = 0, counted_all = 0, alarms = 0, settled = 0, with_error = 0;
     long long with_region = 0, with_evidence = 0;
     double inside = 0, error = 0, precision = 0, trail_share = 0;
     std::array<double, kEvidenceMaps.size()> evidence{};
@@ -72,10 +72,22 @@ std::vector<VariantSummary> summarise(const Results& results) {
       int counted = 0, successes = 0, uncounted = 0;
       double iou = 0;
       for (std::size_t s = 0; s < results.sequences.size(); ++s) {
-        for (const FrameOutcome& o : results.unit(s, v, r)) {
+        const std::vector<FrameOutcome>& unit = results.unit(s, v, r);
+        for (std::size_t t = 1; t < unit.size(); ++t) {
+          if (unit[t].view_frame != 0 || !unit[t].counted) continue;  // not a return to a trail
+          std::size_t end = t + 1;
+          while (end < unit.size() && unit[end].view_frame != 0) ++end;
+          std::size_t first = t;
+          while (first < end && !unit[first].success) ++first;
+          recoveries.push_back(static_cast<double>(first - t));
+        }
+        for (const FrameOutcome& o : unit) {
           if (!o.counted) {
             ++uncounted;
-            alarms += o.found;
+            if (o.view_frame >= kSettleFrames) {
+              ++settled;
+              alarms += o.found;
+            }
             continue;
           }
           ++counted;
@@ -110,7 +122,6 @@ std::vector<VariantSummary> summarise(const Results& results) {
       summary.frames = counted;
       summary.uncounted = uncounted;
       counted_all += counted;
-      uncounted_all += uncounted;
     }
     summary.success = statistics(run_rates);
     summary.iou = statistics(run_ious);
@@ -123,7 +134,15 @@ std::vector<VariantSummary> summarise(const Results& results) {
             : 100.0 * std::count_if(heading_errors.begin(), heading_errors.end(), [](double e) {
                 return e <= 10;
               }) / heading_errors.size();
-    summary.false_alarm_percent = uncounted_all ? 100.0 * alarms / uncounted_all : 0.0;
+    summary.false_alarm_percent = settled ? 100.0 * alarms / settled : 0.0;
+    summary.returns = static_cast<int>(recoveries.size());
+    summary.recovery_median = median(recoveries);
+    summary.recovered_percent =
+        recoveries.empty()
+            ? 0.0
+            : 100.0 * std::count_if(recoveries.begin(), recoveries.end(), [](double f) {
+                return f <= kRecoveryFrames;
+              }) / recoveries.size();
     summary.no_blob_percent = counted_all ? 100.0 * (counted_all - with_blob) / counted_all : 0.0;
     summary.inside_percent = with_blob ? 100.0 * inside / with_blob : 0.0;
     summary.centroid_error_percent = with_error ? 100.0 * error / with_error : 0.0;
@@ -159,14 +178,19 @@ std::string summary_table(const std::vector<VariantSummary>& summaries) {
   std::ostringstream out;
   out << "| method | success % (mean ± std) | region IoU | region precision | heading error "
          "median ° | heading ≤ 10° % | blob coverage median % | no blob % | counted frames | "
-         "false alarms % |\n"
-         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+         "false alarms % | recovery frames (median, % ≤ 15) |\n"
+         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const VariantSummary& s : summaries)
     out << "| " << s.label << " | " << mean_std(s.success) << " | " << format("%.3f", s.iou.mean)
         << " | " << format("%.3f", s.precision) << " | " << format("%.1f", s.heading_median)
         << " | " << format("%.1f", s.heading_within10) << " | " << format("%.2f", s.coverage_median)
         << " | " << format("%.1f", s.no_blob_percent) << " | " << s.frames << " | "
-        << format("%.1f", s.false_alarm_percent) << " |\n";
+        << format("%.1f", s.false_alarm_percent) << " | "
+        << (s.returns
+                ? format("%.0f", s.recovery_median) + ", " + format("%.0f", s.recovered_percent) +
+                      " (" + std::to_string(s.returns) + " returns)"
+                : "—")
+        << " |\n";
   return out.str();
 }
 
@@ -216,6 +240,9 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                         {"frames", s.frames},
                         {"uncounted_frames", s.uncounted},
                         {"false_alarm_percent", s.false_alarm_percent},
+                        {"returns", s.returns},
+                        {"recovery_median_frames", s.recovery_median},
+                        {"recovered_within_15_percent", s.recovered_percent},
                         {"no_blob_percent", s.no_blob_percent},
                         {"inside_percent", s.inside_percent},
                         {"centroid_error_percent", s.centroid_error_percent},

@@ -15,6 +15,8 @@
 
 namespace trailswarm::eval {
 
+constexpr int kSettleFrames = 10, kRecoveryFrames = 15;
+
 struct Stat {
   double mean = 0, std = 0;  // percent; std = 0 for a single run
 };
@@ -29,16 +31,22 @@ struct SequenceSummary {
 struct VariantSummary {
   std::string label;
   Stat success;
-  Stat iou;                        // region IoU with the trail: mean per run, then over runs
-  double precision = 0;            // mean share of the region on the trail (frames with one)
-  double coverage_median = 0;      // blob area / trail area, percent (0 without a blob)
-  double heading_median = 0;       // heading error, degrees (frames whose trail has a heading)
-  double heading_within10 = 0;     // of those, percent with an error of at most 10 degrees
-  int frames = 0;                  // counted frames per run
-  int uncounted = 0;               // frames per run with under 1% trail
-  double false_alarm_percent = 0;  // of uncounted frames, those with a blob (pooled over runs)
-  double no_blob_percent = 0;      // of counted frames, those without a blob
-  double inside_percent = 0;       // mean share of the blob on the trail (counted frames with one)
+  Stat iou;                     // region IoU with the trail: mean per run, then over runs
+  double precision = 0;         // mean share of the region on the trail (frames with one)
+  double coverage_median = 0;   // blob area / trail area, percent (0 without a blob)
+  double heading_median = 0;    // heading error, degrees (frames whose trail has a heading)
+  double heading_within10 = 0;  // of those, percent with an error of at most 10 degrees
+  int frames = 0;               // counted frames per run
+  int uncounted = 0;            // frames per run with under 1% trail
+  // Of the uncounted frames after the first kSettleFrames of their view, those with a blob.
+  double false_alarm_percent = 0;
+  // Views with a trail that follow a cut (protocol cut): how many, the median of the frames
+  // until the first success (views without one count as their length), and the share of those
+  // views with a success within kRecoveryFrames.
+  int returns = 0;
+  double recovery_median = 0, recovered_percent = 0;
+  double no_blob_percent = 0;  // of counted frames, those without a blob
+  double inside_percent = 0;   // mean share of the blob on the trail (counted frames with one)
   double centroid_error_percent = 0;  // mean centroid error, percent of the frame width
   // Mean per map (kEvidenceMaps) of its mass on the trail over its total, and the trail's mean
   // share of the map area; NaN for methods without maps.
