@@ -40,6 +40,7 @@ add_library(trailswarm
   kernels/simd.cpp
   pipeline/conspicuity.cpp
   pipeline/appearance.cpp
+  pipeline/ego_mask.cpp
   pipeline/motion.cpp
   pipeline/swarm.cpp
   pipeline/reference_swarm.cpp
@@ -51,7 +52,7 @@ target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 # Highway's scalar target in every build, so TRAILSWARM_SIMD=scalar and the identity tests have it:
 # by default Highway leaves out targets below the compiler's baseline, which on arm64 is NEON.
 target_compile_definitions(trailswarm PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
-target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
+target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::imgcodecs OpenCV::video OpenCV::calib3d
   OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)
 # Header-only, fixed-size matrices inside the motion estimator: not part of the interface.
 target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <optional>
@@ -159,6 +161,35 @@ Row boolean(std::string key, Access access, const char* tag, const char* desc) {
              [](const Config&) {}};
 }
 
+// A double-quoted YAML (and JSON) string: backslash, quote and control characters escaped.
+std::string yaml_quoted(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned>(c));
+      out += escape;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+template <typename Access>
+Row text(std::string key, Access access, const char* tag, const char* desc) {
+  return Row{{key, "text", "any text", tag, desc,
+              [access](const Config& c) { return yaml_quoted(access(const_cast<Config&>(c))); }},
+             [key, access](const TextNode& n, Config& c) {
+               if (n.kind != TextNode::Kind::kScalar) fail(key, "expected text");
+               access(c) = n.text;
+             },
+             [](const Config&) {}};
+}
+
 template <typename Access>
 Row int_list(std::string key, Access access, int lo, int hi, const char* tag, const char* desc) {
   const std::string range =
@@ -214,6 +245,11 @@ const std::vector<Row>& rows() {
                             "width w of the conspicuity, pheromone, saliency and field maps"));
     t.push_back(number<int>("frame.map_height", TS_FIELD(frame.map_height), 12, 4096, kProposed,
                             "height h of the conspicuity, pheromone, saliency and field maps"));
+    t.push_back(text("frame.ego_mask", TS_FIELD(frame.ego_mask), kEngine,
+                     "the vehicle in view: an 8-bit image, non-zero on the vehicle, scaled to the "
+                     "frame; relative to the config file; empty: none"));
+    t.push_back(number<float>("frame.ego_bottom", TS_FIELD(frame.ego_bottom), 0.0f, 0.9f, kEngine,
+                              "fraction of the frame's rows at the bottom that show the vehicle"));
     t.push_back(number<int>("frame.max_input_pixels", TS_FIELD(frame.max_input_pixels), 1,
                             1'000'000'000, kEngine,
                             "input frames with more pixels than this are rejected, not resized"));
@@ -366,6 +402,14 @@ const std::vector<Row>& rows() {
     t.push_back(number<float>("appearance.gate_width", TS_FIELD(appearance.gate_width), 0.0f, 1.0f,
                               kPaper,
                               "learn only when the blob centroid is within this * w of centre"));
+    t.push_back(number<float>("appearance.gate_confidence", TS_FIELD(appearance.gate_confidence),
+                              0.0f, 1.0f, kProposed, "learn only at this confidence or above"));
+    t.push_back(number<float>(
+        "appearance.gate_overlap", TS_FIELD(appearance.gate_overlap), 0.0f, 1.0f, kProposed,
+        "learn only when this share of the blob lies in the previous frame's blob, warped"));
+    t.push_back(number<float>("appearance.gate_clearance", TS_FIELD(appearance.gate_clearance),
+                              0.0f, 1000.0f, kProposed,
+                              "learn only when the blob is this far from the ego vehicle, map px"));
     t.push_back(enumeration<Backprojection>(
         "appearance.backprojection", TS_FIELD(appearance.backprojection),
         {{Backprojection::kReference, "reference"}, {Backprojection::kRatio, "ratio"}}, kProposed,
@@ -490,11 +534,17 @@ Config Config::load(const std::string& path) {
   if (!in) throw ConfigError("config file '" + path + "': cannot be opened");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  Config config;
   try {
-    return parse(buffer.str(), format);
+    config = parse(buffer.str(), format);
   } catch (const ConfigError& e) {
     throw ConfigError(path + ": " + e.what());
   }
+  // Paths in a config file are relative to the file.
+  const std::filesystem::path mask = config.frame.ego_mask;
+  if (!mask.empty() && mask.is_relative())
+    config.frame.ego_mask = (std::filesystem::path(path).parent_path() / mask).lexically_normal();
+  return config;
 }
 
 std::string Config::dump() const {

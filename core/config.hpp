@@ -50,6 +50,11 @@ struct FrameConfig {
   int map_width = 160;
   int map_height = 120;
   int max_input_pixels = 50'000'000;  // larger input frames are rejected (InputError)
+  // The ego vehicle in view (hood, bumper): excluded from every stage. ego_mask: an 8-bit image,
+  // non-zero on the vehicle, scaled to the frame (empty: none); ego_bottom: the bottom fraction of
+  // the rows. Both may be given; their union is masked.
+  std::string ego_mask;
+  float ego_bottom = 0.0f;
 };
 
 struct ConspicuityConfig {
@@ -124,6 +129,9 @@ struct AppearanceConfig {
   float kappa = 0.001f;
   ReferenceUpdate update = ReferenceUpdate::kText;
   float gate_width = 0.1f;
+  // The rest of the gate: the confidence, the blob's share inside the previous frame's warped blob
+  // (when there was one) and its distance to the ego vehicle, map pixels. 0: no condition.
+  float gate_confidence = 0.0f, gate_overlap = 0.0f, gate_clearance = 0.0f;
   Backprojection backprojection = Backprojection::kReference;
   int margin = 2;  // ratio: h_T from the region eroded, h_B from outside it dilated, map pixels
 };

@@ -218,6 +218,7 @@ HWY_INLINE void walk(const WalkParams& params, const WalkMaps& maps, AntState& a
 
 void WalkBatch(const WalkParams& params, const WalkMaps& maps, const AntBatch& batch) {
   for (int i = 0; i < batch.count; ++i) {
+    if (batch.path_length[i] == 0) continue;  // not created
     PathPixel* const path = batch.paths + static_cast<std::ptrdiff_t>(i) * batch.path_stride;
     AntState ant{batch.x[i],
                  batch.y[i],

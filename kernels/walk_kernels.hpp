@@ -64,7 +64,8 @@ inline int hypothesis_pixels(const PathPixel* path, int length, PathPixel* out) 
 // A batch of p-ants between creation and deposit, as structure of arrays: p-ant i stands at
 // (x[i], y[i]) after action prev_action[i] (0..4, kActions), has visited the path_length[i]
 // pixels paths[i * path_stride ...] (repeats included; room for iterations + 1) whose C and B
-// values sum to path_sum[i] and path_appearance_sum[i], and draws from rng[i].
+// values sum to path_sum[i] and path_appearance_sum[i], and draws from rng[i]. A p-ant with
+// path_length 0 was not created and does not walk.
 struct AntBatch {
   int count;
   int *x, *y, *prev_action;

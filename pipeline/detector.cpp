@@ -51,6 +51,7 @@ Detector::Detector(const Config& config)
     : config_(validated(config)),
       processing_size_(config.frame.processing_width, config.frame.processing_height),
       map_size_(config.frame.map_width, config.frame.map_height),
+      ego_(config, processing_size_, map_size_),
       conspicuity_(config),
       appearance_(config),
       motion_(config),
@@ -117,6 +118,7 @@ void Detector::prepare_input(const cv::Mat& bgr, PreparedFrame& frame) {
   frame.times = StageTimes{};
   frame.index = prepared_frames_++;
   to_processing_size(bgr, frame.processing);
+  ego_.fill(frame.processing);
 }
 
 void Detector::prepare_step(PrepareStep step, PreparedFrame& frame) {
@@ -124,6 +126,8 @@ void Detector::prepare_step(PrepareStep step, PreparedFrame& frame) {
     case PrepareStep::kConspicuity: {  // A: conspicuity maps
       const StageScope stage("A conspicuity", frame.times.conspicuity, trace_, frame.index);
       conspicuity_.compute(frame.processing, frame.conspicuity_intensity, frame.conspicuity_colour);
+      ego_.clear(frame.conspicuity_intensity);
+      ego_.clear(frame.conspicuity_colour);
       break;
     }
     case PrepareStep::kAppearance: {  // B: histogram bin of every map pixel
@@ -171,6 +175,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   {
     const StageScope stage("B backprojection", r.times.appearance, trace_, frame_index_);
     appearance_.backproject_bins(frame.map_bins, backprojection_);
+    ego_.clear(backprojection_);
   }
 
   // C (cont.): motion-compensate the field, F~ = f(warp(U)).
@@ -198,10 +203,12 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
     } else {
       const SwarmFrame swarm_frame{{view(conspicuity_intensity), view(conspicuity_colour)},
                                    view(backprojection_),
-                                   static_cast<std::uint32_t>(frame_index_)};
+                                   static_cast<std::uint32_t>(frame_index_),
+                                   ego_.empty() ? nullptr : ego_.bottom().data()};
       swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
       kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
     }
+    ego_.clear(saliency_);
   }
 
   // E: the dynamic neural field integrates S.
@@ -210,6 +217,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
     evidence_ = trail_evidence();
     field_.update(saliency_, field_input_weight());
     field_.activation(field_activation_);
+    ego_.clear(field_activation_);
   }
 
   // F: the biggest blob of F above the threshold.
@@ -247,11 +255,11 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
   {
     const StageScope stage("G learning", r.times.learning, trace_, frame_index_);
-    r.learned = config_.adaptive() &&
-                learning_gate(blob.found, blob.cx, map_size_.width, config_.appearance.gate_width);
+    r.learned = config_.adaptive() && learning_gate(blob, r);
     if (r.learned && config_.appearance.backprojection == Backprojection::kRatio) {
       region_margins(r.region_map, config_.appearance.margin, trail_core_, background_,
                      margin_scratch_);
+      ego_.clear(background_);
       appearance_.learn_ratio(frame.map_bins, trail_core_, background_, r.max_activation);
     } else if (r.learned) {
       appearance_.learn(frame.processing, r.mask_map, r.max_activation);
@@ -261,6 +269,31 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   ++frame_index_;
   r.times.total = elapsed_ms(frame.start);
   return r;
+}
+
+bool Detector::learning_gate(const Blob& blob, const FrameResult& r) const {
+  const AppearanceConfig& a = config_.appearance;
+  if (!trailswarm::learning_gate(blob.found, blob.cx, map_size_.width, a.gate_width) ||
+      r.confidence < a.gate_confidence)
+    return false;
+  // Share of the blob inside the previous frame's blob warped to this one (F~ above the blob
+  // threshold), and the blob's distance to the vehicle.
+  int inside = 0, previous = 0;
+  float clearance = INFINITY;
+  const float threshold = config_.output.threshold;
+  for (int y = 0; y < map_size_.height; ++y) {
+    const std::uint8_t* in_blob = r.mask_map.ptr<std::uint8_t>(y);
+    const float* warped = warped_field_.ptr<float>(y);
+    const float* distance = ego_.clearance().ptr<float>(y);
+    for (int x = 0; x < map_size_.width; ++x) {
+      previous += warped[x] > threshold;
+      if (!in_blob[x]) continue;
+      inside += warped[x] > threshold;
+      clearance = std::min(clearance, distance[x]);
+    }
+  }
+  const bool overlaps = previous == 0 || inside >= a.gate_overlap * blob.area;  // (a cold start)
+  return overlaps && clearance >= a.gate_clearance;
 }
 
 float Detector::field_input_weight() const {

@@ -19,6 +19,7 @@
 #include "pipeline/appearance.hpp"
 #include "pipeline/blob.hpp"
 #include "pipeline/conspicuity.hpp"
+#include "pipeline/ego_mask.hpp"
 #include "pipeline/field.hpp"
 #include "pipeline/motion.hpp"
 #include "pipeline/swarm.hpp"
@@ -93,8 +94,13 @@ class Detector {
   // The input frame at processing size (area when shrinking, bilinear when growing, per axis).
   void to_processing_size(const cv::Mat& bgr, cv::Mat& processing);
 
+  // Stage G's gate: the paper's (a centred blob), with the confidence, the blob's overlap with
+  // the previous frame's warped blob and its clearance from the ego vehicle.
+  bool learning_gate(const Blob& blob, const FrameResult& r) const;
+
   Config config_;
   cv::Size processing_size_, map_size_;
+  EgoMask ego_;
   ConspicuityStage conspicuity_;
   AppearanceModel appearance_;
   MotionEstimator motion_;

@@ -55,14 +55,18 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
 
       // Creation (4.3): row near the bottom, column by rejection sampling on Eq. 3.
       const int z = rng.below(plan.creation_rows + 1);
-      const int r = h - 1 - z;
       const float rho = plan.rho(2 * round + m);
-      int k = 0;
+      int k = 0, r = -1;
       for (int attempt = 1;; ++attempt) {
         const float z1 = rng.uniform();
         const float z2 = rng.uniform();
         k = band.first +
             std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
+        r = SwarmPlan::creation_row(frame, h, k, z);  // z rows above the column's bottom
+        if (r < 0) {                                  // the vehicle fills the column
+          if (attempt >= plan.max_rejections) break;
+          continue;
+        }
         const int x0 = std::max(0, k - plan.window_half_width),
                   x1 = std::min(w - 1, k + plan.window_half_width);
         const int y0 = std::max(0, r - plan.window_height), y1 = std::min(h - 1, r);
@@ -79,6 +83,7 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
         if (z1 < rho * u + (1 - rho) * v) break;
         if (attempt >= plan.max_rejections) break;  // take the last candidate
       }
+      if (r < 0) continue;  // no free column drawn: no p-ant
 
       // Iterations (4.4-4.6).
       Pixel at{k, r};

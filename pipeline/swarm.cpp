@@ -54,10 +54,8 @@ SwarmPlan::Band SwarmPlan::band(int map_width, std::uint32_t frame_index) const 
 Swarm::Swarm(const Config& config, int map_width, int map_height)
     : plan_(config, map_width, map_height), width_(map_width), height_(map_height) {
   const int lanes = plan_.batch_size;
-  for (auto& table : creation_mean_)
-    table.resize(static_cast<std::size_t>(plan_.creation_rows + 1) * map_width);
+  for (auto& table : creation_mean_) table.resize(static_cast<std::size_t>(map_height) * map_width);
   column_sum_.resize(map_width);
-  creation_band_top_ = std::max(0, map_height - 1 - plan_.creation_rows - plan_.window_height);
   for (auto* lane_values : {&x_, &y_, &prev_action_, &path_length_}) lane_values->resize(lanes);
   path_sum_.resize(lanes);
   path_appearance_sum_.resize(lanes);
@@ -69,14 +67,24 @@ Swarm::Swarm(const Config& config, int map_width, int map_height)
 }
 
 void Swarm::run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone) {
+  // The rows p-ants may start on: creation_rows above the lowest free row of some column.
+  int lowest = -1, highest = height_;
+  for (int k = 0; k < width_; ++k) {
+    const int bottom = SwarmPlan::creation_row(frame, height_, k, 0);
+    if (bottom < 0) continue;
+    lowest = std::max(lowest, bottom);
+    highest = std::min(highest, bottom);
+  }
+  creation_top_ = std::max(0, highest - plan_.creation_rows);
+  creation_band_top_ = std::max(0, creation_top_ - plan_.window_height);
   for (int m = 0; m < 2; ++m) {
     // v_k depends only on C^m, fixed for the frame: tabulate it for every creation row.
     const MapView c = frame.conspicuity[m];
-    for (int z = 0; z <= plan_.creation_rows; ++z) {
-      const kernels::Window rows =
-          kernels::creation_window(c, 0, height_ - 1 - z, 0, plan_.window_height);
-      kernels::window_means(c, rows.y0, rows.y1, plan_.window_half_width, column_sum_.data(),
-                            &creation_mean_[m][static_cast<std::size_t>(z) * width_]);
+    for (int row = creation_top_; row <= lowest; ++row) {
+      const kernels::Window rows = kernels::creation_window(c, 0, row, 0, plan_.window_height);
+      kernels::window_means(
+          c, rows.y0, rows.y1, plan_.window_half_width, column_sum_.data(),
+          &creation_mean_[m][static_cast<std::size_t>(row - creation_top_) * width_]);
     }
     // An upper bound of the pheromone over every creation window, kept up by the deposits.
     creation_band_max_[m] =
@@ -105,18 +113,23 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
     rng.restart(
         StreamKey(plan_.seed, frame.frame_index, feature, static_cast<std::uint32_t>(round)));
     const int z = rng.below(plan_.creation_rows + 1);
-    const int row = height_ - 1 - z;
     const float rho = plan_.rho(2 * round + m);
-    const float* v = &creation_mean_[m][static_cast<std::size_t>(z) * width_];
-    int column = band.first;
+    int column = band.first, row = -1;
     for (int attempt = 1;; ++attempt) {
       const float z1 = rng.uniform();
       const float z2 = rng.uniform();
       column = band.first +
                std::min(static_cast<int>(z2 * static_cast<float>(band.width)), band.width - 1);
+      row = SwarmPlan::creation_row(frame, height_, column, z);
+      if (row < 0) {  // the vehicle fills the column
+        if (attempt >= plan_.max_rejections) break;
+        continue;
+      }
+      const float v =
+          creation_mean_[m][static_cast<std::size_t>(row - creation_top_) * width_ + column];
       // Eq. 3's threshold rho u + (1 - rho) v rounds monotonically in u >= 0 (rho >= 0), so a z1
       // below its value at u = 0 accepts without the window max...
-      const float conspicuity_part = (1 - rho) * v[column];
+      const float conspicuity_part = (1 - rho) * v;
       if (z1 < conspicuity_part || attempt >= plan_.max_rejections) break;
       // Likewise a z1 at or above its value at the bound of u rejects without the window max.
       if (z1 >= rho * creation_band_max_[m] + conspicuity_part) continue;
@@ -125,6 +138,8 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
       const float u = kernels::rectangle_max(p, window.x0, window.x1, window.y0, window.y1);
       if (z1 < rho * u + conspicuity_part) break;
     }
+    path_length_[lane] = 0;
+    if (row < 0) continue;  // no free column drawn: no p-ant
     x_[lane] = column;
     y_[lane] = row;
     prev_action_[lane] = 2;  // "up", so commit favours going straight at the first step
@@ -142,6 +157,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
 
   // Deposit (spec 4.7), lane by lane in p-ant order, over the distinct visited pixels.
   for (int lane = 0; lane < lanes; ++lane) {
+    if (path_length_[lane] == 0) continue;
     kernels::PathPixel* path = &path_[static_cast<std::size_t>(lane) * stride];
     const int distinct =
         plan_.deposit == DepositSpan::kPath

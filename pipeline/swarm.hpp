@@ -19,6 +19,9 @@ struct SwarmFrame {
   std::array<MapView, 2> conspicuity;  // indexed by Feature: C^I, C^C
   MapView backprojection;              // B_t (all zero while h_ref is empty)
   std::uint32_t frame_index = 0;       // frames since reset: RNG key and bootstrap band
+  // Per map column, the row p-ants start z rows above (the lowest row above the ego vehicle; -1
+  // for a column the vehicle fills); nullptr: the bottom row, h - 1, everywhere.
+  const int* bottom = nullptr;
 };
 
 // Parameters derived once from the Config (pixel sizes, schedules); the walk's own in WalkParams.
@@ -41,6 +44,11 @@ struct SwarmPlan : kernels::WalkParams {
   // grows with u.
   float rho(int creation) const {
     return std::max(0.0f, rho0 + static_cast<float>(creation) * rho_step);
+  }
+  // The row a p-ant created at column k, z rows above the bottom, starts on; -1 if none.
+  static int creation_row(const SwarmFrame& frame, int height, int k, int z) {
+    const int bottom = frame.bottom ? frame.bottom[k] : height - 1;
+    return bottom >= z ? bottom - z : -1;
   }
   // Candidate columns [first, first + width) for the given frame.
   struct Band {
@@ -65,8 +73,10 @@ class Swarm {
 
   SwarmPlan plan_;
   int width_, height_;
-  std::vector<float> creation_mean_[2];       // v_k for every creation row and column, per feature
+  // v_k for every creation row and column, per feature: rows creation_top_.. of the map.
+  std::vector<float> creation_mean_[2];
   std::vector<float> column_sum_;             // scratch for creation_mean_
+  int creation_top_ = 0;                      // first creation row
   int creation_band_top_ = 0;                 // first row of any creation window
   std::array<float, 2> creation_band_max_{};  // per feature: >= P^m in rows creation_band_top_..
   // The batch, structure of arrays (kernels::AntBatch).

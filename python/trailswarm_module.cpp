@@ -148,7 +148,7 @@ py::dict to_dict(const Config& config) {
       value = py::float_(std::stod(text));
     else if (p.type == "bool")
       value = py::bool_(text == "true");
-    else if (p.type == "int list")
+    else if (p.type == "int list" || p.type == "text")  // both dumped as JSON-compatible YAML
       value = py::module_::import("json").attr("loads")(text);
     else
       value = py::str(text);

@@ -4,6 +4,7 @@ include(GoogleTest)
 # One executable per area keeps failures easy to place; all share the test helpers.
 set(TRAILSWARM_TESTS
   test_swarm
+  test_ego_mask
   test_receptive_field
   test_config
   test_rng

@@ -70,7 +70,7 @@ TEST(Config, ParameterTableRowsAreComplete) {
   ASSERT_GT(table.size(), 40u);
   std::set<std::string> keys;
   const std::set<std::string> tags = {"paper", "proposed", "engine"};
-  const std::set<std::string> types = {"int", "float", "bool", "enum", "int list"};
+  const std::set<std::string> types = {"int", "float", "bool", "enum", "int list", "text"};
   const Config defaults;
   for (const auto& p : table) {
     EXPECT_FALSE(p.key.empty());

@@ -34,8 +34,8 @@ SwarmCase make_case(std::uint32_t seed, Model model) {
 }
 
 void run_both(const SwarmCase& c, std::uint32_t frame, std::array<cv::Mat, 2>& production,
-              std::array<cv::Mat, 2>& reference) {
-  const SwarmFrame in{{view(c.ci), view(c.cc)}, view(c.b), frame};
+              std::array<cv::Mat, 2>& reference, const int* bottom = nullptr) {
+  const SwarmFrame in{{view(c.ci), view(c.cc)}, view(c.b), frame, bottom};
   production = {c.start[0].clone(), c.start[1].clone()};
   reference = {c.start[0].clone(), c.start[1].clone()};
   Swarm swarm(c.config, c.ci.cols, c.ci.rows);
@@ -99,6 +99,34 @@ TEST(Swarm, BatchOneIsBitIdenticalToReferenceWithTheAppearanceBehaviourAndBounda
           config.swarm.iterations = 60;
           config.swarm.deposit = step == 1 ? DepositSpan::kHypothesis : DepositSpan::kPath;
         });
+  }
+  simd::force_target(0);
+}
+
+// An ego vehicle: p-ants start above its top edge, which varies by column, and never in a column
+// it fills (here half of the first frame's creation band); batch 1 still equals the reference.
+TEST(Swarm, BatchOneIsBitIdenticalToReferenceAboveAnEgoVehicle) {
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    for (std::uint32_t frame : {0u, 40u}) {
+      SwarmCase c = make_case(5 + frame, Model::kAdaptive);
+      const int w = c.ci.cols, h = c.ci.rows;
+      std::vector<int> bottom(w);
+      for (int k = 0; k < w; ++k) bottom[k] = h - 1 - 12 - std::abs(k - w / 2) / 5;
+      for (int k = w / 2 - 4; k < w / 2 + 4; ++k) bottom[k] = -1;
+      std::array<cv::Mat, 2> production, reference;
+      run_both(c, frame, production, reference, bottom.data());
+      for (int m = 0; m < 2; ++m) {
+        EXPECT_EQ(testing_maps::count_different_bits(production[m], reference[m]), 0)
+            << "feature " << m << " frame " << frame << " target " << simd::active_target().name;
+        EXPECT_GT(cv::norm(production[m], c.start[m], cv::NORM_L1), 1.0);
+        // Nothing below the lowest bottom: p-ants start above it and never move down.
+        const int lowest = *std::max_element(bottom.begin(), bottom.end());
+        EXPECT_EQ(cv::norm(production[m].rowRange(lowest + 1, h),
+                           c.start[m].rowRange(lowest + 1, h), cv::NORM_INF),
+                  0.0);
+      }
+    }
   }
   simd::force_target(0);
 }
