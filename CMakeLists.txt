@@ -11,11 +11,17 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(TRAILSWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TRAILSWARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+option(TRAILSWARM_WITH_OPENCV_CONTRIB
+  "Build the eval's OpenCV saliency baselines when contrib's saliency module is found" ON)
 set(TRAILSWARM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real trail data (ycor/, orfd_sequence/); tests skip when absent")
 
-find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio video calib3d features2d
-  saliency)
+set(opencv_optional "")
+if(TRAILSWARM_WITH_OPENCV_CONTRIB)
+  set(opencv_optional saliency)  # libopencv-contrib-dev: only the eval's opencv-sr and opencv-fg
+endif()
+find_package(OpenCVModules REQUIRED COMPONENTS core imgproc imgcodecs videoio
+  OPTIONAL_COMPONENTS ${opencv_optional})
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -51,8 +57,8 @@ target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 # Highway's scalar target in every build, so TRAILSWARM_SIMD=scalar and the identity tests have it:
 # by default Highway leaves out targets below the compiler's baseline, which on arm64 is NEON.
 target_compile_definitions(trailswarm PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
-target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::video OpenCV::calib3d
-  OpenCV::features2d TBB::tbb hwy::hwy Threads::Threads)
+target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc TBB::tbb hwy::hwy
+  Threads::Threads)
 # Header-only, fixed-size matrices inside the motion estimator: not part of the interface.
 target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
 
@@ -74,7 +80,14 @@ add_library(trailswarm_tools
   tools/eval/report.cpp
   tools/eval/gallery.cpp)
 target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio
-  OpenCV::saliency nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json)
+if(OpenCVModules_saliency_FOUND)
+  target_link_libraries(trailswarm_tools PUBLIC OpenCV::saliency)
+  target_compile_definitions(trailswarm_tools PUBLIC TRAILSWARM_HAVE_OPENCV_SALIENCY)
+else()
+  message(STATUS "OpenCV contrib's saliency module not used: the eval's opencv-sr and opencv-fg "
+    "baselines are not built (libopencv-contrib-dev, -DTRAILSWARM_WITH_OPENCV_CONTRIB=ON)")
+endif()
 
 add_executable(trailswarm_cli tools/trailswarm_main.cpp)
 set_target_properties(trailswarm_cli PROPERTIES OUTPUT_NAME trailswarm)
@@ -96,7 +109,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(TRAILSWARM_OPENCV_MODULES core imgproc imgcodecs videoio video calib3d features2d)
+set(TRAILSWARM_OPENCV_MODULES core imgproc imgcodecs videoio)
 set(TRAILSWARM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trailswarm)
 
 # Static libraries that may end up in a shared object (the Python module, a user's plugin).

@@ -138,11 +138,36 @@ TEST(Select, SplitsStridesAndErrors) {
 }
 
 TEST(Methods, ParsesTheListAndRejectsUnknownNames) {
-  const auto methods = parse_methods("adaptive,constant,opencv-fg");
+  const auto methods = parse_methods("adaptive,constant,colour-seg");
   ASSERT_EQ(methods.size(), 3u);
-  EXPECT_EQ(methods[2], Method::kOpencvFg);
+  EXPECT_EQ(methods[2], Method::kColourSeg);
   EXPECT_THROW(parse_methods("adaptive,sift"), std::invalid_argument);
   EXPECT_THROW(parse_methods("constant,constant"), std::invalid_argument);
+  EXPECT_EQ(parse_methods(built_methods()).size(), method_built(Method::kOpencvSr) ? 7u : 5u);
+}
+
+// The OpenCV saliency baselines exist only in a build with contrib's saliency module; without it,
+// asking for them says so.
+TEST(Methods, OpencvBaselinesAreThereOrSayTheyWereNotBuilt) {
+#ifdef TRAILSWARM_HAVE_OPENCV_SALIENCY
+  EXPECT_TRUE(method_built(Method::kOpencvSr) && method_built(Method::kOpencvFg));
+  EXPECT_EQ(parse_methods("opencv-sr,opencv-fg"),
+            (std::vector<Method>{Method::kOpencvSr, Method::kOpencvFg}));
+#else
+  EXPECT_FALSE(method_built(Method::kOpencvSr) || method_built(Method::kOpencvFg));
+  for (const char* name : {"opencv-sr", "adaptive,opencv-fg"}) {
+    try {
+      parse_methods(name);
+      ADD_FAILURE() << name << " parsed";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("was not built"), std::string::npos) << e.what();
+    }
+  }
+  const testing_cli::CliResult r =
+      testing_cli::cli("eval --dataset ycor:/no/such/dir --methods opencv-sr");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("'opencv-sr' was not built"), std::string::npos) << r.output;
+#endif
 }
 
 // The trail-geometry scores of one frame against hand-made masks.
@@ -408,8 +433,10 @@ TEST(Evaluate, ResultsDoNotDependOnTheThreadCount) {
   const fs::path dir = write_seq_dataset("trailswarm_test_eval_threads");
   const auto specs = open_dataset("seq:" + dir.string(), {Protocol::kRuns, {}});
   ASSERT_EQ(specs.size(), 2u);
+  // an external-saliency baseline where the build has one
+  const Method external = method_built(Method::kOpencvSr) ? Method::kOpencvSr : Method::kClassic;
   const std::vector<Variant> variants = {{"adaptive", Method::kAdaptive, Config{}},
-                                         {"opencv-sr", Method::kOpencvSr, Config{}}};
+                                         {method_name(external), external, Config{}}};
   auto run = [&](int threads) {
     const ThreadLimit limit(threads);
     return evaluate(specs, variants, 2, false);

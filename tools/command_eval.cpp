@@ -116,11 +116,8 @@ int command_eval(int argc, char** argv) {
   if (auto size = args.get("--size")) protocol.sway.size = parse_size(*size);
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
   const std::string selector = args.get("--select").value_or("all");
-  const std::vector<Method> methods = usage_checked([&] {
-    return parse_methods(
-        args.get("--methods")
-            .value_or("adaptive,base,classic,opencv-sr,opencv-fg,constant,colour-seg"));
-  });
+  const std::vector<Method> methods =
+      usage_checked([&] { return parse_methods(args.get("--methods").value_or(built_methods())); });
   const int runs = args.integer("--runs", 5, 1, 100);
   const ThreadLimit threads(args.integer("--threads", 0, 1, 256));
 

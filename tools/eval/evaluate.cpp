@@ -11,7 +11,9 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <opencv2/imgproc.hpp>
+#ifdef TRAILSWARM_HAVE_OPENCV_SALIENCY
 #include <opencv2/saliency.hpp>
+#endif
 
 #include "pipeline/blob.hpp"
 #include "pipeline/detector.hpp"
@@ -129,6 +131,14 @@ class ColourSegmentation {
   cv::Mat hsv_, histogram_, likelihood_, mask_, labels_;
 };
 
+std::string not_built_message(Method method) {
+  return std::string("method '") + method_name(method) +
+         "' was not built: this trailswarm was configured without OpenCV contrib's saliency "
+         "module (install libopencv-contrib-dev and reconfigure with "
+         "-DTRAILSWARM_WITH_OPENCV_CONTRIB=ON)";
+}
+
+#ifdef TRAILSWARM_HAVE_OPENCV_SALIENCY
 // OpenCV's static saliency of the frame at twice the map size, min-max scaled to [0,1].
 class OpencvSaliency {
  public:
@@ -152,6 +162,15 @@ class OpencvSaliency {
   cv::Ptr<cv::saliency::StaticSaliency> algorithm_;
   cv::Mat resized_, raw_, map_;
 };
+#else
+// parse_methods refuses these methods; a Variant made in code that names one fails here.
+struct OpencvSaliency {
+  OpencvSaliency(Method method, cv::Size) {
+    throw std::invalid_argument(not_built_message(method));
+  }
+  const cv::Mat& compute(const cv::Mat& bgr) { return bgr; }
+};
+#endif
 
 }  // namespace
 
@@ -199,12 +218,32 @@ std::vector<Method> parse_methods(const std::string& list) {
       for (const auto& [m, n] : kMethods) known += (known.empty() ? "" : ", ") + std::string(n);
       throw std::invalid_argument("unknown method '" + name + "' (" + known + ")");
     }
+    if (!method_built(it->first)) throw std::invalid_argument(not_built_message(it->first));
     if (std::find(methods.begin(), methods.end(), it->first) != methods.end())
       throw std::invalid_argument("method '" + name + "' listed twice");
     methods.push_back(it->first);
     begin = end + 1;
   }
   return methods;
+}
+
+bool method_built(Method method) {
+#ifdef TRAILSWARM_HAVE_OPENCV_SALIENCY
+  constexpr bool kOpencvSaliency = true;
+#else
+  constexpr bool kOpencvSaliency = false;
+#endif
+  return kOpencvSaliency || (method != Method::kOpencvSr && method != Method::kOpencvFg);
+}
+
+std::string built_methods() {
+  std::string list;
+  for (const auto& [m, name] : kMethods) {
+    if (!method_built(m)) continue;
+    if (!list.empty()) list += ',';
+    list += name;
+  }
+  return list;
 }
 
 bool uses_config(Method method) {

@@ -7,6 +7,7 @@
 //              (320x240), min-max scaled to [0,1] per frame and fed to the same field and blob
 //              rule (Detector::process with an external saliency map)
 //   opencv-fg  the same with cv::saliency::StaticSaliencyFineGrained
+//              (both built only with OpenCV contrib's saliency module: method_built)
 //   constant   a constant blob and region: the ellipse centred at (0.5 W, 0.75 H) with semi-axes
 //              0.04 W and 0.05 H (0.6% of the frame), where the YCOR labels put the trail most
 //              often, above the vehicle hood (the bottom 10% of the image in a quarter of the
@@ -35,9 +36,14 @@
 namespace trailswarm::eval {
 
 enum class Method { kAdaptive, kBase, kClassic, kOpencvSr, kOpencvFg, kConstant, kColourSeg };
-// A comma-separated list; throws std::invalid_argument naming an unknown method.
+// A comma-separated list; throws std::invalid_argument naming an unknown method or one that
+// this build does not have.
 std::vector<Method> parse_methods(const std::string& list);
 const char* method_name(Method method);
+// False for opencv-sr and opencv-fg in a build without OpenCV contrib's saliency module.
+bool method_built(Method method);
+// Every method this build has, comma-separated: the default of `trailswarm eval --methods`.
+std::string built_methods();
 // Whether the method runs the detector, and so depends on the configuration.
 bool uses_config(Method method);
 
