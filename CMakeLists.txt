@@ -36,6 +36,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 add_library(trailswarm
   core/config.cpp
   core/config_text.cpp
+  core/staged_file.cpp
   core/threads.cpp
   core/trace.cpp
   kernels/map_kernels.cpp
@@ -59,8 +60,10 @@ target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_S
 target_compile_definitions(trailswarm PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
 target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc TBB::tbb hwy::hwy
   Threads::Threads)
-# Header-only, fixed-size matrices inside the motion estimator: not part of the interface.
-target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>)
+# Header-only, not part of the interface: fixed-size matrices inside the motion estimator, and the
+# trace's JSON.
+target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Helpers shared by the command line, the tests and the benchmarks: input sources, the demo
 # sequence generator, the overlay renderer and the success metric.

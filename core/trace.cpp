@@ -1,10 +1,13 @@
 #include "core/trace.hpp"
 
-#include <cstdio>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
 #include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "core/staged_file.hpp"
 
 namespace trailswarm {
 
@@ -28,27 +31,27 @@ std::size_t Trace::size() const {
 }
 
 void Trace::write_json(const std::string& path) const {
-  const std::string partial = path + ".partial";
+  nlohmann::json events = nlohmann::json::array();
   {
-    std::ofstream out(partial);
-    if (!out) throw std::runtime_error("cannot write trace '" + partial + "'");
-    out << "{\"displayTimeUnit\":\"ms\",\"traceEvents\":[\n";
     const std::lock_guard lock(mutex_);
-    char line[256];
-    for (std::size_t i = 0; i < spans_.size(); ++i) {
-      const Span& s = spans_[i];
-      std::snprintf(line, sizeof line,
-                    "%s{\"name\":\"%s\",\"cat\":\"stage\",\"ph\":\"X\",\"pid\":1,\"tid\":%u,"
-                    "\"ts\":%.3f,\"dur\":%.3f,\"args\":{\"frame\":%d}}\n",
-                    i ? "," : "", s.name, s.thread, s.start_ns / 1000.0,
-                    (s.end_ns - s.start_ns) / 1000.0, s.frame);
-      out << line;
-    }
-    out << "]}\n";
-    if (!out) throw std::runtime_error("writing trace '" + partial + "' failed");
+    for (const Span& s : spans_)
+      events.push_back({{"name", s.name},
+                        {"cat", "stage"},
+                        {"ph", "X"},
+                        {"pid", 1},
+                        {"tid", s.thread},
+                        {"ts", s.start_ns / 1000.0},
+                        {"dur", (s.end_ns - s.start_ns) / 1000.0},
+                        {"args", {{"frame", s.frame}}}});
   }
-  if (std::rename(partial.c_str(), path.c_str()) != 0)
-    throw std::runtime_error("cannot rename '" + partial + "' to '" + path + "'");
+  StagedFile file(path);
+  std::ofstream out(file.partial());
+  if (!out) throw std::runtime_error("cannot write trace '" + file.partial().string() + "'");
+  out << nlohmann::json{{"displayTimeUnit", "ms"}, {"traceEvents", std::move(events)}}.dump()
+      << "\n";
+  out.close();
+  if (!out) throw std::runtime_error("writing trace '" + file.partial().string() + "' failed");
+  file.commit();
 }
 
 }  // namespace trailswarm

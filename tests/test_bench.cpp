@@ -5,9 +5,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <map>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/trace.hpp"
 #include "pipeline/detector.hpp"
 #include "tests/scratch_path.hpp"
 #include "tools/demo_sequence.hpp"
@@ -22,12 +26,6 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-int count(const std::string& text, const std::string& what) {
-  int n = 0;
-  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
-  return n;
-}
-
 TEST(Trace, OneSpanPerStagePerFrame) {
   const demo::DemoSequence sequence(demo::DemoOptions{.frames = 3});
   Trace trace;
@@ -37,12 +35,22 @@ TEST(Trace, OneSpanPerStagePerFrame) {
   EXPECT_EQ(trace.size(), 27u);  // 3 prepare + 6 finish spans per frame
   const std::string path = testing_scratch::scratch_path("trailswarm_trace.json").string();
   trace.write_json(path);
-  const std::string json = read_file(path);
-  EXPECT_EQ(json.rfind("{\"displayTimeUnit\":\"ms\",\"traceEvents\":[", 0), 0u);
-  EXPECT_EQ(count(json, "\"ph\":\"X\""), 27);
+  const nlohmann::json json = nlohmann::json::parse(read_file(path));
+  EXPECT_EQ(json["displayTimeUnit"], "ms");
+  const nlohmann::json& events = json["traceEvents"];
+  ASSERT_EQ(events.size(), 27u);
+  std::map<std::string, int> per_stage, per_frame;
+  for (const nlohmann::json& e : events) {
+    EXPECT_EQ(e["ph"], "X");
+    EXPECT_GE(e["dur"].get<double>(), 0.0);
+    ++per_stage[e["name"].get<std::string>()];
+    ++per_frame[std::to_string(e["args"]["frame"].get<int>())];
+  }
   for (const char* stage : {"A conspicuity", "C motion", "D swarm", "E field", "F blob"})
-    EXPECT_EQ(count(json, std::string("\"name\":\"") + stage + "\""), 3) << stage;
-  EXPECT_EQ(count(json, "\"frame\":2}"), 9);
+    EXPECT_EQ(per_stage[stage], 3) << stage;
+  EXPECT_EQ(per_frame["2"], 9);
+  EXPECT_FALSE(
+      std::filesystem::exists(std::filesystem::path(path).replace_extension(".partial.json")));
   std::filesystem::remove(path);
 }
 
@@ -53,23 +61,40 @@ TEST(BenchCommand, WritesTheDocumentedJson) {
                                 " bench --frames 30 --threads 2 --mode " + mode + " --json " +
                                 path + " > /dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
-    const std::string json = read_file(path);
-    for (const char* key :
-         {"\"fps\": ", "\"latency_ms_p50\": ", "\"latency_ms_p99\": ", "\"floor_ms\": ",
-          "\"stages_ms\": {", "\"swarm\": ", "\"threads\": 2", "\"frames\": 30"})
-      EXPECT_NE(json.find(key), std::string::npos) << mode << ": " << key << "\n" << json;
-    EXPECT_NE(json.find(std::string("\"mode\": \"") + mode + "\""), std::string::npos);
-    const std::smatch fps = [&] {
-      std::smatch m;
-      std::regex_search(json, m, std::regex("\"fps\": ([0-9.]+)"));
-      return m;
-    }();
-    ASSERT_EQ(fps.size(), 2u);
-    EXPECT_GT(std::stod(fps[1]), 0.0);
+    const nlohmann::json json = nlohmann::json::parse(read_file(path));
+    for (const char* key : {"latency_ms_p50", "latency_ms_p99", "floor_ms", "frame_over_floor"})
+      EXPECT_GT(json[key].get<double>(), 0.0) << mode << ": " << key << "\n" << json;
+    EXPECT_GT(json["fps"].get<double>(), 0.0);
+    EXPECT_EQ(json["stages_ms"].size(), 7u);
+    EXPECT_GT(json["stages_ms"]["swarm"].get<double>(), 0.0);
+    EXPECT_EQ(json["threads"], 2);
+    EXPECT_EQ(json["frames"], 30);
+    EXPECT_EQ(json["mode"], mode);
+    EXPECT_EQ(json["input"], "demo");
   }
   std::filesystem::remove(path);
   const std::string bad = std::string(TRAILSWARM_CLI) + " bench --mode warp > /dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
+}
+
+// The input's name goes into the JSON as it is: a tab, a quote, a control character and a
+// non-ASCII letter come back unchanged.
+TEST(BenchCommand, EscapesTheInputName) {
+  const std::filesystem::path dir =
+      testing_scratch::scratch_path("trailswarm_bench_in\t\"\x01\xc3\xbc");
+  std::filesystem::create_directories(dir);
+  const demo::DemoSequence sequence(demo::DemoOptions{.frames = 2});
+  for (int i = 0; i < 2; ++i)
+    cv::imwrite((dir / (std::to_string(i) + ".png")).string(), sequence.frame(i).bgr);
+  const std::string path = testing_scratch::scratch_path("trailswarm_bench_escape.json").string();
+  const std::string command = std::string(TRAILSWARM_CLI) + " bench --frames 2 --input '" +
+                              dir.string() + "' --json " + path + " > /dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  const std::string text = read_file(path);
+  EXPECT_NE(text.find("\\t\\\"\\u0001\xc3\xbc"), std::string::npos) << text;
+  EXPECT_EQ(nlohmann::json::parse(text)["input"], dir.string());
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -408,6 +408,27 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
   fs::remove_all(dir);
 }
 
+// Names go into the JSON report as they are: a tab, a quote, a control character and a
+// non-ASCII letter in a sequence name, a method label and the command line come back unchanged.
+TEST(Report, JsonKeepsNamesWithControlAndNonAsciiCharacters) {
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_eval_escape");
+  fs::remove_all(dir);
+  const std::string odd = "a\tb\"c\x01 \xc3\xbc";  // ...c, U+0001, space, u-umlaut
+  Results results = hand_made_results();
+  results.sequences[0] = "seq " + odd;
+  results.variants[0] = "adaptive " + odd;
+  const ReportInfo info{"trailswarm eval --select '" + odd + "'", "seq:" + odd, "runs", odd, 1};
+  write_json(dir / "r.json", info, results, summarise(results));
+  const std::string text = read_text(dir / "r.json");
+  EXPECT_NE(text.find("a\\tb\\\"c\\u0001 \xc3\xbc"), std::string::npos) << text;
+  const nlohmann::json json = nlohmann::json::parse(text);
+  EXPECT_EQ(json["command"], info.command);
+  EXPECT_EQ(json["dataset"], info.dataset);
+  ASSERT_TRUE(json["methods"].contains("adaptive " + odd)) << text;
+  EXPECT_EQ(json["methods"]["adaptive " + odd]["per_sequence"][0]["name"], "seq " + odd);
+  fs::remove_all(dir);
+}
+
 // A seq: dataset of two short sequences made from the synthetic still.
 fs::path write_seq_dataset(const std::string& name) {
   const fs::path dir = testing_scratch::scratch_path(name);

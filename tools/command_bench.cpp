@@ -4,12 +4,13 @@
 // same run as the yardstick.
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/staged_file.hpp"
 #include "core/threads.hpp"
 #include "core/trace.hpp"
 #include "kernels/simd.hpp"
@@ -114,26 +115,32 @@ int command_bench(int argc, char** argv) {
 
   static const char* kStages[] = {"conspicuity", "appearance", "motion",  "swarm",
                                   "field",       "output",     "learning"};
-  char buffer[2048];
-  int n = std::snprintf(buffer, sizeof buffer,
-                        "{\"fps\": %.2f, \"latency_ms_p50\": %.4f, \"latency_ms_p99\": %.4f, "
-                        "\"floor_ms\": %.4f, \"frame_over_floor\": %.2f, \"stages_ms\": {",
-                        frames / seconds, percentile(latency, 50), percentile(latency, 99),
-                        floor_ms, (seconds * 1000.0 / frames) / floor_ms);
-  for (int s = 0; s < 7; ++s)
-    n += std::snprintf(buffer + n, sizeof buffer - n, "%s\"%s\": %.4f", s ? ", " : "", kStages[s],
-                       median(stages[s]));
-  std::snprintf(buffer + n, sizeof buffer - n,
-                "}, \"threads\": %d, \"mode\": \"%s\", \"in_flight\": %d, \"frames\": %d, "
-                "\"distinct_frames\": %zu, \"simd\": \"%s\", \"input\": \"%s\"}",
-                threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency()),
-                mode.c_str(), mode == "sync" ? 1 : in_flight, frames, decoded.size(),
-                simd::active_target().name.c_str(), input.c_str());
-  std::cout << buffer << "\n";
+  nlohmann::json stages_ms = nlohmann::json::object();
+  for (int s = 0; s < 7; ++s) stages_ms[kStages[s]] = median(stages[s]);
+  const nlohmann::json report = {
+      {"fps", frames / seconds},
+      {"latency_ms_p50", percentile(latency, 50)},
+      {"latency_ms_p99", percentile(latency, 99)},
+      {"floor_ms", floor_ms},
+      {"frame_over_floor", (seconds * 1000.0 / frames) / floor_ms},
+      {"stages_ms", stages_ms},
+      {"threads", threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())},
+      {"mode", mode},
+      {"in_flight", mode == "sync" ? 1 : in_flight},
+      {"frames", frames},
+      {"distinct_frames", decoded.size()},
+      {"simd", simd::active_target().name},
+      {"input", input}};
+  // replace: a file name that is not UTF-8 still gives valid JSON
+  const std::string text = report.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::cout << text << "\n";
   if (auto path = args.get("--json")) {
-    std::ofstream out(*path);
-    out << buffer << "\n";
+    StagedFile file(*path);
+    std::ofstream out(file.partial());
+    out << text << "\n";
+    out.close();
     if (!out) throw std::runtime_error("cannot write '" + *path + "'");
+    file.commit();
   }
   return 0;
 }
