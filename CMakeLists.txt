@@ -72,6 +72,11 @@ add_library(trailswarm_tools
   tools/frame_source.cpp
   tools/overlay.cpp
   tools/evaluation.cpp
+  tools/frame_rows.cpp
+  tools/interrupt.cpp
+  tools/progress.cpp
+  tools/run_outputs.cpp
+  tools/snapshot.cpp
   tools/run_session.cpp
   tools/cli.cpp
   tools/command_run.cpp

@@ -25,7 +25,7 @@
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
-#include "tools/run_session.hpp"
+#include "tools/frame_rows.hpp"
 
 namespace trailswarm {
 namespace {

@@ -8,7 +8,7 @@
 #include "tests/test_maps.hpp"
 #include "tools/demo_sequence.hpp"
 #include "tools/evaluation.hpp"
-#include "tools/run_session.hpp"
+#include "tools/frame_rows.hpp"
 
 namespace trailswarm {
 namespace {

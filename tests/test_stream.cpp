@@ -9,7 +9,7 @@
 #include "core/threads.hpp"
 #include "pipeline/stream.hpp"
 #include "tools/demo_sequence.hpp"
-#include "tools/run_session.hpp"
+#include "tools/frame_rows.hpp"
 
 namespace trailswarm {
 namespace {

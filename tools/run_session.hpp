@@ -1,13 +1,12 @@
-// `trailswarm run` and `demo`: feed a frame source through a detector and write frames.csv
-// (one row per frame), overlay.mp4 and optionally a JSON-lines file and a snapshot image. Outputs
-// are written under temporary names and renamed when complete, so a failed run never leaves a
-// half-written result. SIGINT (Ctrl-C) ends the run after the current frame with every output
-// complete; a second SIGINT kills it.
+// The run loop of `trailswarm run` and `demo`: feed a frame source through a detector and write
+// frames.csv (one row per frame, tools/frame_rows.hpp), overlay.mp4 and optionally a JSON-lines
+// file and a snapshot image. Outputs are staged (tools/run_outputs.hpp), so a failed run never
+// leaves a half-written result; SIGINT (Ctrl-C, tools/interrupt.hpp) ends the run after the
+// current frame with every output complete; progress on stderr (tools/progress.hpp).
 #pragma once
 
 #include <filesystem>
 #include <functional>
-#include <stdexcept>
 
 #include <opencv2/core.hpp>
 
@@ -15,11 +14,6 @@
 #include "tools/frame_source.hpp"
 
 namespace trailswarm {
-
-class OutputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct RunOptions {
   std::filesystem::path out_dir;
@@ -44,15 +38,5 @@ using FrameCallback = std::function<void(int index, const cv::Mat& frame, const 
 
 RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions& options,
                        const FrameCallback& on_frame = {});
-
-// The header of frames.csv and one row; the ms_ columns are the only non-deterministic ones.
-std::string csv_header();
-std::string csv_row(const FrameResult& r);
-// A frames.csv line (header or row) without its timing columns (ms_total and after), which are
-// the only ones that differ between runs.
-std::string without_timing(const std::string& csv_line);
-// One line of the JSON-lines output: the CSV's values (booleans as true/false), the homography
-// (row-major) and the stage times under "ms".
-std::string json_row(const FrameResult& r);
 
 }  // namespace trailswarm
