@@ -48,6 +48,7 @@ add_library(trailswarm
   pipeline/conspicuity.cpp
   pipeline/appearance.cpp
   pipeline/motion.cpp
+  pipeline/homography_fit.cpp
   pipeline/swarm.cpp
   pipeline/reference_swarm.cpp
   pipeline/field.cpp

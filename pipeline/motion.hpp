@@ -1,5 +1,6 @@
 // Stage C: the projective transformation between consecutive frames (spec section 5), from
-// Shi-Tomasi corners tracked by pyramidal Lucas-Kanade and a RANSAC homography.
+// Shi-Tomasi corners tracked by pyramidal Lucas-Kanade (motion.cpp) and a RANSAC homography
+// (homography_fit.cpp).
 //
 // Every buffer is sized at construction, so estimate() does not allocate; it runs on one thread
 // (stage C already runs beside stages A and B) and RANSAC draws from a Philox stream keyed by the
