@@ -67,12 +67,12 @@ target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 
 # Helpers shared by the command line, the tests and the benchmarks: input sources, the demo
-# sequence generator, the overlay renderer and the success metric.
+# sequence generator, the overlay renderer and the success metric (tools/success_metric.*).
 add_library(trailswarm_tools
   tools/demo_sequence.cpp
   tools/frame_source.cpp
   tools/overlay.cpp
-  tools/evaluation.cpp
+  tools/success_metric.cpp
   tools/frame_rows.cpp
   tools/interrupt.cpp
   tools/progress.cpp

@@ -11,7 +11,7 @@
 #include <trailswarm/trailswarm.hpp>
 
 #include "tools/demo_sequence.hpp"
-#include "tools/evaluation.hpp"
+#include "tools/success_metric.hpp"
 
 namespace py = pybind11;
 using namespace trailswarm;

@@ -7,8 +7,8 @@
 #include "pipeline/detector.hpp"
 #include "tests/test_maps.hpp"
 #include "tools/demo_sequence.hpp"
-#include "tools/evaluation.hpp"
 #include "tools/frame_rows.hpp"
+#include "tools/success_metric.hpp"
 
 namespace trailswarm {
 namespace {

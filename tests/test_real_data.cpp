@@ -9,8 +9,8 @@
 
 #include "pipeline/detector.hpp"
 #include "tests/test_data.hpp"
-#include "tools/evaluation.hpp"
 #include "tools/frame_source.hpp"
+#include "tools/success_metric.hpp"
 
 namespace trailswarm {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "pipeline/detector.hpp"
 #include "tools/demo_sequence.hpp"
-#include "tools/evaluation.hpp"
+#include "tools/success_metric.hpp"
 
 namespace trailswarm {
 namespace {

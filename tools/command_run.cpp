@@ -8,8 +8,8 @@
 #include "pipeline/detector.hpp"
 #include "tools/cli.hpp"
 #include "tools/demo_sequence.hpp"
-#include "tools/evaluation.hpp"
 #include "tools/run_session.hpp"
+#include "tools/success_metric.hpp"
 
 namespace trailswarm::cli {
 namespace {

@@ -17,7 +17,7 @@
 
 #include "pipeline/blob.hpp"
 #include "pipeline/detector.hpp"
-#include "tools/evaluation.hpp"
+#include "tools/success_metric.hpp"
 
 namespace trailswarm::eval {
 namespace {

@@ -1,4 +1,4 @@
-#include "tools/evaluation.hpp"
+#include "tools/success_metric.hpp"
 
 #include <stdexcept>
 
