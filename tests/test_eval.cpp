@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/threads.hpp"
@@ -478,6 +479,26 @@ TEST(Evaluate, ResultsDoNotDependOnTheThreadCount) {
   fs::remove_all(dir);
 }
 
+// The vehicle's pixels take no part in the score: a trail only under the vehicle is no trail,
+// and a blob on the vehicle counts only by its part off the vehicle.
+TEST(Evaluate, ScoringIgnoresTheEgoVehicle) {
+  Sequence sequence;
+  const cv::Size size(160, 120);
+  sequence.frames.assign(3, cv::Mat(size, CV_8UC3, cv::Scalar::all(90)));
+  cv::Mat trail = cv::Mat::zeros(size, CV_8U);
+  trail(cv::Rect(60, 60, 40, 60)).setTo(255);  // the constant blob lies inside
+  sequence.trails.assign(3, trail);
+  const Variant constant{"constant", Method::kConstant, Config{}};
+  const auto plain = run_variant(sequence, constant, 0);
+  ASSERT_TRUE(plain[0].counted);
+  EXPECT_TRUE(plain[0].success);
+  sequence.ego_mask = cv::Mat::zeros(size, CV_8U);
+  sequence.ego_mask.rowRange(60, 120).setTo(255);  // the vehicle covers the whole trail
+  const auto masked = run_variant(sequence, constant, 0);
+  EXPECT_FALSE(masked[0].counted);
+  EXPECT_FALSE(masked[0].found);
+}
+
 using testing_cli::cli;
 using testing_cli::CliResult;
 
@@ -567,6 +588,50 @@ TEST(EvalRealData, NoTrailAndCutProtocolsFromTheClassFractions) {
   EXPECT_GT(cv::countNonZero(cut.trails[0]), 0.1 * cut.trails[0].total());
   EXPECT_LT(cv::countNonZero(cut.trails[12]), 0.001 * cut.trails[12].total());
   EXPECT_GT(cv::countNonZero(cut.trails[24]), 0.1 * cut.trails[24].total());
+}
+
+// --ego-mask auto: the hood mount's mask covers the hood rows at the bottom centre, the other
+// mount's a sliver; each static sequence carries its mount's mask, and the sway protocol refuses.
+TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  ProtocolOptions options;
+  options.protocol = Protocol::kStatic;
+  options.sway.frames = 3;
+  options.ego_mask = "auto";
+  options.ego_mask_dir = testing_scratch::scratch_path("trailswarm_test_ego_masks");
+  const auto specs = open_dataset(ycor, options);
+  const cv::Mat hood = cv::imread((options.ego_mask_dir / "ego-mask-hood.png").string(), 0);
+  const cv::Mat low = cv::imread((options.ego_mask_dir / "ego-mask-low.png").string(), 0);
+  ASSERT_FALSE(hood.empty());
+  ASSERT_FALSE(low.empty());
+  const auto share = [](const cv::Mat& m) { return cv::countNonZero(m) / double(m.total()); };
+  EXPECT_GT(share(hood), 0.03);
+  EXPECT_LT(share(hood), 0.2);
+  EXPECT_LT(share(low), 0.025);
+  EXPECT_TRUE(hood.at<std::uint8_t>(hood.rows - 40, hood.cols / 2));
+  EXPECT_FALSE(low.at<std::uint8_t>(low.rows - 40, low.cols / 2));
+  EXPECT_FALSE(hood.at<std::uint8_t>(hood.rows / 2, hood.cols / 2));
+  // Each sequence's mask is its mount's, and the still's void lies mostly under it.
+  int with_hood = 0;
+  for (const SequenceSpec& spec : select(specs, "stride:50")) {
+    const Sequence sequence = spec.load();
+    ASSERT_FALSE(sequence.ego_mask.empty()) << spec.name;
+    ASSERT_EQ(sequence.ego_mask.size(), sequence.frames.front().size());
+    const bool is_hood = sequence.ego_mask_file.find("hood") != std::string::npos;
+    with_hood += is_hood;
+    const cv::Mat labels =
+        cv::imread((testing_data::data_dir() / "ycor/train" / spec.name / "labels.png").string());
+    const cv::Mat vehicle = ycor_void_mask(labels);
+    EXPECT_EQ(is_hood, ycor_mount(vehicle) == Mount::kHood) << spec.name;
+    if (is_hood)
+      EXPECT_GT(cv::countNonZero(vehicle & sequence.ego_mask), 0.8 * cv::countNonZero(vehicle))
+          << spec.name;
+  }
+  EXPECT_GT(with_hood, 0);
+  options.protocol = Protocol::kSway;
+  EXPECT_THROW(open_dataset(ycor, options), std::invalid_argument);
+  fs::remove_all(options.ego_mask_dir);
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

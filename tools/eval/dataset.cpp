@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "pipeline/ego_mask.hpp"
+
 namespace trailswarm::eval {
 namespace fs = std::filesystem;
 namespace {
@@ -20,14 +22,16 @@ cv::Mat read_image(const fs::path& file, int flags) {
   return image;
 }
 
-// A still and its trail mask, checked to be of one size.
+// A still, its trail mask and its camera mount, checked to be of one size.
 struct Still {
   cv::Mat image, trail;
+  Mount mount = Mount::kLow;
 };
 
 Still read_ycor_still(const fs::path& folder) {
-  Still still{read_image(folder / "rgb.jpg", cv::IMREAD_COLOR),
-              ycor_trail_mask(read_image(folder / "labels.png", cv::IMREAD_COLOR))};
+  const cv::Mat labels = read_image(folder / "labels.png", cv::IMREAD_COLOR);
+  Still still{read_image(folder / "rgb.jpg", cv::IMREAD_COLOR), ycor_trail_mask(labels),
+              ycor_mount(ycor_void_mask(labels))};
   if (still.image.size() != still.trail.size())
     throw DatasetError("'" + folder.string() + "': rgb.jpg and labels.png differ in size");
   return still;
@@ -55,7 +59,17 @@ std::map<int, fs::path> ycor_stills(const fs::path& dir) {
   return stills;
 }
 
-std::vector<SequenceSpec> ycor_runs(const fs::path& dir, const std::map<int, fs::path>& stills) {
+// The vehicle of the sequence's frames seen from the given file (scaled to the frame size).
+void attach_ego_mask(Sequence& sequence, const fs::path& file) {
+  Config config;
+  config.frame.ego_mask = file.string();
+  const cv::Size size = sequence.frames.front().size();
+  sequence.ego_mask = EgoMask(config, size, size).processing().clone();
+  sequence.ego_mask_file = file.string();
+}
+
+std::vector<SequenceSpec> ycor_runs(const fs::path& dir, const std::map<int, fs::path>& stills,
+                                    const EgoMasks& masks) {
   fs::path csv = dir / "runs.csv";
   if (!fs::exists(csv)) csv = dir.parent_path() / "runs.csv";
   std::ifstream in(csv);
@@ -79,15 +93,21 @@ std::vector<SequenceSpec> ycor_runs(const fs::path& dir, const std::map<int, fs:
     }
     char name[32];
     std::snprintf(name, sizeof name, "run%03d", run);
-    specs.push_back({name, run, [folders] {
-                       Sequence sequence;
-                       for (const fs::path& folder : folders) {
-                         Still still = read_ycor_still(folder);
-                         sequence.frames.push_back(still.image);
-                         sequence.trails.push_back(still.trail);
-                       }
-                       return sequence;
-                     }});
+    specs.push_back(
+        {name, run, [folders, masks] {
+           Sequence sequence;
+           int hood = 0;  // the run's mount: its stills' majority
+           for (const fs::path& folder : folders) {
+             Still still = read_ycor_still(folder);
+             sequence.frames.push_back(still.image);
+             sequence.trails.push_back(still.trail);
+             hood += still.mount == Mount::kHood;
+           }
+           const fs::path& mask = masks.files[static_cast<int>(
+               2 * hood >= static_cast<int>(folders.size()) ? Mount::kHood : Mount::kLow)];
+           if (!mask.empty()) attach_ego_mask(sequence, mask);
+           return sequence;
+         }});
   }
   return specs;
 }
@@ -146,7 +166,16 @@ void append_sway(const Still& still, const SwayOptions& sway, std::uint64_t key,
 
 std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& options) {
   const std::map<int, fs::path> stills = ycor_stills(dir);
-  if (options.protocol == Protocol::kRuns) return ycor_runs(dir, stills);
+  EgoMasks masks;
+  if (options.ego_mask == "auto") {
+    if (options.protocol != Protocol::kStatic && options.protocol != Protocol::kRuns)
+      throw std::invalid_argument(std::string("--ego-mask auto serves the static and runs "
+                                              "protocols; the ") +
+                                  protocol_name(options.protocol) +
+                                  " protocol's virtual camera moves the vehicle in the frame");
+    masks = build_ycor_ego_masks(dir, options.ego_mask_dir);
+  }
+  if (options.protocol == Protocol::kRuns) return ycor_runs(dir, stills, masks);
   std::map<int, double> fractions;
   std::vector<int> without_trail;
   if (options.protocol == Protocol::kNoTrail || options.protocol == Protocol::kCut) {
@@ -166,13 +195,15 @@ std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& 
     fs::path cut_to;
     if (protocol == Protocol::kCut)
       cut_to = stills.at(without_trail[static_cast<std::size_t>(iid) % without_trail.size()]);
-    specs.push_back({folder.filename().string(), iid, [folder, cut_to, sway, protocol, iid] {
+    specs.push_back({folder.filename().string(), iid, [folder, cut_to, sway, protocol, iid, masks] {
                        const Still still = read_ycor_still(folder);
                        Sequence sequence;
                        const auto key = static_cast<std::uint64_t>(iid);
                        if (protocol == Protocol::kStatic) {  // the image, shared by every frame
                          sequence.frames.assign(sway.frames, still.image);
                          sequence.trails.assign(sway.frames, still.trail);
+                         const fs::path& mask = masks.files[static_cast<int>(still.mount)];
+                         if (!mask.empty()) attach_ego_mask(sequence, mask);
                          return sequence;
                        }
                        append_sway(still, sway, key, 0, sway.frames, sequence);
@@ -276,7 +307,79 @@ std::vector<SequenceSpec> open_dataset(const std::string& dataset, const Protoco
   const fs::path dir = dataset.substr(colon + 1);
   if (!fs::is_directory(dir))
     throw DatasetError("dataset folder '" + dir.string() + "' does not exist");
-  return kind == "ycor" ? open_ycor(dir, options) : open_seq(dir, options);
+  if (options.ego_mask == "auto" && kind != "ycor")
+    throw std::invalid_argument("--ego-mask auto needs YCOR's void labels (ycor:<dir>)");
+  std::vector<SequenceSpec> specs =
+      kind == "ycor" ? open_ycor(dir, options) : open_seq(dir, options);
+  if (options.ego_mask.empty() || options.ego_mask == "auto") return specs;
+  try {  // one file for every sequence: refused now, not in the middle of the run
+    Config config;
+    config.frame.ego_mask = options.ego_mask;
+    EgoMask(config, {64, 48}, {64, 48});
+  } catch (const ConfigError& e) {
+    throw std::invalid_argument(std::string("--ego-mask: ") + e.what());
+  }
+  for (SequenceSpec& spec : specs)
+    spec.load = [load = std::move(spec.load), file = fs::path(options.ego_mask)] {
+      Sequence sequence = load();
+      attach_ego_mask(sequence, file);
+      return sequence;
+    };
+  return specs;
+}
+
+const char* mount_name(Mount mount) {
+  return mount == Mount::kHood ? "hood" : "low";
+}
+
+cv::Mat ycor_void_mask(const cv::Mat& labels_bgr) {
+  cv::Mat vehicle;
+  cv::inRange(labels_bgr, cv::Scalar(255, 255, 255), cv::Scalar(255, 255, 255), vehicle);
+  return vehicle;
+}
+
+Mount ycor_mount(const cv::Mat& void_mask) {
+  const cv::Mat centre = void_mask.colRange(void_mask.cols * 48 / 100, void_mask.cols * 52 / 100);
+  int rows = 0;  // void rows up from the bottom, where most of the band is void
+  while (rows < centre.rows &&
+         2 * cv::countNonZero(centre.row(centre.rows - 1 - rows)) > centre.cols)
+    ++rows;
+  return rows * 20 >= void_mask.rows ? Mount::kHood : Mount::kLow;
+}
+
+EgoMasks build_ycor_ego_masks(const fs::path& ycor_dir, const fs::path& dir) {
+  cv::Mat votes[2];
+  int stills[2] = {0, 0};
+  for (const auto& [iid, folder] : ycor_stills(ycor_dir)) {
+    if (iid % 5 != 0) continue;  // the tuning split only
+    const cv::Mat vehicle = ycor_void_mask(read_image(folder / "labels.png", cv::IMREAD_COLOR));
+    const int m = static_cast<int>(ycor_mount(vehicle));
+    if (votes[m].empty()) votes[m] = cv::Mat::zeros(vehicle.size(), CV_32S);
+    if (vehicle.size() != votes[m].size())
+      throw DatasetError("'" + folder.string() + "': labels differ in size from the others");
+    cv::add(votes[m], vehicle / 255, votes[m], cv::noArray(), CV_32S);
+    ++stills[m];
+  }
+  EgoMasks masks;
+  fs::create_directories(dir);
+  for (const Mount mount : {Mount::kHood, Mount::kLow}) {
+    const int m = static_cast<int>(mount);
+    if (!stills[m]) continue;
+    cv::Mat vehicle = votes[m] * 2 > stills[m];
+    const int radius = std::max(1, votes[m].rows / 100);
+    cv::dilate(vehicle, vehicle,
+               cv::getStructuringElement(cv::MORPH_ELLIPSE, {2 * radius + 1, 2 * radius + 1}));
+    masks.files[m] = dir / ("ego-mask-" + std::string(mount_name(mount)) + ".png");
+    if (!cv::imwrite(masks.files[m].string(), vehicle))
+      throw DatasetError("cannot write '" + masks.files[m].string() + "'");
+    std::fprintf(stderr,
+                 "eval: ego mask '%s' from the void labels of %d tuning stills (void in more than "
+                 "half, dilated %d px): %.1f%% of the frame, %s\n",
+                 mount_name(mount), stills[m], radius,
+                 100.0 * cv::countNonZero(vehicle) / static_cast<double>(vehicle.total()),
+                 masks.files[m].c_str());
+  }
+  return masks;
 }
 
 std::vector<SequenceSpec> select(std::vector<SequenceSpec> specs, const std::string& selector) {

@@ -32,6 +32,10 @@ struct Sequence {
   std::vector<cv::Mat> trails;  // CV_8UC1, 255 = trail, frame size
   // Per frame, frames since its view began: t, or since the last cut (protocol cut). Empty: t.
   std::vector<int> view_frame;
+  // The ego vehicle (eval --ego-mask): CV_8UC1 at frame size, 255 on the vehicle, and the file
+  // the detector reads it from (frame.ego_mask). Empty: none. The scoring ignores its pixels.
+  cv::Mat ego_mask;
+  std::string ego_mask_file;
 };
 
 // A sequence not yet loaded: load() reads (and for sway, generates) its frames.
@@ -54,7 +58,30 @@ const char* protocol_name(Protocol protocol);
 struct ProtocolOptions {
   Protocol protocol = Protocol::kSway;
   SwayOptions sway;  // sway: its frames, size and seed; static: frames (the still's own size)
+  // The ego vehicle: "" none; a file: that mask for every sequence; "auto" (ycor:, protocols
+  // static and runs): a mask per camera mount, from the void labels of the tuning split's stills
+  // (build_ycor_ego_masks), written to ego_mask_dir.
+  std::string ego_mask;
+  std::filesystem::path ego_mask_dir;
 };
+
+// YCOR's two camera mounts: one sees the vehicle's hood over the bottom ~10% of the rows, the
+// other only a sliver. A still's mount is "hood" when void covers at least 5% of the rows at
+// the bottom centre.
+enum class Mount { kHood, kLow };
+const char* mount_name(Mount mount);
+// YCOR labels (BGR) -> void mask (255 where the label is void: mostly the vehicle).
+cv::Mat ycor_void_mask(const cv::Mat& labels_bgr);
+Mount ycor_mount(const cv::Mat& void_mask);
+
+// The "auto" ego masks: per mount, the pixels void in more than half of the mount's tuning stills
+// (iid % 5 == 0), dilated by 1% of the height. Writes dir/ego-mask-<mount>.png (a mount without
+// tuning stills gets none) and says on stderr what it built.
+struct EgoMasks {
+  std::filesystem::path files[2];  // by Mount; empty: none
+};
+EgoMasks build_ycor_ego_masks(const std::filesystem::path& ycor_dir,
+                              const std::filesystem::path& dir);
 
 // "ycor:<dir>" or "seq:<dir>". Throws DatasetError when the data are missing and
 // std::invalid_argument for an unknown kind or a protocol the dataset cannot serve.

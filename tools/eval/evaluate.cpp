@@ -259,8 +259,20 @@ const char* method_name(Method method) {
 std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& variant, int run,
                                       const FrameObserver& observer) {
   std::vector<FrameOutcome> outcomes;
+  const cv::Mat& vehicle = sequence.ego_mask;
+  cv::Mat trail_seen;
   auto record = [&](std::size_t t, const MethodFrame& frame) {
-    outcomes.push_back(score(frame, sequence.trails[t]));
+    if (vehicle.empty()) {
+      outcomes.push_back(score(frame, sequence.trails[t]));
+    } else {  // the vehicle's pixels take no part in the score
+      MethodFrame seen = frame;
+      if (!frame.blob.empty()) seen.blob = frame.blob & ~vehicle;
+      if (!frame.region.empty()) seen.region = frame.region & ~vehicle;
+      seen.blob_area = seen.blob.empty() ? 0 : cv::countNonZero(seen.blob);
+      seen.found = frame.found && seen.blob_area > 0;
+      trail_seen = sequence.trails[t] & ~vehicle;
+      outcomes.push_back(score(seen, trail_seen));
+    }
     outcomes.back().view_frame =
         sequence.view_frame.empty() ? static_cast<int>(t) : sequence.view_frame[t];
     if (observer) observer(static_cast<int>(t), frame);
@@ -276,7 +288,8 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
       record(t, segmentation.segment(sequence.frames[t]));
     return outcomes;
   }
-  const Config config = method_config(variant, run);
+  Config config = method_config(variant, run);
+  config.frame.ego_mask = sequence.ego_mask_file;
   Detector detector(config);
   const bool external = variant.method == Method::kOpencvSr || variant.method == Method::kOpencvFg;
   std::optional<OpencvSaliency> saliency;
