@@ -311,6 +311,42 @@ TEST(Report, SummaryComputesMeanAndSampleStdOverRuns) {
   EXPECT_DOUBLE_EQ(summaries[1].success.std, 0.0);
 }
 
+// Success per confidence decile: counted frames sorted by confidence, ten equal groups.
+TEST(Report, SuccessPerConfidenceDecile) {
+  Results r;
+  r.sequences = {"s"};
+  r.variants = {"adaptive", "constant"};
+  r.runs = 1;
+  r.units.resize(2);
+  for (int t = 0; t < 100; ++t) {
+    FrameOutcome o;
+    o.counted = true;
+    o.found = true;
+    o.confidence = static_cast<float>((t * 37) % 100) / 100;  // 0.00 .. 0.99, shuffled
+    o.success = o.confidence >= 0.7f;
+    r.units[0].push_back(o);
+    o.confidence = NAN;  // a baseline has none
+    r.units[1].push_back(o);
+  }
+  FrameOutcome uncounted;  // frames with under 1% trail take no part
+  uncounted.confidence = 1;
+  r.units[0].push_back(uncounted);
+  r.units[1].push_back(uncounted);
+  const auto summaries = summarise(r);
+  const auto& deciles = summaries[0].confidence_deciles;
+  ASSERT_EQ(deciles.size(), 10u);
+  for (int d = 0; d < 10; ++d) {
+    EXPECT_EQ(deciles[d].frames, 10);
+    EXPECT_FLOAT_EQ(deciles[d].lo, d / 10.0f);
+    EXPECT_FLOAT_EQ(deciles[d].hi, d / 10.0f + 0.09f);
+    EXPECT_DOUBLE_EQ(deciles[d].success_percent, d >= 7 ? 100.0 : 0.0) << d;
+  }
+  EXPECT_TRUE(summaries[1].confidence_deciles.empty());
+  const std::string table = confidence_table(summaries);
+  EXPECT_NE(table.find("| adaptive |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("constant"), std::string::npos) << table;
+}
+
 // False alarms count only after a view's first 10 frames; recovery is the frames from a cut back
 // to a trail view until the first success.
 TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {

@@ -55,6 +55,22 @@ double median(std::vector<double> values) {
   return 0.5 * (*middle + *std::max_element(values.begin(), middle));
 }
 
+std::vector<ConfidenceBin> confidence_deciles(std::vector<std::pair<float, bool>> frames) {
+  std::vector<ConfidenceBin> bins;
+  if (frames.size() < 10) return bins;
+  std::stable_sort(frames.begin(), frames.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t d = 0; d < 10; ++d) {
+    const std::size_t first = d * frames.size() / 10, end = (d + 1) * frames.size() / 10;
+    ConfidenceBin bin{frames[first].first, frames[end - 1].first, static_cast<int>(end - first)};
+    const auto successes = std::count_if(frames.begin() + first, frames.begin() + end,
+                                         [](const auto& f) { return f.second; });
+    bin.success_percent = 100.0 * successes / bin.frames;
+    bins.push_back(bin);
+  }
+  return bins;
+}
+
 }  // namespace
 
 std::vector<VariantSummary> summarise(const Results& results) {
@@ -63,6 +79,7 @@ std::vector<VariantSummary> summarise(const Results& results) {
     VariantSummary summary;
     summary.label = results.variants[v];
     std::vector<double> run_rates, run_ious, coverages, heading_errors, recoveries;
+    std::vector<std::pair<float, bool>> confident;  // (confidence, success) of counted frames
     long long with_blob = 0, counted_all = 0, alarms = 0, settled = 0, with_error = 0;
     long long with_region = 0, with_evidence = 0;
     double inside = 0, error = 0, precision = 0, trail_share = 0;
@@ -93,6 +110,7 @@ std::vector<VariantSummary> summarise(const Results& results) {
           ++counted;
           successes += o.success;
           iou += o.iou;
+          if (!std::isnan(o.confidence)) confident.emplace_back(o.confidence, o.success);
           coverages.push_back(100.0 * o.coverage);
           if (!std::isnan(o.heading_error)) heading_errors.push_back(o.heading_error);
           if (o.precision >= 0) {
@@ -149,6 +167,7 @@ std::vector<VariantSummary> summarise(const Results& results) {
     for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
       summary.evidence[m] = evidence_frames[m] ? evidence[m] / evidence_frames[m] : NAN;
     summary.trail_share = with_evidence ? trail_share / with_evidence : NAN;
+    summary.confidence_deciles = confidence_deciles(std::move(confident));
     for (std::size_t s = 0; s < results.sequences.size(); ++s) {
       SequenceSummary sequence;
       std::vector<double> rates;
@@ -210,6 +229,24 @@ std::string evidence_table(const std::vector<VariantSummary>& summaries) {
   return out.str();
 }
 
+std::string confidence_table(const std::vector<VariantSummary>& summaries) {
+  std::ostringstream out;
+  out << "| method |";
+  for (int d = 1; d <= 10; ++d) out << " decile " << d << " |";
+  out << "\n|---|";
+  for (int d = 0; d < 10; ++d) out << "---:|";
+  out << "\n";
+  for (const VariantSummary& s : summaries) {
+    if (s.confidence_deciles.empty()) continue;
+    out << "| " << s.label << " |";
+    for (const ConfidenceBin& bin : s.confidence_deciles)
+      out << " " << format("%.1f", bin.success_percent) << " (" << format("%.2f", bin.lo) << "–"
+          << format("%.2f", bin.hi) << ") |";
+    out << "\n";
+  }
+  return out.str();
+}
+
 void write_json(const std::filesystem::path& file, const ReportInfo& info, const Results& results,
                 const std::vector<VariantSummary>& summaries) {
   // NaN (no value) is written as null.
@@ -229,6 +266,12 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
     for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
       evidence[kEvidenceMaps[m]] = number(s.evidence[m]);
     evidence["trail_area_share"] = number(s.trail_share);
+    nlohmann::json deciles = nlohmann::json::array();
+    for (const ConfidenceBin& bin : s.confidence_deciles)
+      deciles.push_back({{"confidence_min", bin.lo},
+                         {"confidence_max", bin.hi},
+                         {"frames", bin.frames},
+                         {"success_percent", bin.success_percent}});
     methods[s.label] = {{"success_mean", s.success.mean},
                         {"success_std", s.success.std},
                         {"iou_mean", s.iou.mean},
@@ -247,6 +290,7 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                         {"inside_percent", s.inside_percent},
                         {"centroid_error_percent", s.centroid_error_percent},
                         {"evidence", evidence},
+                        {"confidence_deciles", deciles},
                         {"per_sequence", per_sequence}};
   }
   const nlohmann::json report = {{"command", info.command},
@@ -276,6 +320,9 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
       << summary_table(summaries)
       << "\n## Evidence: each map's mass on the trail over its total\n\n"
       << evidence_table(summaries)
+      << "\n## Success per confidence decile (counted frames; in brackets the decile's "
+         "confidence range)\n\n"
+      << confidence_table(summaries)
       << "\n## Per sequence (success %, mean ± std over runs, the paper's Table 1 layout; then "
          "region IoU)\n\n"
       << "| sequence | frames |";

@@ -27,6 +27,13 @@ struct SequenceSummary {
   double iou = 0;               // mean over the counted frames of every run
 };
 
+// The counted frames whose confidence lies in [lo, hi] (one decile of them) and their success.
+struct ConfidenceBin {
+  double lo = 0, hi = 0;
+  int frames = 0;
+  double success_percent = 0;
+};
+
 // Over the counted frames of every run, unless said otherwise.
 struct VariantSummary {
   std::string label;
@@ -52,6 +59,9 @@ struct VariantSummary {
   // share of the map area; NaN for methods without maps.
   std::array<double, kEvidenceMaps.size()> evidence{};
   double trail_share = 0;
+  // The counted frames of every run sorted by confidence and cut into ten groups of equal size
+  // (ties split by frame order), lowest first; empty for methods without a confidence.
+  std::vector<ConfidenceBin> confidence_deciles;
   std::vector<SequenceSummary> per_sequence;
 };
 
@@ -80,5 +90,7 @@ void write_tradeoff_plot(const std::filesystem::path& file,
 // evidence table (mass on the trail per map) for the variants that have maps.
 std::string summary_table(const std::vector<VariantSummary>& summaries);
 std::string evidence_table(const std::vector<VariantSummary>& summaries);
+// Success per confidence decile, one row per variant that has a confidence.
+std::string confidence_table(const std::vector<VariantSummary>& summaries);
 
 }  // namespace trailswarm::eval
