@@ -102,7 +102,7 @@ int command_eval(int argc, char** argv) {
       parse(argc, argv,
             {"--dataset", "--protocol", "--methods", "--runs", "--select", "--frames", "--size",
              "--config", "--seed", "--threads", "--json", "--markdown", "--frames-csv", "--plot",
-             "--tradeoff", "--gallery", "--export", "--sweep"},
+             "--tradeoff", "--gallery", "--export", "--sweep", "--ego-mask"},
             {"--force", "--quiet"});
   const std::string dataset = args.require("--dataset");
   const Config config = load_config(args);
@@ -115,6 +115,7 @@ int command_eval(int argc, char** argv) {
       args.integer("--frames", 60, protocol.protocol == Protocol::kSway ? 10 : 1, 100000);
   if (auto size = args.get("--size")) protocol.sway.size = parse_size(*size);
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
+  protocol.ego_mask = args.get("--ego-mask").value_or("");
   const std::string selector = args.get("--select").value_or("all");
   const std::vector<Method> methods =
       usage_checked([&] { return parse_methods(args.get("--methods").value_or(built_methods())); });

@@ -98,7 +98,7 @@ const CommandInfo kCommands[] = {
           [--methods adaptive,base,classic,opencv-sr,opencv-fg,constant,colour-seg] [--runs N] [--seed N]
           [--frames N] [--size WxH] [--config F] [--threads N] [--sweep KEY=V1,V2,...]
           [--json F] [--markdown F] [--frames-csv F] [--plot F.png] [--tradeoff F.png]
-          [--gallery DIR] [--quiet]
+          [--gallery DIR] [--ego-mask auto|FILE] [--quiet]
           | --export seq:DIR [--force]
           Scores every method on the dataset's sequences (spec section 9) and prints the
           summary table; --export writes the protocol's sequences instead (docs/results.md).

@@ -7,6 +7,8 @@
 #include <map>
 #include <sstream>
 
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -173,7 +175,10 @@ std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& 
                                               "protocols; the ") +
                                   protocol_name(options.protocol) +
                                   " protocol's virtual camera moves the vehicle in the frame");
-    masks = build_ycor_ego_masks(dir, options.ego_mask_dir);
+    masks = build_ycor_ego_masks(dir, !options.ego_mask_dir.empty()
+                                          ? options.ego_mask_dir
+                                          : fs::temp_directory_path() / ("trailswarm-ego-masks-" +
+                                                                         std::to_string(getpid())));
   }
   if (options.protocol == Protocol::kRuns) return ycor_runs(dir, stills, masks);
   std::map<int, double> fractions;

@@ -60,7 +60,8 @@ struct ProtocolOptions {
   SwayOptions sway;  // sway: its frames, size and seed; static: frames (the still's own size)
   // The ego vehicle: "" none; a file: that mask for every sequence; "auto" (ycor:, protocols
   // static and runs): a mask per camera mount, from the void labels of the tuning split's stills
-  // (build_ycor_ego_masks), written to ego_mask_dir.
+  // (build_ycor_ego_masks), written to ego_mask_dir (empty: a folder in the temporary
+  // directory named after the process).
   std::string ego_mask;
   std::filesystem::path ego_mask_dir;
 };
