@@ -465,5 +465,19 @@ TEST_F(ConfigFiles, MalformedYamlFile) {
   EXPECT_MENTIONS(load_error(write("broken.yaml", "swarm:\n  rounds: [1, 2\n")), "broken.yaml");
 }
 
+// The presets in examples/configs are valid and each changes something.
+TEST(Config, ExamplePresetsLoadAndDifferFromTheDefaults) {
+  int presets = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(
+           std::filesystem::path(TRAILSWARM_SOURCE_DIR) / "examples/configs")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++presets;
+    Config preset;
+    ASSERT_NO_THROW(preset = Config::load(entry.path().string())) << entry.path();
+    EXPECT_NE(preset.dump(), Config{}.dump()) << entry.path();
+  }
+  EXPECT_GE(presets, 2);
+}
+
 }  // namespace
 }  // namespace trailswarm
