@@ -27,6 +27,7 @@ find_package(hwy REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2.1 REQUIRED)
 
 # fp-contract=off: no fused multiply-add contraction, so results are bit-identical across
 # compilers, flags and SIMD targets.
@@ -82,6 +83,7 @@ add_library(trailswarm_tools
   tools/snapshot.cpp
   tools/run_session.cpp
   tools/cli.cpp
+  tools/commands.cpp
   tools/command_run.cpp
   tools/command_bench.cpp
   tools/command_eval.cpp
@@ -91,7 +93,7 @@ add_library(trailswarm_tools
   tools/eval/report.cpp
   tools/eval/gallery.cpp)
 target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio
-  nlohmann_json::nlohmann_json)
+  nlohmann_json::nlohmann_json CLI11::CLI11)
 if(OpenCVModules_saliency_FOUND)
   target_link_libraries(trailswarm_tools PUBLIC OpenCV::saliency)
   target_compile_definitions(trailswarm_tools PUBLIC TRAILSWARM_HAVE_OPENCV_SALIENCY)

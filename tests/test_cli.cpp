@@ -9,14 +9,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <map>
+#include <set>
 #include <sstream>
 #include <thread>
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -25,6 +27,7 @@
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
+#include "tools/cli.hpp"
 #include "tools/frame_rows.hpp"
 
 namespace trailswarm {
@@ -200,28 +203,148 @@ TEST_F(CliTest, ExistingResultsAreNotOverwrittenWithoutForce) {
   EXPECT_EQ(lines(path("o/frames.csv")).size(), 4u);
 }
 
-TEST_F(CliTest, EveryCommandHasHelpWithItsOptionsAndExamples) {
-  const std::map<std::string, std::vector<std::string>> options = {
-      {"run",
-       {"--input", "--out", "--config", "--seed", "--threads", "--max-frames", "--jsonl",
-        "--mosaic", "--snapshot", "--snapshot-width", "--no-video", "--force", "Ctrl-C"}},
-      {"demo",
-       {"--out", "--frames", "--config", "--seed", "--threads", "--jsonl", "--mosaic", "--snapshot",
-        "--no-video", "--force"}},
-      {"config", {"--dump", "--markdown", "--config", "--seed"}},
-      {"eval", {"--dataset", "--protocol", "--methods"}}};
-  for (const auto& [command, words] : options) {
-    for (const std::string& ask : {command + " --help", command + " -h", "help " + command}) {
-      const CliResult r = cli(ask);
-      EXPECT_EQ(r.exit_code, 0) << ask;
-      EXPECT_EQ(r.output.rfind("usage: trailswarm " + command + " ", 0), 0u) << ask << r.output;
-      EXPECT_NE(r.output.find("examples:\n  trailswarm " + command), std::string::npos) << ask;
-      for (const std::string& word : words)
-        EXPECT_NE(r.output.find(word), std::string::npos) << ask << ": " << word;
-    }
+// The options a command's parser accepts: every name of every option, "-h" and "--help"
+// included, from the command's own declaration.
+std::set<std::string> accepted_options(const cli::Command& command) {
+  CLI::App app;
+  command.declare(app);
+  std::set<std::string> names;
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& name : option->get_snames()) names.insert("-" + name);
+    for (const std::string& name : option->get_lnames()) names.insert("--" + name);
   }
+  return names;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+// The words of text that look like options ("--out", "-h"), in order.
+std::vector<std::string> option_words(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  for (std::string word; in >> word;) {
+    const std::size_t start = word.find_first_not_of('[');  // "[--config" in a usage line
+    if (start == std::string::npos) continue;
+    word = word.substr(start);
+    word = word.substr(0, word.find_first_of("=,]"));  // "--sweep=k=v", "-h,", "--force]"
+    if (word.size() > 1 && word[0] == '-' && std::isalpha(static_cast<unsigned char>(word.back())))
+      words.push_back(word);
+  }
+  return words;
+}
+
+// A command's lines in `trailswarm --help`: from "  name " to the next command.
+std::string overview_block(const std::string& overview, const std::string& name) {
+  std::istringstream in(overview);
+  std::string block;
+  bool inside = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.size() > 2 && line.rfind("  ", 0) == 0 && line[2] != ' ')
+      inside = line.rfind("  " + name + " ", 0) == 0;
+    else if (line.rfind("  ", 0) != 0)
+      inside = false;
+    if (inside) block += line + "\n";
+  }
+  return block;
+}
+
+// `trailswarm <command> --help` lists exactly the options the command's parser accepts, each in
+// the usage line and on a line of its own with a description, and its examples use only those:
+// the help cannot drift from the parser.
+TEST_F(CliTest, EveryCommandsHelpListsEveryOptionItsParserAccepts) {
+  ASSERT_EQ(cli::commands().size(), 5u);
+  const CliResult overview = cli("--help");
+  ASSERT_EQ(overview.exit_code, 0) << overview.output;
+  for (const cli::Command& command : cli::commands()) {
+    const std::string name = command.name;
+    const std::set<std::string> accepted = accepted_options(command);
+    ASSERT_GT(accepted.size(), 2u) << name;
+    const CliResult r = cli(name + " --help");
+    ASSERT_EQ(r.exit_code, 0) << name << "\n" << r.output;
+    for (const std::string& ask : {name + " -h", "help " + name})
+      EXPECT_EQ(cli(ask).output, r.output) << ask;
+    ASSERT_EQ(r.output.rfind("usage: trailswarm " + name + " ", 0), 0u) << r.output;
+    const std::size_t options_at = r.output.find("\noptions:\n");
+    const std::size_t examples_at = r.output.find("\nexamples:\n  trailswarm " + name + " ");
+    ASSERT_NE(options_at, std::string::npos) << r.output;
+    ASSERT_NE(examples_at, std::string::npos) << r.output;
+    const std::string usage = r.output.substr(0, r.output.find("\n\n"));
+    const std::string examples = r.output.substr(examples_at);
+
+    // the option list: "  --out DIR   description", or a long label and the description below
+    std::set<std::string> listed;
+    const std::vector<std::string> list =
+        split_lines(r.output.substr(options_at, examples_at - options_at));
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string& line = list[i];
+      if (line.rfind("  -", 0) != 0) continue;
+      const std::size_t gap = line.find("  ", 2);
+      const std::string description = gap != std::string::npos ? line.substr(gap)
+                                      : i + 1 < list.size()    ? list[i + 1]
+                                                               : "";
+      EXPECT_NE(description.find_first_not_of(' '), std::string::npos)
+          << name << ": no description for '" << line << "'";
+      for (const std::string& word : option_words(line.substr(0, gap))) listed.insert(word);
+    }
+    EXPECT_EQ(listed, accepted) << name;
+    // each accepted option (but help itself) in the usage line, and in the command's part of
+    // `trailswarm --help`, which names no other option
+    const std::vector<std::string> in_usage = option_words(usage);
+    const std::vector<std::string> in_overview =
+        option_words(overview_block(overview.output, name));
+    for (const std::string& option : accepted) {
+      if (option == "-h" || option == "--help") continue;
+      EXPECT_NE(std::find(in_usage.begin(), in_usage.end(), option), in_usage.end())
+          << name << ": " << option << " not in\n"
+          << usage;
+      EXPECT_NE(std::find(in_overview.begin(), in_overview.end(), option), in_overview.end())
+          << name << ": " << option << " not in trailswarm --help";
+    }
+    for (const std::string& word : in_overview)
+      EXPECT_TRUE(accepted.count(word)) << name << ": trailswarm --help shows " << word;
+    // the examples run this command and use only options it accepts
+    for (const std::string& word : option_words(examples))
+      EXPECT_TRUE(accepted.count(word)) << name << ": the examples use " << word;
+  }
+  EXPECT_NE(cli("run --help").output.find("Ctrl-C"), std::string::npos);
   // --help wins over everything else on the line, even a missing required option
   EXPECT_EQ(cli("run --out nowhere --help").exit_code, 0);
+}
+
+// A wrong command line exits with 2 and says what is wrong; a failure at run time exits with 1.
+TEST_F(CliTest, UsageErrorsExitWithTwoAndRuntimeErrorsWithOne) {
+  const struct {
+    std::string args, message;
+  } usage_errors[] = {
+      {"demo --out " + path("o") + " --bogus", "unknown option '--bogus' for 'demo'"},
+      {"demo --out " + path("o") + " stray", "unexpected argument 'stray' for 'demo'"},
+      {"demo --out " + path("o") + " --threads 0", "--threads: expects an integer in [1, 256]"},
+      {"demo --out " + path("o") + " --frames 2x", "--frames: expects an integer in [1, 100000]"},
+      {"demo --out " + path("o") + " --seed", "--seed needs a value (N)"},
+      {"demo --out " + path("o") + " --out " + path("p"), "--out given 2 times"},
+      {"demo --out " + path("o") + " --mosaic=3", "--mosaic is a switch: it takes no value"},
+      {"demo --out " + path("o") + " --ego-mask", "--ego-mask needs a value (F)"},
+      {"run --out " + path("o"), "--input is required"},
+      {"bench --mode warp", "--mode"},
+      {"config", "give one of --dump or --markdown"},
+      {"config --markdown --seed 2", "takes no --config or --seed"},
+      {"eval --dataset ycor:/x --frames 5", "[10, 100000] for the sway protocol"},
+      {"", "no command given"},
+  };
+  for (const auto& c : usage_errors) {
+    const CliResult r = cli(c.args);
+    EXPECT_EQ(r.exit_code, 2) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
+    EXPECT_NE(r.output.find("usage: trailswarm"), std::string::npos) << c.args << "\n" << r.output;
+  }
+  const CliResult missing = cli("run --input " + path("missing.mp4") + " --out " + path("o"));
+  EXPECT_EQ(missing.exit_code, 1) << missing.output;
+  EXPECT_NE(missing.output.find("trailswarm: error:"), std::string::npos) << missing.output;
 }
 
 // One field of a CSV row.
@@ -230,6 +353,62 @@ std::string field(const std::string& row, int index) {
   std::string value;
   for (int i = 0; i <= index; ++i) std::getline(in, value, ',');
   return value;
+}
+
+// --ego-mask sets frame.ego_mask over the configuration's: the blob stays off the masked rows;
+// a file the detector cannot use is an error that names the key and the file, before any output.
+TEST_F(CliTest, EgoMaskKeepsTheBlobOffTheVehicleAndBadFilesFail) {
+  cv::Mat hood(480, 640, CV_8U, cv::Scalar(0));
+  hood.rowRange(360, 480).setTo(255);
+  ASSERT_TRUE(cv::imwrite(path("hood.png"), hood));
+  const CliResult plain = cli("demo --frames 40 --no-video --out " + path("plain"));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const CliResult masked =
+      cli("demo --frames 40 --no-video --ego-mask " + path("hood.png") + " --out " + path("m"));
+  ASSERT_EQ(masked.exit_code, 0) << masked.output;
+  const auto without = lines(path("plain/frames.csv")), with = lines(path("m/frames.csv"));
+  ASSERT_EQ(with.size(), 41u);
+  ASSERT_EQ(without.size(), with.size());
+  int found = 0, differing = 0;
+  for (std::size_t i = 1; i < with.size(); ++i) {
+    differing += without_timing(with[i]) != without_timing(without[i]);
+    if (field(with[i], 1) != "1") continue;
+    ++found;
+    EXPECT_LT(std::stod(field(with[i], 3)), 360) << with[i];  // cy, input pixels
+  }
+  EXPECT_GT(found, 20);
+  EXPECT_GT(differing, 0);
+
+  // over a configuration's mask, and "" for none
+  write_text(path("camera.yaml"), "frame:\n  ego_mask: gone.png\n");
+  const CliResult none = cli("demo --frames 2 --no-video --config " + path("camera.yaml") +
+                             " --ego-mask '' --out " + path("none"));
+  EXPECT_EQ(none.exit_code, 0) << none.output;
+
+  write_text(path("notes.png"), "this is text, not an image");
+  ASSERT_TRUE(cv::imwrite(path("deep.png"), cv::Mat(48, 64, CV_16U, cv::Scalar(900))));
+  fs::create_directories(path("frames"));
+  ASSERT_TRUE(cv::imwrite(path("frames/a.png"), cv::Mat(48, 64, CV_8UC3, cv::Scalar(40, 90, 60))));
+  const struct {
+    std::string args, file, message;
+  } cases[] = {
+      {"demo --frames 2", path("missing.png"), "does not exist"},
+      {"demo --frames 2", path("notes.png"), "is not an image OpenCV reads"},
+      {"demo --frames 2", path("deep.png"), "is not an 8-bit image"},
+      {"run --input " + path("frames"), path("missing.png"), "does not exist"},
+      {"demo --frames 2 --config " + path("camera.yaml"), path("deep.png"), "is not an 8-bit"},
+  };
+  for (const auto& c : cases) {
+    const std::string args = c.args + " --ego-mask " + c.file + " --out " + path("o");
+    const CliResult r = cli(args);
+    EXPECT_EQ(r.exit_code, 1) << args << "\n" << r.output;
+    EXPECT_NE(r.output.find("trailswarm: error: config key 'frame.ego_mask': '" + c.file + "' " +
+                            c.message),
+              std::string::npos)
+        << args << "\n"
+        << r.output;
+    EXPECT_FALSE(fs::exists(path("o/frames.csv"))) << args;
+  }
 }
 
 TEST_F(CliTest, JsonLinesParseAndMatchTheCsv) {
@@ -363,13 +542,6 @@ TEST_F(CliTest, SigintStopsWithCompleteValidOutputs) {
   for (cv::Mat frame; video.read(frame);) ++decoded;
   EXPECT_EQ(decoded, frames);
   EXPECT_EQ(cv::imread(out + "/s.png").size(), cv::Size(640, 480));
-}
-
-TEST_F(CliTest, HelpListsTheCommands) {
-  const CliResult r = cli("--help");
-  EXPECT_EQ(r.exit_code, 0);
-  for (const char* word : {"run", "demo", "config", "--input", "--max-frames"})
-    EXPECT_NE(r.output.find(word), std::string::npos) << word;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -64,21 +65,17 @@ double frame_floor_ms(const cv::Mat& frame, cv::Size processing) {
   return median(times);
 }
 
-}  // namespace
+struct BenchArguments {
+  std::string input = "demo", mode = "pipelined", json, trace;
+  int frames = 1000, threads = 0, in_flight = 3;
+  ConfigOptions config;
+};
 
-int command_bench(int argc, char** argv) {
-  const Arguments args = parse(argc, argv,
-                               {"--input", "--frames", "--threads", "--mode", "--json", "--config",
-                                "--seed", "--in-flight", "--trace"},
-                               {});
-  const std::string input = args.get("--input").value_or("demo");
-  const int frames = args.integer("--frames", 1000, 1, 100000000);
-  const int threads = args.integer("--threads", 0, 1, 256);
-  const int in_flight = args.integer("--in-flight", 3, 1, 64);
-  const std::string mode = args.get("--mode").value_or("pipelined");
-  if (mode != "sync" && mode != "pipelined")
-    throw UsageError("--mode expects sync or pipelined, got '" + mode + "'");
-  const Config config = load_config(args);
+int bench(const BenchArguments& o) {
+  const std::string& input = o.input;
+  const std::string& mode = o.mode;
+  const int frames = o.frames, threads = o.threads, in_flight = o.in_flight;
+  const Config config = o.config.load();
   const ThreadLimit limit(threads);
 
   const std::vector<cv::Mat> decoded = decode(input, 240);
@@ -87,7 +84,7 @@ int command_bench(int argc, char** argv) {
 
   Detector detector(config);
   Trace trace(static_cast<std::size_t>(frames) * 12 + 16);
-  if (args.get("--trace")) detector.set_trace(&trace);
+  if (!o.trace.empty()) detector.set_trace(&trace);
   std::vector<double> latency;
   std::vector<std::vector<double>> stages(7);
   latency.reserve(frames);
@@ -111,7 +108,7 @@ int command_bench(int argc, char** argv) {
                record, {.max_in_flight = in_flight});
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-  if (auto path = args.get("--trace")) trace.write_json(*path);
+  if (!o.trace.empty()) trace.write_json(o.trace);
 
   static const char* kStages[] = {"conspicuity", "appearance", "motion",  "swarm",
                                   "field",       "output",     "learning"};
@@ -134,15 +131,41 @@ int command_bench(int argc, char** argv) {
   // replace: a file name that is not UTF-8 still gives valid JSON
   const std::string text = report.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   std::cout << text << "\n";
-  if (auto path = args.get("--json")) {
-    StagedFile file(*path);
+  if (!o.json.empty()) {
+    StagedFile file(o.json);
     std::ofstream out(file.partial());
     out << text << "\n";
     out.close();
-    if (!out) throw std::runtime_error("cannot write '" + *path + "'");
+    if (!out) throw std::runtime_error("cannot write '" + o.json + "'");
     file.commit();
   }
   return 0;
+}
+
+}  // namespace
+
+Action declare_bench(CLI::App& app) {
+  auto o = std::make_shared<BenchArguments>();
+  app.add_option("--input", o->input,
+                 "a video file, an image folder, or demo: the embedded sequence")
+      ->type_name("X")
+      ->capture_default_str();
+  add_integer(app, "--frames", o->frames, 1, 100000000, "frames to process")->capture_default_str();
+  add_threads_option(app, o->threads);
+  app.add_option("--mode", o->mode,
+                 "sync: Detector::process on the caller's thread; pipelined: the flow-graph "
+                 "stream, stages A and C of frame t+1 beside D-G of frame t")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"sync", "pipelined"}).description(""));
+  add_integer(app, "--in-flight", o->in_flight, 1, 64, "frames in flight in pipelined mode")
+      ->capture_default_str();
+  add_config_options(app, o->config);
+  app.add_option("--json", o->json, "also write the JSON to F")->type_name("F");
+  app.add_option("--trace", o->trace,
+                 "Chrome trace events, one span per stage per frame (opens in Perfetto)")
+      ->type_name("F.json");
+  return [o](const std::string&) { return bench(*o); };
 }
 
 }  // namespace trailswarm::cli

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
 
@@ -95,59 +96,116 @@ void export_sequences(const std::string& target, const std::vector<SequenceSpec>
   std::fprintf(stderr, "eval: exported %zu sequences to %s\n", specs.size(), dir.c_str());
 }
 
-}  // namespace
+struct EvalArguments {
+  std::string dataset, protocol, select = "all", methods = built_methods(), size, sweep, json,
+                                 markdown, frames_csv, plot, tradeoff, gallery, export_to;
+  int runs = 5, frames = 60, threads = 0;
+  bool force = false, quiet = false;
+  ConfigOptions config;
+};
 
-int command_eval(int argc, char** argv) {
-  const Arguments args =
-      parse(argc, argv,
-            {"--dataset", "--protocol", "--methods", "--runs", "--select", "--frames", "--size",
-             "--config", "--seed", "--threads", "--json", "--markdown", "--frames-csv", "--plot",
-             "--tradeoff", "--gallery", "--export", "--sweep"},
-            {"--force", "--quiet"});
-  const std::string dataset = args.require("--dataset");
-  const Config config = load_config(args);
+int eval(const EvalArguments& o, const CLI::App& app, const std::string& command) {
+  const std::string& dataset = o.dataset;
+  const Config config = o.config.load();
   ProtocolOptions protocol;
   protocol.protocol = usage_checked([&] {
-    return parse_protocol(
-        args.get("--protocol").value_or(dataset.rfind("seq:", 0) == 0 ? "runs" : "sway"));
+    return parse_protocol(!o.protocol.empty()             ? o.protocol
+                          : dataset.rfind("seq:", 0) == 0 ? "runs"
+                                                          : "sway");
   });
-  protocol.sway.frames =
-      args.integer("--frames", 60, protocol.protocol == Protocol::kSway ? 10 : 1, 100000);
-  if (auto size = args.get("--size")) protocol.sway.size = parse_size(*size);
+  if (protocol.protocol == Protocol::kSway && o.frames < 10)
+    throw UsageError("--frames expects an integer in [10, 100000] for the sway protocol, got '" +
+                     std::to_string(o.frames) + "'");
+  protocol.sway.frames = o.frames;
+  if (!o.size.empty()) protocol.sway.size = parse_size(o.size);
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
-  const std::string selector = args.get("--select").value_or("all");
-  const std::vector<Method> methods =
-      usage_checked([&] { return parse_methods(args.get("--methods").value_or(built_methods())); });
-  const int runs = args.integer("--runs", 5, 1, 100);
-  const ThreadLimit threads(args.integer("--threads", 0, 1, 256));
+  const std::string& selector = o.select;
+  const std::vector<Method> methods = usage_checked([&] { return parse_methods(o.methods); });
+  const int runs = o.runs;
+  const ThreadLimit threads(o.threads);
 
   const std::vector<SequenceSpec> specs =
       usage_checked([&] { return select(open_dataset(dataset, protocol), selector); });
-  if (auto target = args.get("--export")) {
-    export_sequences(*target, specs, args.has("--force"));
+  if (app.count("--export")) {
+    export_sequences(o.export_to, specs, o.force);
     return 0;
   }
-  const std::vector<Variant> variants = make_variants(methods, config, args.get("--sweep"));
+  const std::vector<Variant> variants = make_variants(
+      methods, config, o.sweep.empty() ? std::nullopt : std::optional<std::string>(o.sweep));
 
-  std::string command = "trailswarm";
-  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
   const ReportInfo info{command, dataset, protocol_name(protocol.protocol), selector, config.seed};
   std::fprintf(stderr, "eval: %zu sequences x %zu methods x %d runs (%s protocol)\n", specs.size(),
                variants.size(), runs, info.protocol.c_str());
-  const Results results = evaluate(specs, variants, runs, !args.has("--quiet"));
+  const Results results = evaluate(specs, variants, runs, !o.quiet);
   const std::vector<VariantSummary> summaries = summarise(results);
   std::cout << summary_table(summaries) << "\n" << evidence_table(summaries);
   std::fprintf(stderr, "eval: %.1f s wall time\n", results.seconds);
-  if (auto file = args.get("--json")) write_json(*file, info, results, summaries);
-  if (auto file = args.get("--markdown")) write_markdown(*file, info, results, summaries);
-  if (auto file = args.get("--frames-csv")) write_frames_csv(*file, results);
-  if (auto file = args.get("--plot")) write_plot(*file, results, summaries);
-  if (auto file = args.get("--tradeoff")) write_tradeoff_plot(*file, summaries);
-  if (auto dir = args.get("--gallery")) {
-    const auto files = write_gallery(*dir, specs, variants.front(), summaries.front());
-    std::fprintf(stderr, "eval: %zu gallery images in %s\n", files.size(), dir->c_str());
+  if (!o.json.empty()) write_json(o.json, info, results, summaries);
+  if (!o.markdown.empty()) write_markdown(o.markdown, info, results, summaries);
+  if (!o.frames_csv.empty()) write_frames_csv(o.frames_csv, results);
+  if (!o.plot.empty()) write_plot(o.plot, results, summaries);
+  if (!o.tradeoff.empty()) write_tradeoff_plot(o.tradeoff, summaries);
+  if (!o.gallery.empty()) {
+    const auto files = write_gallery(o.gallery, specs, variants.front(), summaries.front());
+    std::fprintf(stderr, "eval: %zu gallery images in %s\n", files.size(), o.gallery.c_str());
   }
   return 0;
+}
+
+}  // namespace
+
+Action declare_eval(CLI::App& app) {
+  auto o = std::make_shared<EvalArguments>();
+  app.add_option("--dataset", o->dataset,
+                 "ycor:DIR (the YCOR stills with their labels) or seq:DIR (a folder of labelled "
+                 "sequences, as --export writes them)")
+      ->type_name("D")
+      ->required();
+  app.add_option("--protocol", o->protocol,
+                 "how the data become sequences: sway (each still seen by a swaying virtual "
+                 "camera), static (each still repeated), runs (consecutive stills, or seq: "
+                 "sequences as they are), no-trail, cut (default: runs for seq:, sway for ycor:)")
+      ->type_name("P");
+  app.add_option("--select", o->select,
+                 "which sequences, terms applied in turn: all, tune, report, every:K[:R], "
+                 "stride:K, first:N, name:NAME")
+      ->type_name("S")
+      ->capture_default_str();
+  app.add_option("--methods", o->methods,
+                 "comma-separated methods to score (opencv-sr and opencv-fg only in a build "
+                 "with OpenCV contrib)")
+      ->type_name("M,...")
+      ->capture_default_str();
+  add_integer(app, "--runs", o->runs, 1, 100, "runs per method, detector seeds seed..seed+N-1")
+      ->capture_default_str();
+  add_integer(app, "--frames", o->frames, 1, 100000,
+              "frames per sequence of the sway, static, no-trail and cut protocols (sway: 10 or "
+              "more)")
+      ->capture_default_str();
+  app.add_option("--size", o->size, "the sway camera's view, pixels")->type_name("WxH");
+  add_config_options(app, o->config);
+  add_threads_option(app, o->threads);
+  app.add_option("--sweep", o->sweep,
+                 "score each method that uses the configuration once per value of a config key")
+      ->type_name("KEY=V1,V2,...");
+  app.add_option("--json", o->json, "the full report as JSON")->type_name("F");
+  app.add_option("--markdown", o->markdown, "the report's tables as Markdown")->type_name("F");
+  app.add_option("--frames-csv", o->frames_csv, "one row per frame, method and run")
+      ->type_name("F");
+  app.add_option("--plot", o->plot, "success per sequence and method")->type_name("F.png");
+  app.add_option("--tradeoff", o->tradeoff,
+                 "success against blob coverage, one point per method (with --sweep "
+                 "output.threshold=...)")
+      ->type_name("F.png");
+  app.add_option("--gallery", o->gallery,
+                 "failing frames of the worst sequences for the first method, as images")
+      ->type_name("DIR");
+  app.add_flag("--quiet", o->quiet, "no progress lines");
+  app.add_option("--export", o->export_to,
+                 "write the protocol's sequences as a seq: dataset instead of scoring them")
+      ->type_name("seq:DIR");
+  app.add_flag("--force", o->force, "with --export: overwrite existing sequences");
+  return [o, &app](const std::string& command_line) { return eval(*o, app, command_line); };
 }
 
 }  // namespace trailswarm::cli

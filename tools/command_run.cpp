@@ -1,6 +1,7 @@
 // `trailswarm run`, `demo` and `config`.
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "core/threads.hpp"
@@ -32,14 +33,18 @@ class DemoSource final : public FrameSource {
   int index_ = 0;
 };
 
-// The options of run and demo: those they share (run_options, load_config, --threads) and extra.
-std::vector<std::string> session_values(std::initializer_list<std::string> extra) {
-  std::vector<std::string> values = {"--out",   "--config",   "--seed",          "--threads",
-                                     "--jsonl", "--snapshot", "--snapshot-width"};
-  values.insert(values.end(), extra);
-  return values;
-}
-const std::vector<std::string> kSessionSwitches = {"--no-video", "--mosaic", "--force"};
+struct RunArguments {
+  std::string input, trace;
+  SessionOptions session;
+};
+struct DemoArguments {
+  int frames = demo::DemoOptions{}.frames;
+  SessionOptions session;
+};
+struct ConfigArguments {
+  bool dump = false, markdown = false;
+  ConfigOptions config;
+};
 
 // Exit status of a session: 130 (the shell's code for SIGINT) when Ctrl-C ended it early.
 int session_status(const RunSummary& summary) {
@@ -92,60 +97,80 @@ std::string config_markdown() {
 
 }  // namespace
 
-int command_run(int argc, char** argv) {
-  const Arguments args =
-      parse(argc, argv, session_values({"--input", "--max-frames", "--trace"}), kSessionSwitches);
-  const std::string input = args.require("--input");
-  const RunOptions options = run_options(args);
-  const Config config = load_config(args);
-  const ThreadLimit threads(args.integer("--threads", 0, 1, 256));
-  auto source = FrameSource::open(input);
-  Detector detector(config);
-  Trace trace;
-  if (args.get("--trace")) detector.set_trace(&trace);
-  const RunSummary summary = run_session(detector, *source, options);
-  if (auto path = args.get("--trace")) trace.write_json(*path);
-  std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("
-            << summary.frames / std::max(1e-9, summary.seconds) << " frames/s); results in "
-            << options.out_dir.string() << "\n";
-  return session_status(summary);
+Action declare_run(CLI::App& app) {
+  auto o = std::make_shared<RunArguments>();
+  app.add_option("--input", o->input,
+                 "a video file, a folder of images (read in name order) or camera:N")
+      ->type_name("X")
+      ->required();
+  add_session_options(app, o->session);
+  add_integer(app, "--max-frames", o->session.max_frames, 1, 100000000, "stop after N frames");
+  app.add_option("--trace", o->trace,
+                 "Chrome trace events, one span per stage per frame on the thread that ran it "
+                 "(open in Perfetto; docs/profiling.md)")
+      ->type_name("F.json");
+  return [o](const std::string&) {
+    const RunOptions options = o->session.run_options();
+    const Config config = o->session.load_config();
+    const ThreadLimit threads(o->session.threads);
+    auto source = FrameSource::open(o->input);
+    Detector detector(config);
+    Trace trace;
+    if (!o->trace.empty()) detector.set_trace(&trace);
+    const RunSummary summary = run_session(detector, *source, options);
+    if (!o->trace.empty()) trace.write_json(o->trace);
+    std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("
+              << summary.frames / std::max(1e-9, summary.seconds) << " frames/s); results in "
+              << options.out_dir.string() << "\n";
+    return session_status(summary);
+  };
 }
 
-int command_demo(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, session_values({"--frames"}), kSessionSwitches);
-  const RunOptions options = run_options(args);
-  const Config config = load_config(args);
-  const ThreadLimit threads(args.integer("--threads", 0, 1, 256));
-  demo::DemoOptions demo_options;
-  demo_options.frames = args.integer("--frames", demo_options.frames, 1, 100000);
-  const demo::DemoSequence sequence(demo_options);
-  DemoSource source(sequence);
-  Detector detector(config);
-  constexpr int kWarmUp = 20;
-  SuccessTally tally;
-  const RunSummary summary =
-      run_session(detector, source, options, [&](int index, const cv::Mat&, const FrameResult& r) {
-        if (index < kWarmUp) return;
-        tally.add(score_frame(r.mask_input, r.found, sequence.frame(index).trail), r.found);
-      });
-  std::printf("demo: success %.1f%% (%d of %d frames after a %d-frame warm-up); results in %s\n",
-              tally.rate_percent(), tally.successes, tally.counted, kWarmUp,
-              options.out_dir.string().c_str());
-  return session_status(summary);
+Action declare_demo(CLI::App& app) {
+  auto o = std::make_shared<DemoArguments>();
+  add_session_options(app, o->session);
+  add_integer(app, "--frames", o->frames, 1, 100000, "length of the generated sequence")
+      ->capture_default_str();
+  return [o](const std::string&) {
+    const RunOptions options = o->session.run_options();
+    const Config config = o->session.load_config();
+    const ThreadLimit threads(o->session.threads);
+    const demo::DemoSequence sequence(demo::DemoOptions{.frames = o->frames});
+    DemoSource source(sequence);
+    Detector detector(config);
+    constexpr int kWarmUp = 20;
+    SuccessTally tally;
+    const RunSummary summary = run_session(
+        detector, source, options, [&](int index, const cv::Mat&, const FrameResult& r) {
+          if (index < kWarmUp) return;
+          tally.add(score_frame(r.mask_input, r.found, sequence.frame(index).trail), r.found);
+        });
+    std::printf("demo: success %.1f%% (%d of %d frames after a %d-frame warm-up); results in %s\n",
+                tally.rate_percent(), tally.successes, tally.counted, kWarmUp,
+                options.out_dir.string().c_str());
+    return session_status(summary);
+  };
 }
 
-int command_config(int argc, char** argv) {
-  const Arguments args = parse(argc, argv, {"--config", "--seed"}, {"--dump", "--markdown"});
-  if (args.has("--dump") == args.has("--markdown"))
-    throw UsageError("config: give one of --dump or --markdown");
-  if (args.has("--markdown")) {
-    if (args.has("--config") || args.has("--seed"))
-      throw UsageError("config --markdown documents the defaults: it takes no --config or --seed");
-    std::cout << config_markdown();
-  } else {
-    std::cout << load_config(args).dump();
-  }
-  return 0;
+Action declare_config(CLI::App& app) {
+  auto o = std::make_shared<ConfigArguments>();
+  app.add_flag("--dump", o->dump,
+               "every parameter with its value, tag, range and meaning, as YAML that --config "
+               "reads back");
+  app.add_flag("--markdown", o->markdown,
+               "the parameter reference as a Markdown table (what docs/config.md holds)");
+  add_config_options(app, o->config);
+  return [o, &app](const std::string&) {
+    if (o->dump == o->markdown) throw UsageError("give one of --dump or --markdown");
+    if (o->markdown) {
+      if (app.count("--config") || app.count("--seed"))
+        throw UsageError("--markdown documents the defaults: it takes no --config or --seed");
+      std::cout << config_markdown();
+    } else {
+      std::cout << o->config.load().dump();
+    }
+    return 0;
+  };
 }
 
 }  // namespace trailswarm::cli

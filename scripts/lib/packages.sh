@@ -8,7 +8,7 @@
 TRAILSWARM_LIBRARY_PACKAGES=(
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev
   libopencv-video-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-contrib-dev
-  libeigen3-dev libtbb-dev libhwy-dev libgtest-dev nlohmann-json3-dev
+  libeigen3-dev libtbb-dev libhwy-dev libgtest-dev nlohmann-json3-dev libcli11-dev
 )
 
 # need_packages PACKAGE...: installs those not yet installed with apt-get (via sudo when not
