@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "core/threads.hpp"
@@ -310,6 +311,42 @@ TEST(Report, SummaryComputesMeanAndSampleStdOverRuns) {
   EXPECT_DOUBLE_EQ(summaries[1].success.std, 0.0);
 }
 
+// Success per confidence decile: counted frames sorted by confidence, ten equal groups.
+TEST(Report, SuccessPerConfidenceDecile) {
+  Results r;
+  r.sequences = {"s"};
+  r.variants = {"adaptive", "constant"};
+  r.runs = 1;
+  r.units.resize(2);
+  for (int t = 0; t < 100; ++t) {
+    FrameOutcome o;
+    o.counted = true;
+    o.found = true;
+    o.confidence = static_cast<float>((t * 37) % 100) / 100;  // 0.00 .. 0.99, shuffled
+    o.success = o.confidence >= 0.7f;
+    r.units[0].push_back(o);
+    o.confidence = NAN;  // a baseline has none
+    r.units[1].push_back(o);
+  }
+  FrameOutcome uncounted;  // frames with under 1% trail take no part
+  uncounted.confidence = 1;
+  r.units[0].push_back(uncounted);
+  r.units[1].push_back(uncounted);
+  const auto summaries = summarise(r);
+  const auto& deciles = summaries[0].confidence_deciles;
+  ASSERT_EQ(deciles.size(), 10u);
+  for (int d = 0; d < 10; ++d) {
+    EXPECT_EQ(deciles[d].frames, 10);
+    EXPECT_FLOAT_EQ(deciles[d].lo, d / 10.0f);
+    EXPECT_FLOAT_EQ(deciles[d].hi, d / 10.0f + 0.09f);
+    EXPECT_DOUBLE_EQ(deciles[d].success_percent, d >= 7 ? 100.0 : 0.0) << d;
+  }
+  EXPECT_TRUE(summaries[1].confidence_deciles.empty());
+  const std::string table = confidence_table(summaries);
+  EXPECT_NE(table.find("| adaptive |"), std::string::npos) << table;
+  EXPECT_EQ(table.find("constant"), std::string::npos) << table;
+}
+
 // False alarms count only after a view's first 10 frames; recovery is the frames from a cut back
 // to a trail view until the first success.
 TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {
@@ -478,6 +515,26 @@ TEST(Evaluate, ResultsDoNotDependOnTheThreadCount) {
   fs::remove_all(dir);
 }
 
+// The vehicle's pixels take no part in the score: a trail only under the vehicle is no trail,
+// and a blob on the vehicle counts only by its part off the vehicle.
+TEST(Evaluate, ScoringIgnoresTheEgoVehicle) {
+  Sequence sequence;
+  const cv::Size size(160, 120);
+  sequence.frames.assign(3, cv::Mat(size, CV_8UC3, cv::Scalar::all(90)));
+  cv::Mat trail = cv::Mat::zeros(size, CV_8U);
+  trail(cv::Rect(60, 60, 40, 60)).setTo(255);  // the constant blob lies inside
+  sequence.trails.assign(3, trail);
+  const Variant constant{"constant", Method::kConstant, Config{}};
+  const auto plain = run_variant(sequence, constant, 0);
+  ASSERT_TRUE(plain[0].counted);
+  EXPECT_TRUE(plain[0].success);
+  sequence.ego_mask = cv::Mat::zeros(size, CV_8U);
+  sequence.ego_mask.rowRange(60, 120).setTo(255);  // the vehicle covers the whole trail
+  const auto masked = run_variant(sequence, constant, 0);
+  EXPECT_FALSE(masked[0].counted);
+  EXPECT_FALSE(masked[0].found);
+}
+
 using testing_cli::cli;
 using testing_cli::CliResult;
 
@@ -544,6 +601,38 @@ TEST(EvalCli, SweepReportsOneColumnPerValueAndConstantOnce) {
   fs::remove_all(dir);
 }
 
+// eval --ego-mask FILE: one mask for every sequence, its pixels out of the score (the vehicle
+// over all but the top rows leaves too little trail to count); auto needs YCOR's labels.
+TEST(EvalCli, EgoMaskFileTakesTheVehicleOutOfTheScore) {
+  const fs::path dir = write_seq_dataset("trailswarm_test_eval_ego");
+  cv::Mat vehicle(48, 64, CV_8U, cv::Scalar(255));
+  vehicle.rowRange(0, 4).setTo(0);
+  ASSERT_TRUE(cv::imwrite((dir / "vehicle.png").string(), vehicle));
+  const std::string eval =
+      "eval --dataset seq:" + dir.string() + " --methods constant --runs 1 --quiet --json ";
+  auto uncounted = [&](const std::string& json, const std::string& options) {
+    const CliResult r = cli(eval + (dir / json).string() + options);
+    EXPECT_EQ(r.exit_code, 0) << options << "\n" << r.output;
+    return nlohmann::json::parse(read_text(dir / json))["methods"]["constant"]["uncounted_frames"]
+        .get<int>();
+  };
+  const int plain = uncounted("plain.json", "");
+  const int masked = uncounted("masked.json", " --ego-mask " + (dir / "vehicle.png").string());
+  EXPECT_LT(plain, 24);
+  EXPECT_EQ(masked, 24);  // 2 sequences of 12 frames
+
+  const CliResult missing = cli(eval + (dir / "x.json").string() + " --ego-mask /no/mask.png");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("--ego-mask: config key 'frame.ego_mask': '/no/mask.png'"),
+            std::string::npos)
+      << missing.output;
+  const CliResult automatic = cli(eval + (dir / "x.json").string() + " --ego-mask auto");
+  EXPECT_EQ(automatic.exit_code, 2) << automatic.output;
+  EXPECT_NE(automatic.output.find("--ego-mask auto needs YCOR's void labels"), std::string::npos)
+      << automatic.output;
+  fs::remove_all(dir);
+}
+
 // no-trail: the 22 stills with under 0.1% trail; cut: the others, trail / no trail / trail.
 TEST(EvalRealData, NoTrailAndCutProtocolsFromTheClassFractions) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
@@ -567,6 +656,50 @@ TEST(EvalRealData, NoTrailAndCutProtocolsFromTheClassFractions) {
   EXPECT_GT(cv::countNonZero(cut.trails[0]), 0.1 * cut.trails[0].total());
   EXPECT_LT(cv::countNonZero(cut.trails[12]), 0.001 * cut.trails[12].total());
   EXPECT_GT(cv::countNonZero(cut.trails[24]), 0.1 * cut.trails[24].total());
+}
+
+// --ego-mask auto: the hood mount's mask covers the hood rows at the bottom centre, the other
+// mount's a sliver; each static sequence carries its mount's mask, and the sway protocol refuses.
+TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  ProtocolOptions options;
+  options.protocol = Protocol::kStatic;
+  options.sway.frames = 3;
+  options.ego_mask = "auto";
+  options.ego_mask_dir = testing_scratch::scratch_path("trailswarm_test_ego_masks");
+  const auto specs = open_dataset(ycor, options);
+  const cv::Mat hood = cv::imread((options.ego_mask_dir / "ego-mask-hood.png").string(), 0);
+  const cv::Mat low = cv::imread((options.ego_mask_dir / "ego-mask-low.png").string(), 0);
+  ASSERT_FALSE(hood.empty());
+  ASSERT_FALSE(low.empty());
+  const auto share = [](const cv::Mat& m) { return cv::countNonZero(m) / double(m.total()); };
+  EXPECT_GT(share(hood), 0.03);
+  EXPECT_LT(share(hood), 0.2);
+  EXPECT_LT(share(low), 0.025);
+  EXPECT_TRUE(hood.at<std::uint8_t>(hood.rows - 40, hood.cols / 2));
+  EXPECT_FALSE(low.at<std::uint8_t>(low.rows - 40, low.cols / 2));
+  EXPECT_FALSE(hood.at<std::uint8_t>(hood.rows / 2, hood.cols / 2));
+  // Each sequence's mask is its mount's, and the still's void lies mostly under it.
+  int with_hood = 0;
+  for (const SequenceSpec& spec : select(specs, "stride:50")) {
+    const Sequence sequence = spec.load();
+    ASSERT_FALSE(sequence.ego_mask.empty()) << spec.name;
+    ASSERT_EQ(sequence.ego_mask.size(), sequence.frames.front().size());
+    const bool is_hood = sequence.ego_mask_file.find("hood") != std::string::npos;
+    with_hood += is_hood;
+    const cv::Mat labels =
+        cv::imread((testing_data::data_dir() / "ycor/train" / spec.name / "labels.png").string());
+    const cv::Mat vehicle = ycor_void_mask(labels);
+    EXPECT_EQ(is_hood, ycor_mount(vehicle) == Mount::kHood) << spec.name;
+    if (is_hood)
+      EXPECT_GT(cv::countNonZero(vehicle & sequence.ego_mask), 0.8 * cv::countNonZero(vehicle))
+          << spec.name;
+  }
+  EXPECT_GT(with_hood, 0);
+  options.protocol = Protocol::kSway;
+  EXPECT_THROW(open_dataset(ycor, options), std::invalid_argument);
+  fs::remove_all(options.ego_mask_dir);
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

@@ -98,7 +98,7 @@ void export_sequences(const std::string& target, const std::vector<SequenceSpec>
 
 struct EvalArguments {
   std::string dataset, protocol, select = "all", methods = built_methods(), size, sweep, json,
-                                 markdown, frames_csv, plot, tradeoff, gallery, export_to;
+                                 markdown, frames_csv, plot, tradeoff, gallery, export_to, ego_mask;
   int runs = 5, frames = 60, threads = 0;
   bool force = false, quiet = false;
   ConfigOptions config;
@@ -119,6 +119,7 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
   protocol.sway.frames = o.frames;
   if (!o.size.empty()) protocol.sway.size = parse_size(o.size);
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
+  protocol.ego_mask = o.ego_mask;
   const std::string& selector = o.select;
   const std::vector<Method> methods = usage_checked([&] { return parse_methods(o.methods); });
   const int runs = o.runs;
@@ -200,6 +201,11 @@ Action declare_eval(CLI::App& app) {
   app.add_option("--gallery", o->gallery,
                  "failing frames of the worst sequences for the first method, as images")
       ->type_name("DIR");
+  app.add_option("--ego-mask", o->ego_mask,
+                 "auto builds a mask per camera mount from the YCOR void labels, static and runs "
+                 "protocols; FILE applies one mask to every sequence; scoring ignores masked "
+                 "pixels")
+      ->type_name("auto|FILE");
   app.add_flag("--quiet", o->quiet, "no progress lines");
   app.add_option("--export", o->export_to,
                  "write the protocol's sequences as a seq: dataset instead of scoring them")

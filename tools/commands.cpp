@@ -44,6 +44,7 @@ const std::vector<Command>& commands() {
        R"(  trailswarm eval --dataset ycor:../shared/data/ycor --select report,stride:8 --json out/sway.json
   trailswarm eval --dataset ycor:../shared/data/ycor --protocol runs --methods adaptive,base --runs 3
   trailswarm eval --dataset ycor:../shared/data/ycor --select tune --sweep field.input_gain=2,2.5,3
+  trailswarm eval --dataset ycor:../shared/data/ycor --protocol static --ego-mask auto --runs 1
   trailswarm eval --dataset ycor:../shared/data/ycor --select first:10 --export seq:out/sway-seq
 )",
        declare_eval},
