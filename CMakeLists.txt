@@ -57,13 +57,22 @@ add_library(trailswarm
   pipeline/blob.cpp
   pipeline/detector.cpp
   pipeline/stream.cpp)
-target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+# The public headers live in include/trailswarm/ (<trailswarm/...>); the source root, for the
+# internal "core/...", "kernels/..." and "pipeline/..." headers, is on the include path of the
+# build tree only (the tools, tests, benchmarks and Python module use them).
+target_include_directories(trailswarm PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
+# Users get C++20, the language of the API's examples ({.max_in_flight = 3}); the public headers
+# alone compile as C++17.
+target_compile_features(trailswarm PUBLIC cxx_std_20)
 # Highway's scalar target in every build, so TRAILSWARM_SIMD=scalar and the identity tests have it:
 # by default Highway leaves out targets below the compiler's baseline, which on arm64 is NEON.
 target_compile_definitions(trailswarm PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
-# imgcodecs: the ego-vehicle mask is read from its file (frame.ego_mask).
-target_link_libraries(trailswarm PUBLIC OpenCV::core OpenCV::imgproc OpenCV::imgcodecs TBB::tbb
-  hwy::hwy Threads::Threads)
+# The public headers use OpenCV's core (cv::Mat) and threads (the stream); the rest is only
+# linked: imgproc, imgcodecs (the ego-vehicle mask is read from its file, frame.ego_mask), oneTBB
+# and Highway.
+target_link_libraries(trailswarm PUBLIC OpenCV::core Threads::Threads)
+target_link_libraries(trailswarm PRIVATE OpenCV::imgproc OpenCV::imgcodecs TBB::tbb hwy::hwy)
 # Header-only, not part of the interface: fixed-size matrices inside the motion estimator, and the
 # trace's JSON.
 target_link_libraries(trailswarm PRIVATE $<BUILD_INTERFACE:Eigen3::Eigen>
@@ -92,8 +101,8 @@ add_library(trailswarm_tools
   tools/eval/evaluate.cpp
   tools/eval/report.cpp
   tools/eval/gallery.cpp)
-target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgcodecs OpenCV::videoio
-  nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(trailswarm_tools PUBLIC trailswarm OpenCV::imgproc OpenCV::imgcodecs
+  OpenCV::videoio TBB::tbb nlohmann_json::nlohmann_json CLI11::CLI11)
 if(OpenCVModules_saliency_FOUND)
   target_link_libraries(trailswarm_tools PUBLIC OpenCV::saliency)
   target_compile_definitions(trailswarm_tools PUBLIC TRAILSWARM_HAVE_OPENCV_SALIENCY)
@@ -116,27 +125,24 @@ endif()
 
 # ---------------------------------------------------------------------------------------------
 # Embedding: install rules, CMake package and pkg-config file, Python bindings, example test.
-# `cmake --install` puts the headers under include/trailswarm/ (source layout kept, so both
-# <trailswarm/pipeline/detector.hpp> and the headers' own "core/..." includes resolve), the
-# library, the trailswarm tool, lib/cmake/trailswarm/ and lib/pkgconfig/trailswarm.pc.
+# `cmake --install` puts the public headers (include/trailswarm/: <trailswarm/trailswarm.hpp>
+# and the five it includes) under include/trailswarm/, the library, the trailswarm tool,
+# lib/cmake/trailswarm/ and lib/pkgconfig/trailswarm.pc. No internal header is installed.
 # ---------------------------------------------------------------------------------------------
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
-set(TRAILSWARM_OPENCV_MODULES core imgproc imgcodecs videoio)
+# The package config finds the OpenCV modules the library links, no others.
+set(TRAILSWARM_OPENCV_MODULES core imgproc imgcodecs)
 set(TRAILSWARM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/trailswarm)
 
 # Static libraries that may end up in a shared object (the Python module, a user's plugin).
 set_target_properties(trailswarm trailswarm_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(trailswarm PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/trailswarm>)
+# Users of the installed package get <prefix>/include only: <trailswarm/...>, nothing bare.
+target_include_directories(trailswarm PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 
 install(TARGETS trailswarm EXPORT trailswarmTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS trailswarm_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY core pipeline kernels DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trailswarm
-  FILES_MATCHING PATTERN "*.hpp")
-install(FILES include/trailswarm/trailswarm.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/trailswarm)
+install(DIRECTORY include/trailswarm DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # The package config and trailswarm.pc name the library's dependencies, read from its links.
 get_target_property(trailswarm_links trailswarm LINK_LIBRARIES)
@@ -180,6 +186,12 @@ if(TRAILSWARM_BUILD_TESTS)
     "-DPYTHON_DIR=$<$<TARGET_EXISTS:trailswarm_python>:${TRAILSWARM_PYTHON_INSTALL_DIR}>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_consumer.cmake)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+  # docs/api.md must show the examples as they are.
+  set(examples ${CMAKE_CURRENT_SOURCE_DIR}/examples/trail_overlay.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/examples/trail_stream.cpp)
+  add_test(NAME docs_api_examples COMMAND ${CMAKE_COMMAND}
+    -DDOC=${CMAKE_CURRENT_SOURCE_DIR}/docs/api.md "-DEXAMPLES=${examples}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_api_examples.cmake)
   # docs/config.md must equal `trailswarm config --markdown`.
   add_test(NAME docs_config_md COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:trailswarm_cli>
     -DDOC=${CMAKE_CURRENT_SOURCE_DIR}/docs/config.md

@@ -3,11 +3,11 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgproc.hpp>
+#include <trailswarm/stream.hpp>
+#include <trailswarm/threads.hpp>
 
-#include "core/threads.hpp"
 #include "pipeline/detector.hpp"
 #include "pipeline/reference_swarm.hpp"
-#include "pipeline/stream.hpp"
 #include "tools/demo_sequence.hpp"
 
 namespace trailswarm {

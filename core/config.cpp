@@ -1,4 +1,4 @@
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
 
 #include <algorithm>
 #include <charconv>

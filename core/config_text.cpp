@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
 
 namespace trailswarm {
 namespace {

@@ -1,4 +1,4 @@
-#include "core/threads.hpp"
+#include <trailswarm/threads.hpp>
 
 #include <tbb/global_control.h>
 

@@ -11,8 +11,8 @@
 #include <memory>
 
 #include <opencv2/core.hpp>
+#include <trailswarm/threads.hpp>
 
-#include "core/threads.hpp"
 #include "pipeline/detector.hpp"
 
 namespace {

@@ -6,7 +6,8 @@
 #include <array>
 #include <cmath>
 
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
+
 #include "core/map.hpp"
 
 namespace trailswarm::kernels {

@@ -7,8 +7,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
 
 namespace trailswarm {
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <trailswarm/config.hpp>
 
-#include "core/config.hpp"
 #include "kernels/resample_kernels.hpp"
 
 namespace trailswarm {

@@ -47,7 +47,7 @@ const Config& validated(const Config& config) {
 
 }  // namespace
 
-Detector::Detector(const Config& config)
+Detector::Stages::Stages(const Config& config)
     : config_(validated(config)),
       processing_size_(config.frame.processing_width, config.frame.processing_height),
       map_size_(config.frame.map_width, config.frame.map_height),
@@ -68,7 +68,7 @@ Detector::Detector(const Config& config)
   reset();
 }
 
-void Detector::reset() {
+void Detector::Stages::reset() {
   frame_index_ = 0;
   prepared_frames_ = 0;
   field_.reset();
@@ -82,12 +82,12 @@ void Detector::reset() {
   result_ = FrameResult{};
 }
 
-const FrameResult& Detector::process(const cv::Mat& bgr) {
+const FrameResult& Detector::Stages::process(const cv::Mat& bgr) {
   prepare(bgr, prepared_);
   return finish(prepared_);
 }
 
-const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external_saliency) {
+const FrameResult& Detector::Stages::process(const cv::Mat& bgr, const cv::Mat& external_saliency) {
   if (external_saliency.empty() || external_saliency.channels() != 1 ||
       (external_saliency.depth() != CV_32F && external_saliency.depth() != CV_8U))
     throw InputError(
@@ -96,7 +96,7 @@ const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external
   return finish(prepared_, &external_saliency);
 }
 
-void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
+void Detector::Stages::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
   prepare_input(bgr, frame);
   // A, the frame-only part of B, and C read only this frame (C also the previous one).
   tbb::parallel_invoke([&] { prepare_step(PrepareStep::kConspicuity, frame); },
@@ -104,7 +104,7 @@ void Detector::prepare(const cv::Mat& bgr, PreparedFrame& frame) {
                        [&] { prepare_step(PrepareStep::kMotion, frame); });
 }
 
-void Detector::prepare_input(const cv::Mat& bgr, PreparedFrame& frame) {
+void Detector::Stages::prepare_input(const cv::Mat& bgr, PreparedFrame& frame) {
   if (bgr.empty()) throw InputError("process(): empty frame");
   if (bgr.type() != CV_8UC3)
     throw InputError("process(): expected an 8-bit 3-channel BGR frame (CV_8UC3), got " +
@@ -121,7 +121,7 @@ void Detector::prepare_input(const cv::Mat& bgr, PreparedFrame& frame) {
   ego_.fill(frame.processing);
 }
 
-void Detector::prepare_step(PrepareStep step, PreparedFrame& frame) {
+void Detector::Stages::prepare_step(PrepareStep step, PreparedFrame& frame) {
   switch (step) {
     case PrepareStep::kConspicuity: {  // A: conspicuity maps
       const StageScope stage("A conspicuity", frame.times.conspicuity, trace_, frame.index);
@@ -146,7 +146,7 @@ void Detector::prepare_step(PrepareStep step, PreparedFrame& frame) {
   }
 }
 
-void Detector::to_processing_size(const cv::Mat& bgr, cv::Mat& processing) {
+void Detector::Stages::to_processing_size(const cv::Mat& bgr, cv::Mat& processing) {
   if (bgr.size() == processing_size_) {
     bgr.copyTo(processing);
     return;
@@ -162,7 +162,8 @@ void Detector::to_processing_size(const cv::Mat& bgr, cv::Mat& processing) {
                     byte_span(processing));
 }
 
-const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* external_saliency) {
+const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
+                                            const cv::Mat* external_saliency) {
   FrameResult& r = result_;
   r.frame_index = frame_index_;
   r.times = frame.times;
@@ -271,7 +272,7 @@ const FrameResult& Detector::finish(const PreparedFrame& frame, const cv::Mat* e
   return r;
 }
 
-bool Detector::learning_gate(const Blob& blob, const FrameResult& r) const {
+bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) const {
   const AppearanceConfig& a = config_.appearance;
   if (!trailswarm::learning_gate(blob.found, blob.cx, map_size_.width, a.gate_width) ||
       r.confidence < a.gate_confidence)
@@ -296,7 +297,7 @@ bool Detector::learning_gate(const Blob& blob, const FrameResult& r) const {
   return overlaps && clearance >= a.gate_clearance;
 }
 
-float Detector::field_input_weight() const {
+float Detector::Stages::field_input_weight() const {
   // A featureless frame (both conspicuity maps zero) carries no evidence at all.
   double intensity_peak = 0, colour_peak = 0;
   cv::minMaxLoc(last_conspicuity_[0], nullptr, &intensity_peak);
@@ -307,7 +308,7 @@ float Detector::field_input_weight() const {
   return std::clamp((evidence_ - floor) / std::max(full - floor, 1e-6f), 0.0f, 1.0f);
 }
 
-float Detector::trail_evidence() const {
+float Detector::Stages::trail_evidence() const {
   if (!config_.adaptive() || appearance_.empty()) return 1;
   // The S-weighted mean of B against B's frame mean, as a share of what is left above it: 1 when
   // the pheromone lies on the most trail-coloured pixels only, 0 when it is no more trail-coloured
@@ -321,10 +322,32 @@ float Detector::trail_evidence() const {
              : 0.0f;
 }
 
-DebugMaps Detector::debug_maps() const {
+DebugMaps Detector::Stages::debug_maps() const {
   return {last_conspicuity_[0], last_conspicuity_[1], backprojection_,
           pheromone_[0],        pheromone_[1],        saliency_,
           field_activation_};
+}
+
+// The public face: each call goes to the stages.
+Detector::Detector(const Config& config) : stages_(std::make_unique<Stages>(config)) {}
+Detector::~Detector() = default;
+Detector::Detector(Detector&& other) noexcept = default;
+Detector& Detector::operator=(Detector&& other) noexcept = default;
+
+const FrameResult& Detector::process(const cv::Mat& bgr) {
+  return stages_->process(bgr);
+}
+const FrameResult& Detector::process(const cv::Mat& bgr, const cv::Mat& external_saliency) {
+  return stages_->process(bgr, external_saliency);
+}
+void Detector::reset() {
+  stages_->reset();
+}
+const Config& Detector::config() const {
+  return stages_->config();
+}
+DebugMaps Detector::debug_maps() const {
+  return stages_->debug_maps();
 }
 
 }  // namespace trailswarm

@@ -1,20 +1,18 @@
-// The trail detector: one object per camera stream. Its process() is the whole frame's data
-// flow (spec section 1), stage by stage, in detector.cpp.
-//
-//   trailswarm::Detector detector(trailswarm::Config{});
-//   const trailswarm::FrameResult& r = detector.process(bgr);
-//   if (r.found) steer_towards(r.centroid_input, r.orientation_deg);
+// The stages behind trailswarm::Detector (include/trailswarm/detector.hpp): what crosses frames,
+// the per-frame buffers, and process(), the whole frame's data flow (spec section 1) stage by
+// stage, in detector.cpp. Internal: not installed; the stream, the tools and the tests reach it
+// through Detector::stages().
 #pragma once
 
 #include <array>
 #include <chrono>
-#include <stdexcept>
 
 #include <opencv2/core.hpp>
+#include <trailswarm/config.hpp>
+#include <trailswarm/detector.hpp>
+#include <trailswarm/types.hpp>
 
-#include "core/config.hpp"
 #include "core/trace.hpp"
-#include "core/types.hpp"
 #include "kernels/resample_kernels.hpp"
 #include "pipeline/appearance.hpp"
 #include "pipeline/blob.hpp"
@@ -25,13 +23,6 @@
 #include "pipeline/swarm.hpp"
 
 namespace trailswarm {
-
-// Thrown by process() for a frame it cannot take (empty, not 8-bit BGR, more pixels than
-// frame.max_input_pixels).
-class InputError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 // Stages A and C and the frame-only part of B for one frame: everything that depends on the
 // frame itself (and, for motion, on the frame before it) but not on the detector's field or
@@ -47,17 +38,16 @@ struct PreparedFrame {
   StageTimes times;  // conspicuity, appearance and motion filled in
 };
 
-class Detector {
+class Detector::Stages {
  public:
   // Throws ConfigError if the config is invalid.
-  explicit Detector(const Config& config);
+  explicit Stages(const Config& config);
+  // Not copyable: a copy would share the cv::Mat buffers (Detector moves the pointer).
+  Stages(const Stages&) = delete;
+  Stages& operator=(const Stages&) = delete;
 
-  // Processes one CV_8UC3 BGR frame of any size; frames of a sequence may differ in size.
-  // The result stays valid until the next process() or reset().
+  // Detector::process(), as documented there.
   const FrameResult& process(const cv::Mat& bgr);
-  // The same frame with an external saliency map in place of stage D (a baseline such as
-  // OpenCV's saliency module): any size, single channel, values in [0,1] (CV_32F) or 0-255
-  // (CV_8U). Motion compensation, the field, the blob and learning run as usual.
   const FrameResult& process(const cv::Mat& bgr, const cv::Mat& external_saliency);
 
   // The two halves of process(), for pipelining. prepare() checks the frame (throws InputError)

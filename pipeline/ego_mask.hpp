@@ -8,8 +8,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
 
 namespace trailswarm {
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <trailswarm/config.hpp>
 
-#include "core/config.hpp"
 #include "kernels/field_kernels.hpp"
 
 namespace trailswarm {

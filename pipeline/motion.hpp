@@ -12,8 +12,8 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <trailswarm/config.hpp>
 
-#include "core/config.hpp"
 #include "core/map.hpp"
 #include "kernels/resample_kernels.hpp"
 

@@ -1,4 +1,4 @@
-#include "pipeline/stream.hpp"
+#include <trailswarm/stream.hpp>
 
 #include <exception>
 #include <memory>
@@ -7,6 +7,8 @@
 #include <vector>
 
 #include <tbb/flow_graph.h>
+
+#include "pipeline/detector.hpp"
 
 namespace trailswarm {
 namespace {
@@ -23,6 +25,7 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
                const StreamOptions& options) {
   if (options.max_in_flight < 1)
     throw std::invalid_argument("run_stream: max_in_flight must be at least 1");
+  Detector::Stages& stages = detector.stages();
   namespace flow = tbb::flow;
   // The input node may hold one frame beyond the limiter.
   std::vector<std::unique_ptr<Slot>> slots;
@@ -74,11 +77,11 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
   };
   flow::function_node<Slot*, Slot*> prepare_input(
       graph, flow::serial,
-      guarded([&](Slot* slot) { detector.prepare_input(slot->frame, slot->prepared); }));
-  using Step = Detector::PrepareStep;
+      guarded([&](Slot* slot) { stages.prepare_input(slot->frame, slot->prepared); }));
+  using Step = Detector::Stages::PrepareStep;
   auto step_node = [&](Step step) {
     return flow::function_node<Slot*, Slot*>(graph, flow::serial, guarded([&, step](Slot* slot) {
-                                               detector.prepare_step(step, slot->prepared);
+                                               stages.prepare_step(step, slot->prepared);
                                              }));
   };
   flow::function_node<Slot*, Slot*> conspicuity = step_node(Step::kConspicuity);
@@ -90,7 +93,7 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
   flow::function_node<std::tuple<Slot*, Slot*, Slot*>, flow::continue_msg> finish(
       graph, flow::serial, [&](const std::tuple<Slot*, Slot*, Slot*>& steps) {
         Slot* slot = std::get<0>(steps);
-        guarded([&](Slot* s) { deliver(detector.finish(s->prepared), s->frame); })(slot);
+        guarded([&](Slot* s) { deliver(stages.finish(s->prepared), s->frame); })(slot);
         const std::lock_guard lock(mutex);
         free.push_back(slot);
         return flow::continue_msg();

@@ -6,7 +6,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
+
 #include "core/map.hpp"
 #include "core/rng.hpp"
 #include "kernels/philox.hpp"

@@ -4,11 +4,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+#include <trailswarm/trailswarm.hpp>
 
 #include <cstring>
 #include <string>
-
-#include <trailswarm/trailswarm.hpp>
 
 #include "tools/demo_sequence.hpp"
 #include "tools/success_metric.hpp"

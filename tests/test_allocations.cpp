@@ -22,13 +22,13 @@ PerFrame allocations_per_frame(const Config& config) {
   Detector detector(config);
   PreparedFrame prepared;
   for (int i = 0; i < 30; ++i) {
-    detector.prepare(frames[i], prepared);
-    detector.finish(prepared);
+    detector.stages().prepare(frames[i], prepared);
+    detector.stages().finish(prepared);
   }
   PerFrame counts;
   for (int i = 30; i < 60; ++i) {
-    counts.prepare += allocations_in([&] { detector.prepare(frames[i], prepared); });
-    counts.finish += allocations_in([&] { detector.finish(prepared); });
+    counts.prepare += allocations_in([&] { detector.stages().prepare(frames[i], prepared); });
+    counts.finish += allocations_in([&] { detector.stages().finish(prepared); });
   }
   return {counts.prepare / 30, counts.finish / 30};
 }

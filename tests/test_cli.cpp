@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <trailswarm/config.hpp>
 
 #include <algorithm>
 #include <array>
@@ -23,7 +24,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "core/config.hpp"
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"

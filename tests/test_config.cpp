@@ -8,8 +8,7 @@
 #include <string>
 
 #include <unistd.h>
-
-#include "core/config.hpp"
+#include <trailswarm/config.hpp>
 
 namespace trailswarm {
 namespace {

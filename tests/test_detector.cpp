@@ -1,9 +1,11 @@
 // End to end on the embedded demo sequence: accuracy, determinism, reset, bad input.
 #include <gtest/gtest.h>
 
-#include <tbb/global_control.h>
+#include <type_traits>
 
-#include "core/threads.hpp"
+#include <tbb/global_control.h>
+#include <trailswarm/threads.hpp>
+
 #include "pipeline/detector.hpp"
 #include "tests/test_maps.hpp"
 #include "tools/demo_sequence.hpp"
@@ -45,7 +47,7 @@ TEST(Detector, BaseModelNeverLearns) {
   config.model = Model::kBase;
   Detector detector(config);
   for (int i = 0; i < 40; ++i) EXPECT_FALSE(detector.process(demo_sequence().frame(i).bgr).learned);
-  EXPECT_TRUE(detector.appearance().empty());
+  EXPECT_TRUE(detector.stages().appearance().empty());
   EXPECT_EQ(cv::countNonZero(detector.debug_maps().backprojection), 0);
 }
 
@@ -85,6 +87,38 @@ TEST(Detector, ResetStartsTheSequenceAgain) {
     fields.push_back(detector.debug_maps().field.clone());
   }
   EXPECT_EQ(testing_maps::count_different_bits(fields[0], fields[1]), 0);
+}
+
+// Movable, not copyable: a copy would share the buffers its results and debug maps are views of.
+static_assert(!std::is_copy_constructible_v<Detector>);
+static_assert(!std::is_copy_assignable_v<Detector>);
+static_assert(std::is_nothrow_move_constructible_v<Detector>);
+static_assert(std::is_nothrow_move_assignable_v<Detector>);
+// The stages are behind a pointer: the class's layout does not change with them.
+static_assert(sizeof(Detector) == sizeof(void*));
+
+// A moved detector carries the whole sequence with it: its results continue exactly as those of
+// a detector that was never moved.
+TEST(Detector, MovingKeepsTheSequence) {
+  Detector still{Config{}};
+  std::vector<std::string> expected;
+  for (int i = 0; i < 24; ++i)
+    expected.push_back(csv_row(still.process(demo_sequence().frame(i).bgr)));
+  Detector first{Config{}};
+  std::vector<std::string> rows;
+  for (int i = 0; i < 8; ++i) rows.push_back(csv_row(first.process(demo_sequence().frame(i).bgr)));
+  Detector second(std::move(first));
+  for (int i = 8; i < 16; ++i)
+    rows.push_back(csv_row(second.process(demo_sequence().frame(i).bgr)));
+  Detector third{Config{}};
+  third = std::move(second);
+  for (int i = 16; i < 24; ++i)
+    rows.push_back(csv_row(third.process(demo_sequence().frame(i).bgr)));
+  ASSERT_EQ(rows.size(), expected.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    EXPECT_EQ(without_timing(rows[i]), without_timing(expected[i])) << "frame " << i;
+  EXPECT_EQ(testing_maps::count_different_bits(third.debug_maps().field, still.debug_maps().field),
+            0);
 }
 
 TEST(Detector, ResultIsCompleteAndConsistent) {

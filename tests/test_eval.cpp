@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <trailswarm/threads.hpp>
 
-#include "core/threads.hpp"
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"

@@ -10,9 +10,9 @@
 #include <string>
 
 #include <unistd.h>
+#include <trailswarm/stream.hpp>
+#include <trailswarm/threads.hpp>
 
-#include "core/threads.hpp"
-#include "pipeline/stream.hpp"
 #include "tools/demo_sequence.hpp"
 
 namespace trailswarm {

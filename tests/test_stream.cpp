@@ -6,8 +6,9 @@
 #include <chrono>
 #include <thread>
 
-#include "core/threads.hpp"
-#include "pipeline/stream.hpp"
+#include <trailswarm/stream.hpp>
+#include <trailswarm/threads.hpp>
+
 #include "tools/demo_sequence.hpp"
 #include "tools/frame_rows.hpp"
 

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <trailswarm/config.hpp>
 
-#include "core/config.hpp"
 #include "tools/run_session.hpp"
 
 namespace trailswarm::cli {

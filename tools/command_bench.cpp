@@ -10,12 +10,13 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
+#include <trailswarm/stream.hpp>
+#include <trailswarm/threads.hpp>
 
 #include "core/staged_file.hpp"
-#include "core/threads.hpp"
 #include "core/trace.hpp"
 #include "kernels/simd.hpp"
-#include "pipeline/stream.hpp"
+#include "pipeline/detector.hpp"
 #include "tools/cli.hpp"
 #include "tools/demo_sequence.hpp"
 
@@ -84,7 +85,7 @@ int bench(const BenchArguments& o) {
 
   Detector detector(config);
   Trace trace(static_cast<std::size_t>(frames) * 12 + 16);
-  if (!o.trace.empty()) detector.set_trace(&trace);
+  if (!o.trace.empty()) detector.stages().set_trace(&trace);
   std::vector<double> latency;
   std::vector<std::vector<double>> stages(7);
   latency.reserve(frames);

@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include <tbb/parallel_for.h>
+#include <trailswarm/threads.hpp>
 
-#include "core/threads.hpp"
 #include "tools/cli.hpp"
 #include "tools/eval/dataset.hpp"
 #include "tools/eval/evaluate.hpp"

@@ -4,7 +4,8 @@
 #include <memory>
 #include <sstream>
 
-#include "core/threads.hpp"
+#include <trailswarm/threads.hpp>
+
 #include "core/trace.hpp"
 #include "pipeline/detector.hpp"
 #include "tools/cli.hpp"
@@ -116,7 +117,7 @@ Action declare_run(CLI::App& app) {
     auto source = FrameSource::open(o->input);
     Detector detector(config);
     Trace trace;
-    if (!o->trace.empty()) detector.set_trace(&trace);
+    if (!o->trace.empty()) detector.stages().set_trace(&trace);
     const RunSummary summary = run_session(detector, *source, options);
     if (!o->trace.empty()) trace.write_json(o->trace);
     std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("

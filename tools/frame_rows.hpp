@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "core/types.hpp"
+#include <trailswarm/types.hpp>
 
 namespace trailswarm {
 

@@ -3,8 +3,7 @@
 #pragma once
 
 #include <opencv2/core.hpp>
-
-#include "core/types.hpp"
+#include <trailswarm/types.hpp>
 
 namespace trailswarm {
 

@@ -1,9 +1,10 @@
 // The public API of trailswarm in one include: the configuration, the detector and its results,
-// and the thread limit. Installed as <trailswarm/trailswarm.hpp>; the headers it includes keep the
-// source layout under include/trailswarm/ (core/, pipeline/, kernels/).
+// the pipelined stream with its latest-frame grabber, and the thread limit. These headers, under
+// <trailswarm/...>, are all that is installed; docs/api.md describes them.
 #pragma once
 
-#include "core/config.hpp"
-#include "core/threads.hpp"
-#include "core/types.hpp"
-#include "pipeline/detector.hpp"
+#include <trailswarm/config.hpp>
+#include <trailswarm/detector.hpp>
+#include <trailswarm/stream.hpp>
+#include <trailswarm/threads.hpp>
+#include <trailswarm/types.hpp>

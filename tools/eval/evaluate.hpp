@@ -28,9 +28,9 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
+#include <trailswarm/config.hpp>
+#include <trailswarm/types.hpp>
 
-#include "core/config.hpp"
-#include "core/types.hpp"
 #include "tools/eval/dataset.hpp"
 
 namespace trailswarm::eval {

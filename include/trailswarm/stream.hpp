@@ -1,10 +1,10 @@
-// A pipelined stream over one Detector, built on a oneTBB flow graph:
+// A pipelined stream over one Detector, built on a oneTBB flow graph, and a latest-frame grabber
+// for live cameras:
 //
-//   input (next frame) -> limiter (max_in_flight) -> resize to processing size -+-> A conspicuity
-//   -+
-//                                                                               +-> B bins
-//                                                                               --------+-> join
-//   deliver <- finish: B back-projection, D-G <------------------------------------ C motion -----+
+//   next() -> limiter (max_in_flight) -> resize -+-> A conspicuity --+
+//                                                +-> B bins ---------+-> join -> finish: B's
+//                                                +-> C motion -------+   back-projection, D-G
+//                                                                        -> deliver()
 //
 // Every node is serial, so each step sees the frames in order and results come out in frame
 // order, while different steps of different frames run at once: A, B and C of frame t+1 (or
@@ -19,7 +19,7 @@
 #include <mutex>
 #include <thread>
 
-#include "pipeline/detector.hpp"
+#include <trailswarm/detector.hpp>
 
 namespace trailswarm {
 
