@@ -205,6 +205,13 @@ void add_threads_option(CLI::App& app, int& threads) {
   add_integer(app, "--threads", threads, 1, 256, "worker threads (default: all cores)");
 }
 
+void add_trace_option(CLI::App& app, std::string& file) {
+  app.add_option("--trace", file,
+                 "Chrome trace events, one span per stage per frame on the thread that ran it "
+                 "(open in Perfetto; docs/profiling.md)")
+      ->type_name("F.json");
+}
+
 const char* const kSessionNotes =
     "Outputs are written under temporary names (*.partial.*) and renamed when complete. Progress "
     "goes to stderr: a bar with frames/s and ETA on a terminal, a plain line every 25 frames "

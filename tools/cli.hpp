@@ -61,6 +61,8 @@ struct ConfigOptions {
 void add_config_options(CLI::App& app, ConfigOptions& options);
 // --threads N (0 when absent: all cores).
 void add_threads_option(CLI::App& app, int& threads);
+// --trace F.json: Chrome trace events of the run (empty when absent).
+void add_trace_option(CLI::App& app, std::string& file);
 
 // The options of run and demo: outputs, configuration, ego mask and threads.
 struct SessionOptions {

@@ -163,9 +163,7 @@ Action declare_bench(CLI::App& app) {
       ->capture_default_str();
   add_config_options(app, o->config);
   app.add_option("--json", o->json, "also write the JSON to F")->type_name("F");
-  app.add_option("--trace", o->trace,
-                 "Chrome trace events, one span per stage per frame (opens in Perfetto)")
-      ->type_name("F.json");
+  add_trace_option(app, o->trace);
   return [o](const std::string&) { return bench(*o); };
 }
 

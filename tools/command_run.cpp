@@ -106,10 +106,7 @@ Action declare_run(CLI::App& app) {
       ->required();
   add_session_options(app, o->session);
   add_integer(app, "--max-frames", o->session.max_frames, 1, 100000000, "stop after N frames");
-  app.add_option("--trace", o->trace,
-                 "Chrome trace events, one span per stage per frame on the thread that ran it "
-                 "(open in Perfetto; docs/profiling.md)")
-      ->type_name("F.json");
+  add_trace_option(app, o->trace);
   return [o](const std::string&) {
     const RunOptions options = o->session.run_options();
     const Config config = o->session.load_config();
