@@ -10,8 +10,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <trailswarm/threads.hpp>
 
-#include "core/threads.hpp"
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
@@ -598,6 +598,38 @@ TEST(EvalCli, SweepReportsOneColumnPerValueAndConstantOnce) {
        {"\"constant\"", "\"classic field.input_gain=3\"", "\"classic field.input_gain=8\""})
     EXPECT_NE(text.find(label), std::string::npos) << label << "\n" << text;
   EXPECT_EQ(text.find("constant field.input_gain"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+// eval --ego-mask FILE: one mask for every sequence, its pixels out of the score (the vehicle
+// over all but the top rows leaves too little trail to count); auto needs YCOR's labels.
+TEST(EvalCli, EgoMaskFileTakesTheVehicleOutOfTheScore) {
+  const fs::path dir = write_seq_dataset("trailswarm_test_eval_ego");
+  cv::Mat vehicle(48, 64, CV_8U, cv::Scalar(255));
+  vehicle.rowRange(0, 4).setTo(0);
+  ASSERT_TRUE(cv::imwrite((dir / "vehicle.png").string(), vehicle));
+  const std::string eval =
+      "eval --dataset seq:" + dir.string() + " --methods constant --runs 1 --quiet --json ";
+  auto uncounted = [&](const std::string& json, const std::string& options) {
+    const CliResult r = cli(eval + (dir / json).string() + options);
+    EXPECT_EQ(r.exit_code, 0) << options << "\n" << r.output;
+    return nlohmann::json::parse(read_text(dir / json))["methods"]["constant"]["uncounted_frames"]
+        .get<int>();
+  };
+  const int plain = uncounted("plain.json", "");
+  const int masked = uncounted("masked.json", " --ego-mask " + (dir / "vehicle.png").string());
+  EXPECT_LT(plain, 24);
+  EXPECT_EQ(masked, 24);  // 2 sequences of 12 frames
+
+  const CliResult missing = cli(eval + (dir / "x.json").string() + " --ego-mask /no/mask.png");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("--ego-mask: config key 'frame.ego_mask': '/no/mask.png'"),
+            std::string::npos)
+      << missing.output;
+  const CliResult automatic = cli(eval + (dir / "x.json").string() + " --ego-mask auto");
+  EXPECT_EQ(automatic.exit_code, 2) << automatic.output;
+  EXPECT_NE(automatic.output.find("--ego-mask auto needs YCOR's void labels"), std::string::npos)
+      << automatic.output;
   fs::remove_all(dir);
 }
 
