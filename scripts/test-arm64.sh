@@ -45,7 +45,7 @@ fi
 # test_cli, test_bench, test_eval and test_robustness_inputs start the CLI as a child process,
 # which an emulated program cannot do without binfmt_misc; test_real_data, test_robustness_scenes
 # and test_robustness_soak run for minutes emulated.
-emulated=(test_swarm test_receptive_field test_config test_rng test_conspicuity test_field
+emulated=(test_swarm test_ego_mask test_receptive_field test_config test_rng test_conspicuity test_field
   test_motion test_appearance test_blob test_detector test_simd test_resample test_stream
   test_allocations)
 stage "cross-building build-arm64"

@@ -93,6 +93,36 @@ std::string config_markdown() {
     out << "| `" << p.key << "` | `" << p.get(defaults) << "` | " << cell(p.range) << " | " << p.tag
         << " | " << cell(p.description) << " |\n";
   }
+  out << R"(
+## Presets
+
+`examples/configs/` holds measured alternatives to the defaults, each with what it trades
+(docs/results.md, docs/architecture.md): `trail-evidence.yaml` (a field that lets go of views
+without a trail) and `long-walk.yaml` (longer walks steered by the trail's colours).
+
+## The ego vehicle in view
+
+When the camera sees part of the robot (a hood, a bumper, a wheel), tell the detector with
+`frame.ego_mask` (an 8-bit image of any size, non-zero on the vehicle; scaled to the frame;
+a relative path is relative to the config file) and/or `frame.ego_bottom` (a fraction of the
+rows at the bottom). Nothing on the vehicle is then conspicuous, creates p-ants, enters the
+field, the blob, the region or the colour model, and p-ants start at the mask's top edge in
+each column. To make a mask for your camera:
+
+1. Record a few frames with the camera mounted as it will be, in different scenes (the vehicle
+   stays put while the scene changes): `trailswarm run --input camera:0 --out cal
+   --max-frames 50 --snapshot cal/last.png`, or take them from a log.
+2. Paint the vehicle white on black over one frame in any image editor, or take the pixels
+   that barely change across the frames, e.g. in Python with OpenCV:
+   `mask = (np.std(np.stack(frames), axis=0).max(axis=2) < 4).astype(np.uint8) * 255`,
+   keep the component touching the bottom, and dilate it by a few pixels.
+3. Save it as PNG beside your config (`ego_mask: hood.png`) and check it with
+   `trailswarm run --input cal --out check --mosaic --snapshot check.png --ego-mask hood.png`:
+   no pheromone (P^I, P^C) and no blob may touch the vehicle.
+
+`trailswarm eval --ego-mask auto` builds one mask per camera mount of the YCOR dataset from
+its void labels and scores without the masked pixels (docs/results.md).
+)";
   return out.str();
 }
 
