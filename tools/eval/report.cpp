@@ -410,11 +410,12 @@ void write_plot(const std::filesystem::path& file, const Results& results,
 void write_tradeoff_plot(const std::filesystem::path& file,
                          const std::vector<VariantSummary>& summaries) {
   const int left = 60, top = 20, size = 400, legend = 22 * static_cast<int>(summaries.size()) + 20;
-  cv::Mat image(top + size + 50 + legend, left + size + 30, CV_8UC3, cv::Scalar(255, 255, 255));
-  double max_coverage = 1;
-  for (const VariantSummary& s : summaries)
-    max_coverage = std::max(max_coverage, s.coverage_median);
-  max_coverage = 10 * std::ceil(max_coverage / 10);
+  // Wide enough for the legend's lines.
+  cv::Mat image(top + size + 50 + legend, left + size + 300, CV_8UC3, cv::Scalar(255, 255, 255));
+  double largest = 0;
+  for (const VariantSummary& s : summaries) largest = std::max(largest, s.coverage_median);
+  double max_coverage = 1;  // the smallest of 1, 2, 5, 10, 20, ... that holds every point
+  for (int i = 0; max_coverage < largest; ++i) max_coverage *= i % 3 == 1 ? 2.5 : 2;
   auto point = [&](const VariantSummary& s) {
     return cv::Point(left + cvRound(size * s.coverage_median / max_coverage),
                      top + cvRound(size * (1 - s.success.mean / 100)));
@@ -426,7 +427,7 @@ void write_tradeoff_plot(const std::filesystem::path& file,
     cv::line(image, {x, top}, {x, top + size}, grey);
     cv::putText(image, std::to_string(100 - 25 * i), {5, y + 5}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                 black);
-    cv::putText(image, format("%.0f", max_coverage * i / 4), {x - 8, top + size + 18},
+    cv::putText(image, format("%g", max_coverage * i / 4), {x - 8, top + size + 18},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, black);
   }
   cv::putText(image, "success % against blob coverage median % of the trail",
