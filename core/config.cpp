@@ -403,7 +403,9 @@ const std::vector<Row>& rows() {
                               kPaper,
                               "learn only when the blob centroid is within this * w of centre"));
     t.push_back(number<float>("appearance.gate_confidence", TS_FIELD(appearance.gate_confidence),
-                              0.0f, 1.0f, kProposed, "learn only at this confidence or above"));
+                              0.0f, 1.0f, kProposed,
+                              "learn only at this trail evidence or above (the confidence; 1 "
+                              "before the first learning)"));
     t.push_back(number<float>(
         "appearance.gate_overlap", TS_FIELD(appearance.gate_overlap), 0.0f, 1.0f, kProposed,
         "learn only when this share of the blob lies in the previous frame's blob, warped"));

@@ -250,7 +250,9 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     r.region_area_input_px = r.region_area_map_px * sx * sy;
     r.heading_deg = centreline_heading_deg(r.region_map, 0, sx, sy);
     scale_mask_nearest(r.region_map, r.region_input, input);
-    r.confidence = blob.found ? evidence_ : 0.0f;
+    // No colour model yet (the first frames, the base model): no evidence to be confident in,
+    // though the field takes the whole input meanwhile.
+    r.confidence = blob.found && !appearance_.empty() ? evidence_ : 0.0f;
   }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
@@ -275,7 +277,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
 bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) const {
   const AppearanceConfig& a = config_.appearance;
   if (!trailswarm::learning_gate(blob.found, blob.cx, map_size_.width, a.gate_width) ||
-      r.confidence < a.gate_confidence)
+      evidence_ < a.gate_confidence)
     return false;
   // Share of the blob inside the previous frame's blob warped to this one (F~ above the blob
   // threshold), and the blob's distance to the vehicle.

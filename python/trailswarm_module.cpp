@@ -241,7 +241,8 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("heading_deg", &Result::heading_deg,
                     "the trail's direction from the region's centreline: 0 straight up the image, "
                     "positive leaning right; None without a region of at least 5 rows")
-      .def_readonly("confidence", &Result::confidence, "in [0, 1]")
+      .def_readonly("confidence", &Result::confidence,
+                    "in [0, 1]: the trail evidence; 0 without a blob or a learned colour model")
       .def_readonly("homography", &Result::homography, "3x3 H_{t-1 -> t}, map coordinates")
       .def_readonly("maps", &Result::maps,
                     "float32 maps at map size: conspicuity_intensity (C^I), conspicuity_colour "

@@ -168,6 +168,19 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   EXPECT_LE(r->confidence, 1.0f);
 }
 
+// The confidence claims nothing before the colour model has learned, nor for the base model.
+TEST(Detector, NoConfidenceWithoutAColourModel) {
+  Detector adaptive{Config{}};
+  const FrameResult& first = adaptive.process(demo_sequence().frame(0).bgr);
+  ASSERT_TRUE(first.found);
+  EXPECT_EQ(first.confidence, 0.0f);
+  EXPECT_GT(adaptive.process(demo_sequence().frame(1).bgr).confidence, 0.0f);
+  Config config;
+  config.model = Model::kBase;
+  Detector base(config);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(base.process(demo_sequence().frame(i).bgr).confidence, 0);
+}
+
 TEST(Detector, FieldRegionVariantGrowsThroughTheField) {
   Config config;
   config.output.region = RegionSource::kField;

@@ -42,9 +42,9 @@ struct FrameResult {
   // trail leans right as it goes up (like orientation_deg). None without a region spanning at
   // least 5 rows.
   std::optional<double> heading_deg;
-  // How sure the detector is that the blob lies on a trail, in [0, 1]: 0 without a blob, else the
-  // frame's trail evidence (how much more trail-coloured the pheromone's pixels are than the frame;
-  // 1 while no trail colours are learned).
+  // How sure the detector is that the blob lies on a trail, in [0, 1]: the frame's trail evidence
+  // (how much more trail-coloured the pheromone's pixels are than the frame); 0 without a blob and
+  // while no trail colours are learned (a sequence's first frame, the base model).
   float confidence = 0;
   float max_activation = 0;                     // max of F
   cv::Matx33d homography = cv::Matx33d::eye();  // H_{t-1 -> t} in map coordinates
