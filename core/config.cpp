@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -161,20 +160,12 @@ Row boolean(std::string key, Access access, const char* tag, const char* desc) {
              [](const Config&) {}};
 }
 
-// A double-quoted YAML (and JSON) string: backslash, quote and control characters escaped.
+// A double-quoted YAML (and JSON) string; text values hold no control characters (checked).
 std::string yaml_quoted(const std::string& text) {
   std::string out = "\"";
   for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char escape[8];
-      std::snprintf(escape, sizeof escape, "\\u%04x", static_cast<unsigned>(c));
-      out += escape;
-    } else {
-      out += c;
-    }
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
   }
   return out + "\"";
 }
@@ -187,7 +178,12 @@ Row text(std::string key, Access access, const char* tag, const char* desc) {
                if (n.kind != TextNode::Kind::kScalar) fail(key, "expected text");
                access(c) = n.text;
              },
-             [](const Config&) {}};
+             [key, access](const Config& c) {
+               const std::string& value = access(const_cast<Config&>(c));
+               if (std::any_of(value.begin(), value.end(),
+                               [](char ch) { return static_cast<unsigned char>(ch) < 0x20; }))
+                 fail(key, "control characters are not allowed");
+             }};
 }
 
 template <typename Access>

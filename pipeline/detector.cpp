@@ -279,6 +279,7 @@ bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) con
   if (!trailswarm::learning_gate(blob.found, blob.cx, map_size_.width, a.gate_width) ||
       evidence_ < a.gate_confidence)
     return false;
+  if (a.gate_overlap <= 0 && a.gate_clearance <= 0) return true;  // nothing left to measure
   // Share of the blob inside the previous frame's blob warped to this one (F~ above the blob
   // threshold), and the blob's distance to the vehicle.
   int inside = 0, previous = 0;

@@ -85,16 +85,7 @@ void EgoMask::fill(cv::Mat& processing_frame) const {
 void EgoMask::clear(cv::Mat& map) const {
   if (empty_) return;
   CV_Assert((map.type() == CV_32F || map.type() == CV_8U) && map.size() == map_.size());
-  for (int y = 0; y < map.rows; ++y) {
-    const std::uint8_t* vehicle = map_.ptr<std::uint8_t>(y);
-    for (int x = 0; x < map.cols; ++x) {
-      if (!vehicle[x]) continue;
-      if (map.type() == CV_32F)
-        map.ptr<float>(y)[x] = 0;
-      else
-        map.ptr<std::uint8_t>(y)[x] = 0;
-    }
-  }
+  map.setTo(0, map_);
 }
 
 }  // namespace trailswarm

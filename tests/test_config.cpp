@@ -464,6 +464,19 @@ TEST_F(ConfigFiles, MalformedYamlFile) {
   EXPECT_MENTIONS(load_error(write("broken.yaml", "swarm:\n  rounds: [1, 2\n")), "broken.yaml");
 }
 
+// A text value round-trips through the dump (quotes, backslashes, non-ASCII) and refuses control
+// characters, which the dump could not write back.
+TEST(Config, TextValuesRoundTripAndRefuseControlCharacters) {
+  Config config;
+  config.frame.ego_mask = "masks/\"hood\" \\ Kühler.png";
+  EXPECT_EQ(Config::parse(config.dump()).frame.ego_mask, config.frame.ego_mask);
+  config.frame.ego_mask = "hood\t.png";
+  EXPECT_THROW(config.validate(), ConfigError);
+  const std::string error = parse_error("frame:\n  ego_mask: \"hood\\n.png\"\n");
+  EXPECT_NE(error.find("frame.ego_mask"), std::string::npos) << error;
+  EXPECT_NE(error.find("control characters"), std::string::npos) << error;
+}
+
 // The presets in examples/configs are valid and each changes something.
 TEST(Config, ExamplePresetsLoadAndDifferFromTheDefaults) {
   int presets = 0;
