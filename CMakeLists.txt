@@ -45,6 +45,7 @@ add_library(trailswarm
   kernels/philox.cpp
   kernels/walk_kernels.cpp
   kernels/resample_kernels.cpp
+  kernels/trail_kernels.cpp
   kernels/simd.cpp
   pipeline/conspicuity.cpp
   pipeline/appearance.cpp
@@ -55,6 +56,7 @@ add_library(trailswarm
   pipeline/reference_swarm.cpp
   pipeline/field.cpp
   pipeline/blob.cpp
+  pipeline/trail_model.cpp
   pipeline/detector.cpp
   pipeline/stream.cpp)
 # The public headers live in include/trailswarm/ (<trailswarm/...>); the source root, for the

@@ -431,6 +431,51 @@ const std::vector<Row>& rows() {
     t.push_back(number<float>("output.region_threshold", TS_FIELD(output.region_threshold), 0.0f,
                               1.0f, kProposed,
                               "trail region: F (or B) above this, connected to the blob"));
+    // trail
+    t.push_back(boolean("trail.enabled", TS_FIELD(trail.enabled), kEngine,
+                        "the trail model: region, heading, presence and the creation band from "
+                        "a tracked shape (false: the region grown from the blob)"));
+    t.push_back(number<float>("trail.cue_weight", TS_FIELD(trail.cue_weight), 0.0f, 10.0f,
+                              kEngine, "weight of the cues' summed log-likelihood ratios in E"));
+    t.push_back(number<float>("trail.pheromone_weight", TS_FIELD(trail.pheromone_weight), 0.0f,
+                              100.0f, kEngine, "weight of S / max S in the evidence E"));
+    t.push_back(number<float>("trail.bias", TS_FIELD(trail.bias), -10.0f, 10.0f, kEngine,
+                              "constant added to E: the log prior ratio of a trail pixel"));
+    t.push_back(number<float>("trail.learning_rate", TS_FIELD(trail.learning_rate), 0.0f, 1.0f,
+                              kEngine, "rate of the trail and background histograms per frame"));
+    t.push_back(number<int>("trail.learning_margin", TS_FIELD(trail.learning_margin), 0, 100,
+                            kEngine, "background pixels lie beyond this from the region, map px"));
+    t.push_back(number<int>("trail.tracked", TS_FIELD(trail.tracked), 1, 64, kEngine,
+                            "shapes kept and refined from frame to frame"));
+    t.push_back(number<int>("trail.refine_passes", TS_FIELD(trail.refine_passes), 0, 10, kEngine,
+                            "pattern-search passes per kept shape, each halving the steps"));
+    t.push_back(number<int>("trail.edge_radius", TS_FIELD(trail.edge_radius), 0, 100, kEngine,
+                            "row-by-row edge refinement: largest offset from the shape, map px"));
+    t.push_back(number<float>("trail.edge_step_cost", TS_FIELD(trail.edge_step_cost), 0.0f, 100.0f,
+                              kEngine, "edge refinement: cost of a pixel of offset change per row"));
+    t.push_back(number<float>("trail.edge_offset_cost", TS_FIELD(trail.edge_offset_cost), 0.0f,
+                              100.0f, kEngine, "edge refinement: cost per pixel of offset"));
+    t.push_back(number<float>("trail.presence_bias", TS_FIELD(trail.presence_bias), -100.0f,
+                              100.0f, kEngine, "presence: the per-frame log-odds' constant"));
+    t.push_back(number<float>("trail.presence_contrast", TS_FIELD(trail.presence_contrast),
+                              -100.0f, 100.0f, kEngine,
+                              "presence: weight of E's contrast between interior and flanks"));
+    t.push_back(number<float>("trail.presence_texture", TS_FIELD(trail.presence_texture), -100.0f,
+                              100.0f, kEngine,
+                              "presence: weight of the flanks' texture level minus the interior's"));
+    t.push_back(number<float>("trail.presence_pheromone", TS_FIELD(trail.presence_pheromone),
+                              -100.0f, 100.0f, kEngine,
+                              "presence: weight of the share of S inside the shape"));
+    t.push_back(number<float>("trail.presence_overlap", TS_FIELD(trail.presence_overlap), -100.0f,
+                              100.0f, kEngine,
+                              "presence: weight of the overlap with the previous shape, warped"));
+    t.push_back(number<float>("trail.presence_bottom", TS_FIELD(trail.presence_bottom), -100.0f,
+                              100.0f, kEngine,
+                              "presence: weight of the share of the bottom row the shape covers"));
+    t.push_back(number<float>("trail.presence_memory", TS_FIELD(trail.presence_memory), 0.0f, 1.0f,
+                              kEngine, "presence: share of the log-odds carried to the next frame"));
+    t.push_back(number<float>("trail.presence_threshold", TS_FIELD(trail.presence_threshold), 0.0f,
+                              1.0f, kEngine, "the trail is present at this probability or above"));
     return t;
   }();
   return table;

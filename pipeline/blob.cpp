@@ -168,4 +168,23 @@ std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row,
   return std::atan(-slope * sx / sy) * 180.0 / std::numbers::pi;
 }
 
+double centreline_curvature(const std::vector<cv::Point2f>& points) {
+  if (points.size() < 3) return 0;
+  // Normal equations of x = a + b u + c u^2 in u = y - y0 (the first point at u = 0).
+  const double y0 = points.front().y;
+  cv::Matx33d normal = cv::Matx33d::zeros();
+  cv::Vec3d rhs(0, 0, 0);
+  for (const cv::Point2f& p : points) {
+    const double u = p.y - y0;
+    const cv::Vec3d basis(1, u, u * u);
+    normal += basis * basis.t();
+    rhs += basis * static_cast<double>(p.x);
+  }
+  if (std::fabs(cv::determinant(normal)) < 1e-9) return 0;  // fewer than 3 distinct rows
+  const cv::Vec3d coefficients = normal.solve(rhs, cv::DECOMP_LU);
+  const double b = coefficients[1], c = coefficients[2];
+  // Going up the image y decreases: x'' in -y equals x'' in y, so c > 0 bends to the right.
+  return 2 * c / std::pow(1 + b * b, 1.5);
+}
+
 }  // namespace trailswarm

@@ -46,4 +46,9 @@ double blob_orientation_deg(const Blob& blob, double sx, double sy);
 std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row = 0, double sx = 1,
                                              double sy = 1);
 
+// The curvature of a centreline at its first point, 1 / pixel: a least-squares parabola
+// x = a + b y + c y^2 through the points, 2 c / (1 + b^2)^1.5 at the first point's y; positive
+// when the line bends right going up the image. 0 with fewer than 3 points or rows.
+double centreline_curvature(const std::vector<cv::Point2f>& points);
+
 }  // namespace trailswarm

@@ -58,6 +58,8 @@ Detector::Stages::Stages(const Config& config)
       swarm_(config, map_size_.width, map_size_.height),
       field_(config, map_size_.width, map_size_.height),
       blobs_(map_size_.width, map_size_.height),
+      trail_cues_(processing_size_, map_size_),
+      trail_(config, map_size_.width, map_size_.height),
       processing_to_map_(kernels::make_resampling(processing_size_.width, processing_size_.height,
                                                   map_size_.width, map_size_.height, 3)),
       processing_scratch_(processing_to_map_.scratch_size()) {
@@ -74,6 +76,7 @@ void Detector::Stages::reset() {
   field_.reset();
   appearance_.reset();
   motion_.reset();
+  trail_.reset();
   for (cv::Mat* m :
        {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
         &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
@@ -136,6 +139,8 @@ void Detector::Stages::prepare_step(PrepareStep step, PreparedFrame& frame) {
       kernels::resample(byte_view(frame.processing), processing_to_map_, processing_scratch_.data(),
                         byte_span(frame.map_bgr));
       AppearanceModel::bin_indices(frame.map_bgr, frame.map_bins);
+      if (config_.trail.enabled)
+        trail_cues_.compute(frame.processing, frame.map_bgr, frame.map_bins, frame.trail_cues);
       break;
     }
     case PrepareStep::kMotion: {  // C: motion estimate H_{t-1 -> t}
@@ -205,7 +210,8 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
       const SwarmFrame swarm_frame{{view(conspicuity_intensity), view(conspicuity_colour)},
                                    view(backprojection_),
                                    static_cast<std::uint32_t>(frame_index_),
-                                   ego_.empty() ? nullptr : ego_.bottom().data()};
+                                   ego_.empty() ? nullptr : ego_.bottom().data(),
+                                   creation_band_.first, creation_band_.width};
       swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
       kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
     }
@@ -223,6 +229,8 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
 
   // F: the biggest blob of F above the threshold.
   Blob blob;
+  const double sx = static_cast<double>(input.width) / map_size_.width;
+  const double sy = static_cast<double>(input.height) / map_size_.height;
   {
     const StageScope stage("F blob", r.times.output, trace_, frame_index_);
     double max_field = 0;
@@ -232,8 +240,24 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
                                 ? config_.output.threshold
                                 : config_.output.threshold * r.max_activation;
     blob = blobs_.extract(field_activation_, threshold, r.mask_map);
-    const double sx = static_cast<double>(input.width) / map_size_.width;
-    const double sy = static_cast<double>(input.height) / map_size_.height;
+  }
+
+  // T: the trail as one shape, and whether there is a trail at all.
+  bool present = true;
+  if (config_.trail.enabled) {
+    const StageScope stage("T trail", r.times.trail, trace_, frame_index_);
+    const TrailEstimate& trail = trail_.update(
+        frame.trail_cues, saliency_, ego_.empty() ? cv::Mat() : ego_.map(), r.homography);
+    present = trail.present;
+    trail_outputs(trail, input, r);
+  }
+
+  {
+    const StageScope stage("F blob", r.times.output, trace_, frame_index_);
+    if (!present) {  // no trail in view: no blob either
+      blob = Blob{};
+      r.mask_map.setTo(0);
+    }
     r.found = blob.found;
     r.area_map_px = blob.area;
     r.area_input_px = blob.area * sx * sy;
@@ -243,22 +267,27 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
                            : cv::Point2d(-1, -1);
     r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
     scale_mask_nearest(r.mask_map, r.mask_input, input);
-    const bool through_appearance =
-        config_.output.region == RegionSource::kAppearance && config_.adaptive();
-    r.region_area_map_px = blobs_.grow(through_appearance ? backprojection_ : field_activation_,
-                                       config_.output.region_threshold, r.mask_map, r.region_map);
+    if (!config_.trail.enabled) {
+      const bool through_appearance =
+          config_.output.region == RegionSource::kAppearance && config_.adaptive();
+      r.region_area_map_px = blobs_.grow(through_appearance ? backprojection_ : field_activation_,
+                                         config_.output.region_threshold, r.mask_map,
+                                         r.region_map);
+      // No colour model yet (the first frames, the base model): no evidence to be confident
+      // in, though the field takes the whole input meanwhile.
+      r.confidence = blob.found && !appearance_.empty() ? evidence_ : 0.0f;
+    }
     r.region_area_input_px = r.region_area_map_px * sx * sy;
     r.heading_deg = centreline_heading_deg(r.region_map, 0, sx, sy);
     scale_mask_nearest(r.region_map, r.region_input, input);
-    // No colour model yet (the first frames, the base model): no evidence to be confident in,
-    // though the field takes the whole input meanwhile.
-    r.confidence = blob.found && !appearance_.empty() ? evidence_ : 0.0f;
   }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
   {
     const StageScope stage("G learning", r.times.learning, trace_, frame_index_);
-    r.learned = config_.adaptive() && learning_gate(blob, r);
+    r.learned = config_.adaptive() && present && learning_gate(blob, r);
+    if (config_.trail.enabled && present)
+      trail_.learn(frame.trail_cues, ego_.empty() ? cv::Mat() : ego_.map());
     if (r.learned && config_.appearance.backprojection == Backprojection::kRatio) {
       region_margins(r.region_map, config_.appearance.margin, trail_core_, background_,
                      margin_scratch_);
@@ -272,6 +301,50 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
   ++frame_index_;
   r.times.total = elapsed_ms(frame.start);
   return r;
+}
+
+void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input, FrameResult& r) {
+  const double sx = static_cast<double>(input.width) / map_size_.width;
+  const double sy = static_cast<double>(input.height) / map_size_.height;
+  TrailOutline& out = r.trail;
+  out.present = trail.present;
+  out.probability = trail.presence;
+  out.centre.clear();
+  out.left.clear();
+  out.right.clear();
+  out.curvature = 0;
+  r.confidence = trail.presence;
+  creation_band_ = {0, 0};
+  if (!trail.present) {
+    r.region_map.create(map_size_, CV_8U);
+    r.region_map.setTo(0);
+    r.region_area_map_px = 0;
+    return;
+  }
+  trail_.region().copyTo(r.region_map);
+  r.region_area_map_px = cv::countNonZero(r.region_map);
+  // Edges (pixel edges at map scale) to input pixels, clipped to the frame, bottom row first.
+  const float width = static_cast<float>(map_size_.width);
+  auto to_input = [&](float x, int row) {
+    return cv::Point2f(static_cast<float>(std::clamp(x, 0.0f, width) * sx - 0.5),
+                       static_cast<float>((row + 0.5) * sy - 0.5));
+  };
+  for (int k = static_cast<int>(trail.left.size()) - 1; k >= 0; --k) {
+    const int row = trail.top_row + k;
+    const cv::Point2f l = to_input(trail.left[k], row), rt = to_input(trail.right[k], row);
+    out.left.push_back(l);
+    out.right.push_back(rt);
+    out.centre.push_back(0.5f * (l + rt));
+  }
+  out.curvature = centreline_curvature(out.centre);
+  // P-ants of the next frame start on the trail's bottom span (adaptive model).
+  if (config_.adaptive() && !trail.left.empty()) {
+    const int first = std::clamp(static_cast<int>(std::ceil(trail.left.back() - 0.5f)), 0,
+                                 map_size_.width - 1);
+    const int end = std::clamp(static_cast<int>(std::ceil(trail.right.back() - 0.5f)), first,
+                               map_size_.width);
+    if (end > first) creation_band_ = {first, end - first};
+  }
 }
 
 bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) const {
@@ -328,7 +401,7 @@ float Detector::Stages::trail_evidence() const {
 DebugMaps Detector::Stages::debug_maps() const {
   return {last_conspicuity_[0], last_conspicuity_[1], backprojection_,
           pheromone_[0],        pheromone_[1],        saliency_,
-          field_activation_};
+          field_activation_,    config_.trail.enabled ? trail_.evidence() : cv::Mat()};
 }
 
 // The public face: each call goes to the stages.

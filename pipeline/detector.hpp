@@ -21,6 +21,7 @@
 #include "pipeline/field.hpp"
 #include "pipeline/motion.hpp"
 #include "pipeline/swarm.hpp"
+#include "pipeline/trail_model.hpp"
 
 namespace trailswarm {
 
@@ -33,6 +34,7 @@ struct PreparedFrame {
   cv::Size input_size;
   cv::Mat processing;         // the input at processing size
   cv::Mat map_bgr, map_bins;  // map-size frame and its histogram bins (stage B)
+  cv::Mat trail_cues;         // the trail model's per-pixel cues (TrailCues)
   cv::Mat conspicuity_intensity, conspicuity_colour;
   MotionEstimate motion;
   StageTimes times;  // conspicuity, appearance and motion filled in
@@ -87,6 +89,8 @@ class Detector::Stages {
   // Stage G's gate: the paper's (a centred blob), with the confidence, the blob's overlap with
   // the previous frame's warped blob and its clearance from the ego vehicle.
   bool learning_gate(const Blob& blob, const FrameResult& r) const;
+  // Stage T: the trail's shape, region, heading and presence into r.
+  void trail_outputs(const TrailEstimate& trail, cv::Size input, FrameResult& r);
 
   Config config_;
   cv::Size processing_size_, map_size_;
@@ -97,8 +101,11 @@ class Detector::Stages {
   Swarm swarm_;
   NeuralField field_;
   BlobExtractor blobs_;
+  TrailCues trail_cues_;
+  TrailModel trail_;
   int frame_index_ = 0;  // frames finished since reset
   float evidence_ = 0;
+  SwarmPlan::Band creation_band_{0, 0};  // from the last frame's trail (width 0: the bootstrap)
   int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
   Trace* trace_ = nullptr;
 

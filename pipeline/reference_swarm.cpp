@@ -44,7 +44,7 @@ void reference_swarm(const Config& config, const SwarmFrame& frame,
                      std::array<MapSpan, 2> pheromone) {
   const int w = frame.conspicuity[0].width, h = frame.conspicuity[0].height;
   const SwarmPlan plan(config, w, h);
-  const SwarmPlan::Band band = plan.band(w, frame.frame_index);
+  const SwarmPlan::Band band = plan.band(w, frame);
 
   for (int round = 0; round < plan.rounds; ++round) {
     for (Feature feature : {Feature::kIntensity, Feature::kColour}) {

@@ -42,8 +42,10 @@ SwarmPlan::SwarmPlan(const Config& config, int map_width, int map_height) {
   seed = static_cast<std::uint64_t>(config.seed);
 }
 
-SwarmPlan::Band SwarmPlan::band(int map_width, std::uint32_t frame_index) const {
+SwarmPlan::Band SwarmPlan::band(int map_width, const SwarmFrame& frame) const {
+  if (frame.band_width > 0) return {frame.band_first, frame.band_width};
   if (!bootstrap) return {0, map_width};
+  const std::uint32_t frame_index = frame.frame_index;
   const double fraction =
       std::min(1.0, static_cast<double>(band_initial) +
                         static_cast<double>(band_growth) * static_cast<double>(frame_index));
@@ -103,7 +105,7 @@ void Swarm::walk(const SwarmFrame& frame, Feature feature, int first_round, int 
   const MapView c = frame.conspicuity[m];
   const MapSpan own = pheromone[m], other = pheromone[1 - m];
   const MapView p = own;
-  const SwarmPlan::Band band = plan_.band(width_, frame.frame_index);
+  const SwarmPlan::Band band = plan_.band(width_, frame);
   const int stride = plan_.iterations + 1;
 
   // Creation (spec 4.3): every lane sees the pheromone as it was when the batch started.

@@ -23,6 +23,9 @@ struct SwarmFrame {
   // Per map column, the row p-ants start z rows above (the lowest row above the ego vehicle; -1
   // for a column the vehicle fills); nullptr: the bottom row, h - 1, everywhere.
   const int* bottom = nullptr;
+  // Creation columns [band_first, band_first + band_width) given by the trail model (the
+  // trail's bottom span); band_width 0: the bootstrap band (or the whole width).
+  int band_first = 0, band_width = 0;
 };
 
 // Parameters derived once from the Config (pixel sizes, schedules); the walk's own in WalkParams.
@@ -51,11 +54,12 @@ struct SwarmPlan : kernels::WalkParams {
     const int bottom = frame.bottom ? frame.bottom[k] : height - 1;
     return bottom >= z ? bottom - z : -1;
   }
-  // Candidate columns [first, first + width) for the given frame.
+  // Candidate columns [first, first + width) for the given frame: the frame's own band, else
+  // the bootstrap band of its frame index (adaptive model), else the whole width.
   struct Band {
     int first, width;
   };
-  Band band(int map_width, std::uint32_t frame_index) const;
+  Band band(int map_width, const SwarmFrame& frame) const;
 };
 
 // The production swarm: p-ants created, walked and deposited in batches of batch_size. Batch

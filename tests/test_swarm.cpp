@@ -263,15 +263,15 @@ TEST(SwarmPlan, RhoGrowsLinearlyFromRho0ToFinal) {
 TEST(SwarmPlan, BootstrapBandGrowsHalfAPercentPerFrameUntilFullWidth) {
   Config config;
   const SwarmPlan plan(config, 200, 120);
-  EXPECT_EQ(plan.band(200, 0).width, 20);   // 10% of w
-  EXPECT_EQ(plan.band(200, 0).first, 90);   // centred
-  EXPECT_EQ(plan.band(200, 10).width, 30);  // +0.5% of w per frame
-  EXPECT_EQ(plan.band(200, 180).width, 200);
-  EXPECT_EQ(plan.band(200, 1000).width, 200);
+  EXPECT_EQ(plan.band(200, SwarmFrame{.frame_index = 0}).width, 20);   // 10% of w
+  EXPECT_EQ(plan.band(200, SwarmFrame{.frame_index = 0}).first, 90);   // centred
+  EXPECT_EQ(plan.band(200, SwarmFrame{.frame_index = 10}).width, 30);  // +0.5% of w per frame
+  EXPECT_EQ(plan.band(200, SwarmFrame{.frame_index = 180}).width, 200);
+  EXPECT_EQ(plan.band(200, SwarmFrame{.frame_index = 1000}).width, 200);
   config.model = Model::kBase;
   const SwarmPlan base(config, 200, 120);
-  EXPECT_EQ(base.band(200, 0).width, 200);
-  EXPECT_EQ(base.band(200, 0).first, 0);
+  EXPECT_EQ(base.band(200, SwarmFrame{.frame_index = 0}).width, 200);
+  EXPECT_EQ(base.band(200, SwarmFrame{.frame_index = 0}).first, 0);
 }
 
 }  // namespace

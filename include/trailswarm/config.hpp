@@ -143,6 +143,28 @@ struct OutputConfig {
   float region_threshold = 0.05f;  // the trail region: F (or B) above this, connected to the blob
 };
 
+// Stage T, the trail as one shape (docs/architecture.md, "The trail model").
+struct TrailConfig {
+  bool enabled = true;
+  // The per-pixel evidence E = cue_weight * (sum of the cues' log ratios) + pheromone_weight *
+  // S / max S + bias.
+  float cue_weight = 0.5f;
+  float pheromone_weight = 1.0f;
+  float bias = -0.2f;
+  float learning_rate = 0.1f;  // of the trail and background histograms, per frame
+  int learning_margin = 2;     // background: beyond this many map pixels from the region
+  int tracked = 4;             // shapes kept from frame to frame (and refined)
+  int refine_passes = 3;       // pattern-search passes, each halving the steps
+  int edge_radius = 6;         // row-by-row edge refinement: largest offset, map pixels
+  float edge_step_cost = 0.5f, edge_offset_cost = 0.05f;
+  // Presence: log-odds z = bias + sum of weight * cue per frame, filtered as
+  // L <- memory * L + z; the trail is present when sigmoid(L) >= threshold.
+  float presence_bias = 4.0f, presence_contrast = 0.0f, presence_texture = 0.0f,
+        presence_pheromone = 0.0f, presence_overlap = 0.0f, presence_bottom = 0.0f;
+  float presence_memory = 0.8f;
+  float presence_threshold = 0.5f;
+};
+
 struct Config {
   Model model = Model::kAdaptive;
   SaliencySource saliency = SaliencySource::kSwarm;
@@ -155,6 +177,7 @@ struct Config {
   FieldConfig field;
   AppearanceConfig appearance;
   OutputConfig output;
+  TrailConfig trail;
 
   bool adaptive() const { return model == Model::kAdaptive; }
 

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -16,13 +17,28 @@ struct StageTimes {
   double swarm = 0;        // D: p-ants -> P^I, P^C, S
   double field = 0;        // E: dynamic neural field
   double output = 0;       // F: blob extraction
+  double trail = 0;        // T: the trail model (shape, region, presence)
   double learning = 0;     // G: appearance model update
   double total = 0;        // the whole process() call
 };
 
+// The trail as one shape (stage T), in input-frame pixels.
+struct TrailOutline {
+  bool present = false;   // a trail is judged to be in view
+  float probability = 0;  // the probability that a trail is in view
+  // One point per map row of the trail, from the bottom of the frame upwards: the centre and the
+  // left and right edges of the row, clipped to the frame. Empty when no trail is present.
+  std::vector<cv::Point2f> centre, left, right;
+  // The centreline's curvature at the bottom of the frame, 1 / input pixel: positive when the
+  // trail bends to the right as it goes up, 0 for a straight one (or none).
+  double curvature = 0;
+};
+
 struct FrameResult {
-  int frame_index = 0;                 // 0-based since construction or reset()
-  bool found = false;                  // a blob of F above the threshold exists
+  int frame_index = 0;  // 0-based since construction or reset()
+  // A trail is in view (trail.present) and the paper's blob, the biggest 8-connected part of F
+  // above the threshold, exists. Without a trail the blob is not reported.
+  bool found = false;
   cv::Mat mask_map;                    // CV_8U, map size, 255 inside the blob
   cv::Mat mask_input;                  // CV_8U, input size, 255 inside the blob
   cv::Point2d centroid_map{-1, -1};    // map pixels (x = column, y = row)
@@ -46,6 +62,7 @@ struct FrameResult {
   // (how much more trail-coloured the pheromone's pixels are than the frame); 0 without a blob and
   // while no trail colours are learned (a sequence's first frame, the base model).
   float confidence = 0;
+  TrailOutline trail;                           // the trail model's shape and presence
   float max_activation = 0;                     // max of F
   cv::Matx33d homography = cv::Matx33d::eye();  // H_{t-1 -> t} in map coordinates
   bool motion_ok = true;  // false: estimation failed and the identity was used
@@ -62,6 +79,9 @@ struct DebugMaps {
   cv::Mat pheromone_colour;       // P^C
   cv::Mat saliency;               // S
   cv::Mat field;                  // F
+  // The trail model's per-pixel evidence E (trail against background), any sign; empty without
+  // the trail model.
+  cv::Mat trail_evidence;
 };
 
 }  // namespace trailswarm

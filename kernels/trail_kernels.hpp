@@ -1,0 +1,51 @@
+// Kernels of the trail model (pipeline/trail_model.hpp): the per-pixel cues of a frame, the row
+// prefix sums that make a shape's score a few look-ups per row, and the row-by-row edge
+// refinement. Plain loops, in a fixed order, so every build computes the same floats.
+#pragma once
+
+#include <cstdint>
+
+#include "core/map.hpp"
+
+namespace trailswarm::kernels {
+
+// Grey level (b + g + r) / 3 and its square of n 8-bit BGR pixels.
+void grey_and_square(const std::uint8_t* bgr, int n, float* grey, float* square);
+
+// Log-scaled level 0..7 of a non-negative magnitude (a standard deviation or gradient, grey
+// levels): floor(4/3 log2(1 + v)), so the levels start at v = 0, 0.68, 1.8, 3.8, 7, 12, 22, 37.
+inline int log_level(float v) {
+  constexpr float kBounds[7] = {0.68f, 1.83f, 3.76f, 7.0f, 12.45f, 21.63f, 37.05f};
+  int level = 0;
+  while (level < 7 && v >= kBounds[level]) ++level;
+  return level;
+}
+
+// out[y * (w + 1) + x] = the sum of in(0..x-1, y): w + 1 entries per row.
+void row_prefix_sums(MapView in, float* out);
+
+// The sum of a row over the continuous span [l, r) (clipped to [0, w]; pixel x covers
+// [x, x + 1)), from its prefix row: linear between the prefix entries, so it moves smoothly
+// with the edges.
+inline float span_sum(const float* prefix, int w, float l, float r) {
+  auto at = [&](float u) {
+    if (u <= 0) return prefix[0];
+    if (u >= static_cast<float>(w)) return prefix[w];
+    const int i = static_cast<int>(u);
+    return prefix[i] + (u - static_cast<float>(i)) * (prefix[i + 1] - prefix[i]);
+  };
+  return r > l ? at(r) - at(l) : 0.0f;
+}
+
+// Row-by-row refinement of one edge of a trail (dynamic programming over rows): each of the n
+// rows (prefix rows `prefix` + k (w + 1), k < n) moves its edge initial[k] by an integer offset
+// in [-radius, radius]; the offsets of neighbouring rows differ by at most `max_step`, each
+// step costing step_cost per pixel and each pixel of offset offset_cost. The edge of row k is
+// worth sign * prefix sum at it (sign +1 for a right edge, -1 for a left one: the span between
+// the edges then sums the evidence). Writes the best edges to `refined`. scratch: at least
+// n (2 radius + 1) floats and as many ints.
+void refine_edge(const float* prefix, int w, int n, const float* initial, int radius, int max_step,
+                 float step_cost, float offset_cost, float sign, float* value_scratch,
+                 int* choice_scratch, float* refined);
+
+}  // namespace trailswarm::kernels

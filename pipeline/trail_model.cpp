@@ -1,0 +1,465 @@
+#include "pipeline/trail_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kernels/trail_kernels.hpp"
+
+namespace trailswarm {
+namespace {
+
+constexpr float kHistogramFloor = 1e-3f;  // of a normalised histogram: unseen bins are rare
+constexpr float kMaxCueRatio = 3.0f;      // |log ratio| per cue, so one bin cannot dominate
+constexpr float kMaxLogOdds = 8.0f;       // of the presence filter
+
+float lerp(float a, float b, float t) {
+  return a + (b - a) * t;
+}
+
+// The shape's centre and half-width at row y (the row's centre is y + 0.5).
+struct RowSpan {
+  float centre, half_width;
+};
+RowSpan row_span(const TrailShape& s, int h, int y) {
+  const float t = (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) /
+                  (static_cast<float>(h) - s.apex_y);
+  return {lerp(s.bottom_x, s.apex_x, t) + 4 * s.bend * t * (1 - t),
+          lerp(s.bottom_half_width, s.apex_half_width, t)};
+}
+int top_row(const TrailShape& s) {
+  return std::max(0, static_cast<int>(std::ceil(s.apex_y - 0.5f)));
+}
+
+// The pixels whose centres lie in [l, r): columns first .. end - 1, clipped to [0, w).
+struct Columns {
+  int first, end;
+};
+Columns columns(float l, float r, int w) {
+  const int first = std::clamp(static_cast<int>(std::ceil(l - 0.5f)), 0, w);
+  const int end = std::clamp(static_cast<int>(std::ceil(r - 0.5f)), first, w);
+  return {first, end};
+}
+
+float sigmoid(float z) {
+  return 1 / (1 + std::exp(-z));
+}
+
+}  // namespace
+
+TrailCues::TrailCues(cv::Size processing, cv::Size map)
+    : to_map_(kernels::make_resampling(processing.width, processing.height, map.width, map.height,
+                                       1)),
+      scratch_(to_map_.scratch_size()) {
+  grey_.create(processing, CV_32F);
+  square_.create(processing, CV_32F);
+  grey_mean_.create(map, CV_32F);
+  square_mean_.create(map, CV_32F);
+}
+
+void TrailCues::compute(const cv::Mat& processing, const cv::Mat& map_bgr, const cv::Mat& map_bins,
+                        cv::Mat& cues) {
+  for (int y = 0; y < processing.rows; ++y)
+    kernels::grey_and_square(processing.ptr<std::uint8_t>(y), processing.cols,
+                             grey_.ptr<float>(y), square_.ptr<float>(y));
+  kernels::resample(view(grey_), to_map_, scratch_.data(), span(grey_mean_));
+  kernels::resample(view(square_), to_map_, scratch_.data(), span(square_mean_));
+  const int w = map_bgr.cols, h = map_bgr.rows;
+  cues.create(map_bgr.size(), CV_8UC4);
+  for (int y = 0; y < h; ++y) {
+    const float* grey = grey_mean_.ptr<float>(y);
+    const float* above = grey_mean_.ptr<float>(std::max(0, y - 1));
+    const float* below = grey_mean_.ptr<float>(std::min(h - 1, y + 1));
+    const float* square = square_mean_.ptr<float>(y);
+    const std::uint8_t* bgr = map_bgr.ptr<std::uint8_t>(y);
+    const std::uint8_t* bins = map_bins.ptr<std::uint8_t>(y);
+    std::uint8_t* out = cues.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w; ++x) {
+      const float variance = std::max(0.0f, square[x] - grey[x] * grey[x]);
+      const float dx = 0.5f * (grey[std::min(w - 1, x + 1)] - grey[std::max(0, x - 1)]);
+      const float dy = 0.5f * (below[x] - above[x]);
+      out[4 * x] = bins[x];
+      out[4 * x + 1] = static_cast<std::uint8_t>(
+          std::max({bgr[3 * x], bgr[3 * x + 1], bgr[3 * x + 2]}) >> 5);
+      out[4 * x + 2] = static_cast<std::uint8_t>(kernels::log_level(std::sqrt(variance)));
+      out[4 * x + 3] =
+          static_cast<std::uint8_t>(kernels::log_level(std::fabs(dx) + std::fabs(dy)));
+    }
+  }
+}
+
+TrailModel::TrailModel(const Config& config, int map_width, int map_height)
+    : params_(config.trail), w_(map_width), h_(map_height) {
+  for (std::size_t f = 0; f < TrailCues::kBins.size(); ++f)
+    for (Histograms* hist : {&trail_, &background_, &frame_trail_, &frame_background_})
+      (*hist)[f].assign(TrailCues::kBins[f], 0.0f);
+  lut_.resize(4 * 256);
+  prefix_.resize(static_cast<std::size_t>(w_ + 1) * h_);
+  evidence_.create(h_, w_, CV_32F);
+  region_.create(h_, w_, CV_8U);
+  outside_.create(h_, w_, CV_8U);
+  scratch_.create(h_, w_, CV_8U);
+  estimate_.left.reserve(h_);
+  estimate_.right.reserve(h_);
+  initial_.resize(2 * static_cast<std::size_t>(h_));
+  const int states = 2 * params_.edge_radius + 1;
+  dp_value_.resize(static_cast<std::size_t>(h_) * states);
+  dp_choice_.resize(static_cast<std::size_t>(h_) * states);
+  // The re-search grid: bottoms and apexes across the map, three widths, two apex heights.
+  const float fw = static_cast<float>(w_), fh = static_cast<float>(h_);
+  for (float bottom : {0.2f, 0.35f, 0.5f, 0.65f, 0.8f})
+    for (float width : {0.15f, 0.3f, 0.5f})
+      for (float apex : {0.2f, 0.35f, 0.5f, 0.65f, 0.8f})
+        for (float height : {0.3f, 0.5f})
+          grid_.push_back({bottom * fw, width * fw, apex * fw, height * fh, 0.1f * width * fw, 0});
+  candidates_.reserve(grid_.size() + params_.tracked);
+  ranked_.reserve(candidates_.capacity());
+  tracked_.reserve(params_.tracked);
+  warped_.reserve(params_.tracked);
+  reset();
+}
+
+void TrailModel::reset() {
+  learned_ = false;
+  has_previous_ = false;
+  presence_log_odds_ = 0;
+  tracked_.clear();
+  for (Histograms* hist : {&trail_, &background_})
+    for (auto& bins : *hist) std::fill(bins.begin(), bins.end(), 0.0f);
+  estimate_ = TrailEstimate{};
+  estimate_.left.reserve(h_);
+  estimate_.right.reserve(h_);
+  region_.setTo(0);
+  evidence_.setTo(0);
+}
+
+TrailShape TrailModel::clamp(TrailShape s) const {
+  const float fw = static_cast<float>(w_), fh = static_cast<float>(h_);
+  const float min_rows = std::max(5.0f, 0.15f * fh);
+  s.bottom_half_width = std::clamp(s.bottom_half_width, 1.0f, 1.5f * fw);
+  s.apex_half_width = std::clamp(s.apex_half_width, 0.5f, s.bottom_half_width);
+  s.apex_y = std::clamp(s.apex_y, 0.0f, fh - min_rows);
+  s.apex_x = std::clamp(s.apex_x, -0.25f * fw, 1.25f * fw);
+  // The bottom edge of the shape overlaps the map's by at least a pixel.
+  s.bottom_x = std::clamp(s.bottom_x, 1 - s.bottom_half_width, fw - 1 + s.bottom_half_width);
+  s.bend = std::clamp(s.bend, -0.5f * fw, 0.5f * fw);
+  return s;
+}
+
+float TrailModel::score(const TrailShape& s) const {
+  float total = 0;
+  for (int y = top_row(s); y < h_; ++y) {
+    const RowSpan r = row_span(s, h_, y);
+    total += kernels::span_sum(prefix_.data() + static_cast<std::ptrdiff_t>(y) * (w_ + 1), w_,
+                               r.centre - r.half_width, r.centre + r.half_width);
+  }
+  return total;
+}
+
+TrailShape TrailModel::refine(TrailShape s, float& best) const {
+  const float unit = static_cast<float>(w_) / 160;
+  std::array<float, 6> step = {4 * unit, 4 * unit, 4 * unit, 4 * unit, 1 * unit, 4 * unit};
+  auto parameter = [](TrailShape& t, int i) -> float& {
+    float* p[] = {&t.bottom_x, &t.bottom_half_width, &t.apex_x,
+                  &t.apex_y,   &t.apex_half_width,   &t.bend};
+    return *p[i];
+  };
+  for (int pass = 0; pass < params_.refine_passes; ++pass) {
+    for (int sweep = 0; sweep < 3; ++sweep) {
+      bool improved = false;
+      for (int i = 0; i < 6; ++i)
+        for (float direction : {-1.0f, 1.0f}) {
+          TrailShape trial = s;
+          parameter(trial, i) += direction * step[i];
+          trial = clamp(trial);
+          const float v = score(trial);
+          if (v > best) {
+            best = v;
+            s = trial;
+            improved = true;
+          }
+        }
+      if (!improved) break;
+    }
+    for (float& st : step) st *= 0.5f;
+  }
+  return s;
+}
+
+TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
+  // Pixel centres are at x + 0.5 here and at x in the homography's map coordinates.
+  auto map = [&](float x, float y) {
+    const cv::Vec3d p = h * cv::Vec3d(x - 0.5, y - 0.5, 1);
+    return cv::Point2f(static_cast<float>(p[0] / p[2] + 0.5), static_cast<float>(p[1] / p[2] + 0.5));
+  };
+  const float fh = static_cast<float>(h_);
+  const RowSpan mid = row_span(s, h_, static_cast<int>(0.5f * (fh + s.apex_y)));
+  const cv::Point2f bl = map(s.bottom_x - s.bottom_half_width, fh),
+                    br = map(s.bottom_x + s.bottom_half_width, fh),
+                    al = map(s.apex_x - s.apex_half_width, s.apex_y),
+                    ar = map(s.apex_x + s.apex_half_width, s.apex_y),
+                    centre = map(mid.centre, 0.5f * (fh + s.apex_y));
+  // Each warped edge, extended to the bottom edge of the map.
+  auto at_bottom = [&](cv::Point2f bottom, cv::Point2f apex) {
+    const float dy = bottom.y - apex.y;
+    return std::fabs(dy) < 1e-3f ? bottom.x : apex.x + (bottom.x - apex.x) * (fh - apex.y) / dy;
+  };
+  const float left = at_bottom(bl, al), right = at_bottom(br, ar);
+  TrailShape out;
+  out.bottom_x = 0.5f * (left + right);
+  out.bottom_half_width = 0.5f * std::fabs(right - left);
+  out.apex_x = 0.5f * (al.x + ar.x);
+  out.apex_y = 0.5f * (al.y + ar.y);
+  out.apex_half_width = 0.5f * std::fabs(ar.x - al.x);
+  out.bend = centre.x - 0.5f * (out.bottom_x + out.apex_x);
+  return clamp(out);
+}
+
+void TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
+  for (auto& bins : h) std::fill(bins.begin(), bins.end(), 0.0f);
+  for (int y = 0; y < cues.rows; ++y) {
+    const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
+    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < cues.cols; ++x) {
+      if (!m[x]) continue;
+      for (int f = 0; f < 4; ++f) h[f][c[4 * x + f]] += 1;
+    }
+  }
+  normalise(h);
+}
+
+void TrailModel::normalise(Histograms& h) {
+  for (auto& bins : h) {
+    float total = 0;
+    for (float b : bins) total += b;
+    if (total > 0)
+      for (float& b : bins) b /= total;
+  }
+}
+
+void TrailModel::build_evidence(const cv::Mat& cues, const cv::Mat& saliency,
+                                const cv::Mat& vehicle, const Histograms& trail,
+                                const Histograms& background) {
+  for (int f = 0; f < 4; ++f)
+    for (int b = 0; b < TrailCues::kBins[f]; ++b)
+      lut_[f * 256 + b] = std::clamp(std::log((trail[f][b] + kHistogramFloor) /
+                                              (background[f][b] + kHistogramFloor)),
+                                     -kMaxCueRatio, kMaxCueRatio);
+  double peak = 0;
+  cv::minMaxLoc(saliency, nullptr, &peak);
+  const float pheromone = peak > 0 ? params_.pheromone_weight / static_cast<float>(peak) : 0;
+  for (int y = 0; y < h_; ++y) {
+    const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
+    const float* s = saliency.ptr<float>(y);
+    const std::uint8_t* v = vehicle.empty() ? nullptr : vehicle.ptr<std::uint8_t>(y);
+    float* e = evidence_.ptr<float>(y);
+    for (int x = 0; x < w_; ++x) {
+      const std::uint8_t* p = c + 4 * x;
+      const float ratio = lut_[p[0]] + lut_[256 + p[1]] + lut_[512 + p[2]] + lut_[768 + p[3]];
+      e[x] = v && v[x] ? 0.0f : params_.cue_weight * ratio + pheromone * s[x] + params_.bias;
+    }
+  }
+  kernels::row_prefix_sums(view(evidence_), prefix_.data());
+}
+
+TrailShape TrailModel::search(const std::vector<TrailShape>& seeds) {
+  candidates_.assign(seeds.begin(), seeds.end());
+  candidates_.insert(candidates_.end(), grid_.begin(), grid_.end());
+  ranked_.clear();
+  for (std::size_t i = 0; i < candidates_.size(); ++i)
+    ranked_.push_back({score(candidates_[i]), static_cast<int>(i)});
+  // Best first; ties to the earlier candidate (the tracked ones come first).
+  std::stable_sort(ranked_.begin(), ranked_.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  tracked_.clear();
+  TrailShape best;
+  float best_score = -INFINITY;
+  const int keep = std::min<int>(params_.tracked, static_cast<int>(ranked_.size()));
+  for (int k = 0; k < keep; ++k) {
+    float v = ranked_[k].first;
+    const TrailShape s = refine(candidates_[ranked_[k].second], v);
+    tracked_.push_back(s);
+    if (v > best_score) {
+      best_score = v;
+      best = s;
+    }
+  }
+  return best;
+}
+
+void TrailModel::refine_edges() {
+  TrailEstimate& e = estimate_;
+  e.top_row = top_row(e.shape);
+  const int n = h_ - e.top_row;
+  float* left = initial_.data();
+  float* right = initial_.data() + h_;
+  for (int k = 0; k < n; ++k) {
+    const RowSpan r = row_span(e.shape, h_, e.top_row + k);
+    left[k] = r.centre - r.half_width;
+    right[k] = r.centre + r.half_width;
+  }
+  e.left.resize(n);
+  e.right.resize(n);
+  const float* prefix = prefix_.data() + static_cast<std::ptrdiff_t>(e.top_row) * (w_ + 1);
+  kernels::refine_edge(prefix, w_, n, left, params_.edge_radius, 1, params_.edge_step_cost,
+                       params_.edge_offset_cost, -1, dp_value_.data(), dp_choice_.data(),
+                       e.left.data());
+  kernels::refine_edge(prefix, w_, n, right, params_.edge_radius, 1, params_.edge_step_cost,
+                       params_.edge_offset_cost, 1, dp_value_.data(), dp_choice_.data(),
+                       e.right.data());
+  for (int k = 0; k < n; ++k)
+    if (e.left[k] > e.right[k]) e.left[k] = e.right[k] = 0.5f * (e.left[k] + e.right[k]);
+}
+
+void TrailModel::make_region(const cv::Mat& vehicle) {
+  region_.setTo(0);
+  const TrailEstimate& e = estimate_;
+  for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
+    const Columns c = columns(e.left[k], e.right[k], w_);
+    std::uint8_t* row = region_.ptr<std::uint8_t>(e.top_row + k);
+    std::fill(row + c.first, row + c.end, 255);
+  }
+  if (!vehicle.empty()) region_.setTo(0, vehicle);
+}
+
+void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
+                              const TrailShape& predicted) {
+  TrailEstimate& e = estimate_;
+  double inside = 0, flank = 0, inside_texture = 0, flank_texture = 0, on_trail = 0, total = 0;
+  double overlap = 0, joint = 0;
+  int inside_n = 0, flank_n = 0;
+  for (int y = 0; y < h_; ++y) {
+    const float* s = saliency.ptr<float>(y);
+    for (int x = 0; x < w_; ++x) total += s[x];
+  }
+  for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
+    const int y = e.top_row + k;
+    const float l = e.left[k], r = e.right[k];
+    const float margin = std::max(2.0f, 0.5f * (r - l));
+    const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
+    const float* ev = evidence_.ptr<float>(y);
+    const float* s = saliency.ptr<float>(y);
+    auto add = [&](Columns span, double& sum, double& texture, int& n) {
+      for (int x = span.first; x < span.end; ++x) {
+        sum += ev[x];
+        texture += c[4 * x + 2];
+      }
+      n += span.end - span.first;
+    };
+    const Columns in = columns(l, r, w_);
+    add(in, inside, inside_texture, inside_n);
+    add(columns(l - margin, l, w_), flank, flank_texture, flank_n);
+    add(columns(r, r + margin, w_), flank, flank_texture, flank_n);
+    for (int x = in.first; x < in.end; ++x) on_trail += s[x];
+    if (has_previous_ && y >= top_row(predicted)) {
+      const RowSpan p = row_span(predicted, h_, y);
+      const Columns q = columns(p.centre - p.half_width, p.centre + p.half_width, w_);
+      overlap += std::max(0, std::min(in.end, q.end) - std::max(in.first, q.first));
+      joint += std::max(in.end, q.end) - std::min(in.first, q.first);
+    }
+  }
+  auto mean = [](double sum, int n) { return n > 0 ? static_cast<float>(sum / n) : 0.0f; };
+  const Columns bottom =
+      e.left.empty() ? Columns{0, 0} : columns(e.left.back(), e.right.back(), w_);
+  e.cues = {mean(inside, inside_n) - mean(flank, flank_n),
+            mean(flank_texture, flank_n) - mean(inside_texture, inside_n),
+            total > 0 ? static_cast<float>(on_trail / total) : 0.0f,
+            joint > 0 ? static_cast<float>(overlap / joint) : 0.0f,
+            static_cast<float>(bottom.end - bottom.first) / static_cast<float>(w_)};
+}
+
+void TrailModel::layout_prior(const cv::Mat& cues, const cv::Mat& vehicle) {
+  // Where a trail most often is (the bottom centre) against what lies well away from it.
+  cv::Mat& inside = scratch_;
+  inside.setTo(0);
+  outside_.setTo(0);
+  const float fw = static_cast<float>(w_), fh = static_cast<float>(h_);
+  for (int y = 0; y < h_; ++y) {
+    const float t = (fh - (static_cast<float>(y) + 0.5f)) / (0.5f * fh);  // 0 bottom, 1 at h/2
+    const float half = lerp(0.3f, 0.1f, t) * fw;
+    std::uint8_t* in = inside.ptr<std::uint8_t>(y);
+    std::uint8_t* out = outside_.ptr<std::uint8_t>(y);
+    for (int x = 0; x < w_; ++x) {
+      const float d = std::fabs(static_cast<float>(x) + 0.5f - 0.5f * fw);
+      in[x] = t <= 1 && d < half ? 255 : 0;
+      out[x] = t > 1.2f || d > half + 0.15f * fw ? 255 : 0;
+    }
+  }
+  if (!vehicle.empty()) {
+    inside.setTo(0, vehicle);
+    outside_.setTo(0, vehicle);
+  }
+  count(cues, inside, frame_trail_);
+  count(cues, outside_, frame_background_);
+}
+
+void TrailModel::surroundings(const cv::Mat& vehicle) {
+  // outside_: every pixel more than learning_margin pixels from the region.
+  const int m = params_.learning_margin;
+  outside_.setTo(255);
+  const TrailEstimate& e = estimate_;
+  for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
+    const int y = e.top_row + k;
+    const Columns c = columns(e.left[k] - static_cast<float>(m), e.right[k] + static_cast<float>(m),
+                              w_);
+    for (int row = std::max(0, y - m); row <= std::min(h_ - 1, y + m); ++row) {
+      std::uint8_t* out = outside_.ptr<std::uint8_t>(row);
+      std::fill(out + c.first, out + c.end, 0);
+    }
+  }
+  if (!vehicle.empty()) outside_.setTo(0, vehicle);
+}
+
+const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& saliency,
+                                        const cv::Mat& vehicle, const cv::Matx33d& homography) {
+  TrailEstimate& e = estimate_;
+  // The previous frame's shapes, moved with the camera, seed the search.
+  warped_.clear();
+  for (const TrailShape& s : tracked_) warped_.push_back(warp(s, homography));
+  const TrailShape predicted = warped_.empty() ? TrailShape{} : warped_.front();
+  if (learned_) {
+    build_evidence(cues, saliency, vehicle, trail_, background_);
+    e.shape = search(warped_);
+  } else {
+    // No model yet: this frame's own appearance, first from where trails usually are, then
+    // once more from the shape that this finds.
+    layout_prior(cues, vehicle);
+    build_evidence(cues, saliency, vehicle, frame_trail_, frame_background_);
+    e.shape = search(warped_);
+    estimate_.top_row = top_row(e.shape);
+    refine_edges();
+    make_region(vehicle);
+    surroundings(vehicle);
+    count(cues, region_, frame_trail_);
+    count(cues, outside_, frame_background_);
+    build_evidence(cues, saliency, vehicle, frame_trail_, frame_background_);
+    e.shape = search(tracked_);  // (search copies its seeds before it replaces tracked_)
+  }
+  refine_edges();
+  make_region(vehicle);
+  measure_cues(cues, saliency, predicted);
+  const auto& c = e.cues;
+  const float z = params_.presence_bias + params_.presence_contrast * c[0] +
+                  params_.presence_texture * c[1] + params_.presence_pheromone * c[2] +
+                  params_.presence_overlap * c[3] + params_.presence_bottom * c[4];
+  presence_log_odds_ =
+      std::clamp(params_.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
+  e.presence = sigmoid(presence_log_odds_);
+  e.present = e.presence >= params_.presence_threshold;
+  has_previous_ = true;
+  return e;
+}
+
+void TrailModel::learn(const cv::Mat& cues, const cv::Mat& vehicle) {
+  surroundings(vehicle);
+  count(cues, region_, frame_trail_);
+  count(cues, outside_, frame_background_);
+  const float rate = learned_ ? params_.learning_rate : 1.0f;
+  for (int f = 0; f < 4; ++f)
+    for (int b = 0; b < TrailCues::kBins[f]; ++b) {
+      trail_[f][b] = lerp(trail_[f][b], frame_trail_[f][b], rate);
+      background_[f][b] = lerp(background_[f][b], frame_background_[f][b], rate);
+    }
+  learned_ = true;
+}
+
+}  // namespace trailswarm

@@ -1,0 +1,122 @@
+// Stage T: the trail as one shape (docs/architecture.md, "The trail model"). A strip that enters
+// the map at its bottom edge and narrows towards an apex, with a bent centreline, is fitted to a
+// per-pixel evidence map E each frame: the log-likelihood ratio of trail against background of
+// each pixel's colour, brightness and texture (histograms learned from the shape's interior
+// against what lies beside it), plus the swarm's pheromone S. The best shapes of the previous
+// frame, warped by the frame's homography, and a coarse grid of new ones are scored from row
+// prefix sums of E and refined by a pattern search; each row's edges are then refined by
+// dynamic programming. A calibrated presence probability, from how well the shape separates
+// the trail from its flanks and how consistent it is with the previous frame, says whether a
+// trail is in view at all.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <trailswarm/config.hpp>
+
+#include "core/map.hpp"
+#include "kernels/resample_kernels.hpp"
+
+namespace trailswarm {
+
+// The per-pixel cues of one frame at map size, from the frame alone (computed while stage A
+// runs): CV_8UC4, per pixel its hue-saturation bin (AppearanceModel::bin_indices), brightness
+// level (max(b, g, r) / 32), fine texture level (the grey standard deviation of the processing
+// pixels under it) and coarse texture level (the grey gradient at map size).
+class TrailCues {
+ public:
+  static constexpr int kColourBins = 96, kLevels = 8;
+  static constexpr std::array<int, 4> kBins = {kColourBins, kLevels, kLevels, kLevels};
+
+  TrailCues(cv::Size processing, cv::Size map);
+  // processing: CV_8UC3 at processing size; map_bgr and map_bins its map-size image and bins.
+  void compute(const cv::Mat& processing, const cv::Mat& map_bgr, const cv::Mat& map_bins,
+               cv::Mat& cues);
+
+ private:
+  kernels::Resampling to_map_;
+  std::vector<float> scratch_;
+  cv::Mat grey_, square_, grey_mean_, square_mean_;  // processing size, then map size
+};
+
+// A trail hypothesis in map coordinates (pixel x covers [x, x + 1); the map's bottom edge is
+// y = h). At height t in [0, 1] (0 at the bottom edge, 1 at the apex row apex_y) its centre is
+// lerp(bottom_x, apex_x, t) + 4 bend t (1 - t) and its half-width lerp(bottom_half_width,
+// apex_half_width, t).
+struct TrailShape {
+  float bottom_x = 0, bottom_half_width = 0, apex_x = 0, apex_y = 0, apex_half_width = 0, bend = 0;
+};
+
+// What the trail model found in one frame.
+struct TrailEstimate {
+  TrailShape shape;
+  int top_row = 0;                 // first row of the trail (map rows top_row .. h - 1)
+  std::vector<float> left, right;  // refined edges of rows top_row .. h - 1 (unclipped)
+  float presence = 0;              // probability that a trail is in view
+  bool present = false;
+  // The frame's presence cues (docs/architecture.md): the evidence's contrast between the
+  // interior and the flanks, the texture contrast, the pheromone's share inside, the overlap
+  // with the previous frame's shape warped to this one, the share of the bottom row covered.
+  std::array<float, 5> cues{};
+};
+
+class TrailModel {
+ public:
+  TrailModel(const Config& config, int map_width, int map_height);
+
+  void reset();
+  bool learned() const { return learned_; }
+
+  // One frame: cues from TrailCues; saliency S (CV_32F); vehicle: CV_8U map mask (empty: none);
+  // homography: previous -> current map coordinates.
+  const TrailEstimate& update(const cv::Mat& cues, const cv::Mat& saliency, const cv::Mat& vehicle,
+                              const cv::Matx33d& homography);
+  // The trail region of the last update (CV_8U, 255 inside; empty when no trail is present).
+  const cv::Mat& region() const { return region_; }
+  // E of the last update (CV_32F), for the mosaic.
+  const cv::Mat& evidence() const { return evidence_; }
+  // Learns the trail's appearance from the last update's interior against its surroundings
+  // (call when the trail is present).
+  void learn(const cv::Mat& cues, const cv::Mat& vehicle);
+
+ private:
+  using Histograms = std::array<std::vector<float>, 4>;  // one per cue, bins of TrailCues
+
+  float score(const TrailShape& s) const;
+  TrailShape refine(TrailShape s, float& best) const;
+  TrailShape warp(const TrailShape& s, const cv::Matx33d& h) const;
+  TrailShape clamp(TrailShape s) const;
+  void build_evidence(const cv::Mat& cues, const cv::Mat& saliency, const cv::Mat& vehicle,
+                      const Histograms& trail, const Histograms& background);
+  TrailShape search(const std::vector<TrailShape>& seeds);
+  void refine_edges();
+  void make_region(const cv::Mat& vehicle);
+  void measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);
+  // Histograms of the cues under `inside` and under `outside` (CV_8U masks), added with weight.
+  static void count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
+  static void normalise(Histograms& h);
+  void layout_prior(const cv::Mat& cues, const cv::Mat& vehicle);
+  void surroundings(const cv::Mat& vehicle);
+
+  TrailConfig params_;
+  int w_, h_;
+  bool learned_ = false;
+  Histograms trail_, background_;             // learned (normalised per cue)
+  Histograms frame_trail_, frame_background_;  // scratch: one frame's
+  std::vector<TrailShape> tracked_;            // best shapes of the previous frame
+  std::vector<TrailShape> warped_;             // the same, moved to this frame
+  std::vector<TrailShape> grid_;               // the coarse re-search grid
+  std::vector<TrailShape> candidates_;
+  std::vector<std::pair<float, int>> ranked_;
+  float presence_log_odds_ = 0;
+  bool has_previous_ = false;
+  TrailEstimate estimate_;
+  cv::Mat evidence_, region_, outside_, scratch_;
+  std::vector<float> prefix_, lut_, initial_, dp_value_;
+  std::vector<int> dp_choice_;
+};
+
+}  // namespace trailswarm
