@@ -455,6 +455,12 @@ const std::vector<Row>& rows() {
                               kEngine, "edge refinement: cost of a pixel of offset change per row"));
     t.push_back(number<float>("trail.edge_offset_cost", TS_FIELD(trail.edge_offset_cost), 0.0f,
                               100.0f, kEngine, "edge refinement: cost per pixel of offset"));
+    t.push_back(number<float>("trail.creation_share", TS_FIELD(trail.creation_share), 0.0f, 1.0f,
+                              kEngine,
+                              "p-ants start on this middle share of the trail's bottom span "
+                              "(0: the bootstrap band)"));
+    t.push_back(number<float>("trail.field_outside", TS_FIELD(trail.field_outside), 0.0f, 1.0f,
+                              kEngine, "weight of S outside the trail region in the field's input"));
     t.push_back(number<float>("trail.presence_bias", TS_FIELD(trail.presence_bias), -100.0f,
                               100.0f, kEngine, "presence: the per-frame log-odds' constant"));
     t.push_back(number<float>("trail.presence_contrast", TS_FIELD(trail.presence_contrast),

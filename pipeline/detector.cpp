@@ -65,7 +65,7 @@ Detector::Stages::Stages(const Config& config)
       processing_scratch_(processing_to_map_.scratch_size()) {
   for (cv::Mat* m :
        {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
-        &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
+        &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_input_, &field_activation_})
     m->create(map_size_, CV_32F);
   reset();
 }
@@ -218,11 +218,23 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     ego_.clear(saliency_);
   }
 
-  // E: the dynamic neural field integrates S.
+  // T: the trail as one shape, and whether there is a trail at all.
+  bool present = true;
+  if (config_.trail.enabled) {
+    const StageScope stage("T trail", r.times.trail, trace_, frame_index_);
+    const TrailEstimate& trail = trail_.update(
+        frame.trail_cues, saliency_, ego_.empty() ? cv::Mat() : ego_.map(), r.homography);
+    present = trail.present;
+    trail_outputs(trail, input, r);
+  }
+
+  // E: the dynamic neural field integrates S (less of it outside the trail).
   {
     const StageScope stage("E field", r.times.field, trace_, frame_index_);
     evidence_ = trail_evidence();
-    field_.update(saliency_, field_input_weight());
+    const bool weigh = config_.trail.enabled && config_.trail.field_outside < 1;
+    if (weigh) trail_.weigh_outside(saliency_, config_.trail.field_outside, field_input_);
+    field_.update(weigh ? field_input_ : saliency_, field_input_weight());
     field_.activation(field_activation_);
     ego_.clear(field_activation_);
   }
@@ -240,16 +252,6 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
                                 ? config_.output.threshold
                                 : config_.output.threshold * r.max_activation;
     blob = blobs_.extract(field_activation_, threshold, r.mask_map);
-  }
-
-  // T: the trail as one shape, and whether there is a trail at all.
-  bool present = true;
-  if (config_.trail.enabled) {
-    const StageScope stage("T trail", r.times.trail, trace_, frame_index_);
-    const TrailEstimate& trail = trail_.update(
-        frame.trail_cues, saliency_, ego_.empty() ? cv::Mat() : ego_.map(), r.homography);
-    present = trail.present;
-    trail_outputs(trail, input, r);
   }
 
   {
@@ -278,7 +280,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
       r.confidence = blob.found && !appearance_.empty() ? evidence_ : 0.0f;
     }
     r.region_area_input_px = r.region_area_map_px * sx * sy;
-    r.heading_deg = centreline_heading_deg(r.region_map, 0, sx, sy);
+    r.heading_deg = centreline_heading_deg(r.region_map, map_size_.height / 3, sx, sy);
     scale_mask_nearest(r.region_map, r.region_input, input);
   }
 
@@ -337,13 +339,25 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
     out.centre.push_back(0.5f * (l + rt));
   }
   out.curvature = centreline_curvature(out.centre);
-  // P-ants of the next frame start on the trail's bottom span (adaptive model).
-  if (config_.adaptive() && !trail.left.empty()) {
-    const int first = std::clamp(static_cast<int>(std::ceil(trail.left.back() - 0.5f)), 0,
-                                 map_size_.width - 1);
-    const int end = std::clamp(static_cast<int>(std::ceil(trail.right.back() - 0.5f)), first,
-                               map_size_.width);
-    if (end > first) creation_band_ = {first, end - first};
+  // P-ants of the next frame start on the middle of the trail's bottom span, as the frame
+  // shows it (adaptive model).
+  const float share = config_.trail.creation_share;
+  if (config_.adaptive() && share > 0 && !trail.left.empty()) {
+    const float l = std::clamp(trail.left.back(), 0.0f, width),
+                rt = std::clamp(trail.right.back(), 0.0f, width);
+    const float middle = 0.5f * (l + rt), half = 0.5f * share * (rt - l);
+    int first = std::clamp(static_cast<int>(std::floor(middle - half)), 0, map_size_.width - 1);
+    int end = std::clamp(static_cast<int>(std::ceil(middle + half)), first + 1, map_size_.width);
+    // Within the bootstrap band where the two overlap.
+    SwarmFrame next;
+    next.frame_index = static_cast<std::uint32_t>(frame_index_ + 1);
+    const SwarmPlan::Band bootstrap = swarm_.plan().band(map_size_.width, next);
+    const int b0 = bootstrap.first, b1 = bootstrap.first + bootstrap.width;
+    if (std::min(end, b1) > std::max(first, b0)) {
+      first = std::max(first, b0);
+      end = std::min(end, b1);
+    }
+    creation_band_ = {first, end - first};
   }
 }
 

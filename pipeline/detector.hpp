@@ -76,6 +76,8 @@ class Detector::Stages {
   // The maps of the last processed frame (views into the detector's buffers).
   DebugMaps debug_maps() const;
   const AppearanceModel& appearance() const { return appearance_; }
+  // The trail model's estimate of the last frame (its presence cues, for calibration).
+  const TrailEstimate& trail() const { return trail_.estimate(); }
 
  private:
   // How much this frame's pheromone lies on trail colours, in [0, 1]: 1 without a model.
@@ -117,7 +119,7 @@ class Detector::Stages {
   cv::Mat backprojection_;
   std::array<cv::Mat, 2> last_conspicuity_;  // headers of the last finished frame's C^I, C^C
   std::array<cv::Mat, 2> pheromone_;
-  cv::Mat warped_field_, saliency_, field_activation_, external_;
+  cv::Mat warped_field_, saliency_, field_input_, field_activation_, external_;
   cv::Mat trail_core_, background_, margin_scratch_;  // stage G, ratio variant
   FrameResult result_;
 };

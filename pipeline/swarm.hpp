@@ -71,6 +71,7 @@ class Swarm {
 
   // Runs 2n p-ants. The pheromone maps must hold lambda * F~ on entry.
   void run(const SwarmFrame& frame, std::array<MapSpan, 2> pheromone);
+  const SwarmPlan& plan() const { return plan_; }
 
  private:
   void walk(const SwarmFrame& frame, Feature feature, int first_round, int lanes,

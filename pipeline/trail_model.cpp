@@ -449,6 +449,16 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
   return e;
 }
 
+void TrailModel::weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) const {
+  out.create(map.size(), CV_32F);
+  for (int y = 0; y < h_; ++y) {
+    const float* in = map.ptr<float>(y);
+    const std::uint8_t* inside = region_.ptr<std::uint8_t>(y);
+    float* o = out.ptr<float>(y);
+    for (int x = 0; x < w_; ++x) o[x] = inside[x] || !estimate_.present ? in[x] : weight * in[x];
+  }
+}
+
 void TrailModel::learn(const cv::Mat& cues, const cv::Mat& vehicle) {
   surroundings(vehicle);
   count(cues, region_, frame_trail_);

@@ -69,6 +69,7 @@ class TrailModel {
 
   void reset();
   bool learned() const { return learned_; }
+  const TrailEstimate& estimate() const { return estimate_; }
 
   // One frame: cues from TrailCues; saliency S (CV_32F); vehicle: CV_8U map mask (empty: none);
   // homography: previous -> current map coordinates.
@@ -78,6 +79,9 @@ class TrailModel {
   const cv::Mat& region() const { return region_; }
   // E of the last update (CV_32F), for the mosaic.
   const cv::Mat& evidence() const { return evidence_; }
+  // out = map inside the last update's region (all of it when no trail is present: nothing
+  // to weigh by), weight * map outside it.
+  void weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) const;
   // Learns the trail's appearance from the last update's interior against its surroundings
   // (call when the trail is present).
   void learn(const cv::Mat& cues, const cv::Mat& vehicle);

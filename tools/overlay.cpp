@@ -13,7 +13,16 @@ namespace trailswarm {
 
 void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out) {
   frame.copyTo(out);
-  if (!result.found) return;
+  const int thickness = std::max(1, out.rows / 160);
+  if (result.trail.present || result.trail.probability > 0) {
+    const std::string presence = cv::format("trail %.2f", result.trail.probability);
+    const cv::Point at(out.cols / 60, out.rows / 14);
+    cv::putText(out, presence, at, cv::FONT_HERSHEY_SIMPLEX, out.rows / 500.0, cv::Scalar::all(0),
+                3 * thickness, cv::LINE_AA);
+    cv::putText(out, presence, at, cv::FONT_HERSHEY_SIMPLEX, out.rows / 500.0,
+                cv::Scalar::all(255), thickness, cv::LINE_AA);
+  }
+  if (!result.found && result.trail.left.empty()) return;
   const cv::Scalar red(0, 0, 255);
   cv::Mat tinted(out.size(), out.type(), red);
   cv::addWeighted(out, 0.45, tinted, 0.55, 0, tinted);
@@ -22,13 +31,22 @@ void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out)
   const double half = 0.2 * out.rows;
   const cv::Point2d axis(std::sin(radians) * half, -std::cos(radians) * half);
   const cv::Point2d c = result.centroid_input;
-  const int thickness = std::max(1, out.rows / 160);
-  cv::line(out, c - axis, c + axis, cv::Scalar(255, 255, 0), thickness, cv::LINE_AA);
-  cv::circle(out, c, 2 * thickness + 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
-  // The trail region's outline in yellow, its heading as a green arrow from the bottom centre.
-  std::vector<std::vector<cv::Point>> outline;
-  cv::findContours(result.region_input, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
-  cv::drawContours(out, outline, -1, cv::Scalar(0, 255, 255), thickness, cv::LINE_AA);
+  if (result.found) {
+    cv::line(out, c - axis, c + axis, cv::Scalar(255, 255, 0), thickness, cv::LINE_AA);
+    cv::circle(out, c, 2 * thickness + 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
+  }
+  // The trail's two edges in yellow (the trail model), else the region's outline; the heading
+  // as a green arrow from the bottom centre.
+  if (!result.trail.left.empty()) {
+    for (const auto* edge : {&result.trail.left, &result.trail.right}) {
+      std::vector<cv::Point> points(edge->begin(), edge->end());
+      cv::polylines(out, points, false, cv::Scalar(0, 255, 255), 2 * thickness, cv::LINE_AA);
+    }
+  } else {
+    std::vector<std::vector<cv::Point>> outline;
+    cv::findContours(result.region_input, outline, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+    cv::drawContours(out, outline, -1, cv::Scalar(0, 255, 255), thickness, cv::LINE_AA);
+  }
   if (result.heading_deg) {
     const double heading = *result.heading_deg * std::numbers::pi / 180.0;
     const cv::Point2d base(0.5 * out.cols, out.rows - 1.0);
@@ -48,8 +66,10 @@ void draw_mosaic(const cv::Mat& overlay, const DebugMaps& maps, cv::Mat& out) {
                           {"P", "I", maps.pheromone_intensity},
                           {"P", "C", maps.pheromone_colour},
                           {"F", "", maps.field},
-                          {"S", "", maps.saliency}};
-  constexpr int kColumns = 2, kRows = 3;
+                          {"S", "", maps.saliency},
+                          {"B", "", maps.backprojection},
+                          {"E", "", maps.trail_evidence}};
+  constexpr int kColumns = 2, kRows = 4;
   const int height = std::max(1, overlay.rows / kRows);
   const int width = std::max(1, height * maps.field.cols / std::max(1, maps.field.rows));
   out.create(std::max(overlay.rows, kRows * height), overlay.cols + kColumns * width, CV_8UC3);
@@ -60,10 +80,17 @@ void draw_mosaic(const cv::Mat& overlay, const DebugMaps& maps, cv::Mat& out) {
   cv::Mat grey, colour;
   for (int i = 0; i < kColumns * kRows; ++i) {
     const Panel& panel = panels[i];
-    double max = 0;
-    cv::minMaxLoc(panel.map, nullptr, &max);
-    panel.map.convertTo(grey, CV_8U, max > 0 ? 255.0 / max : 0.0);
-    cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
+    if (panel.map.empty()) continue;
+    double min = 0, max = 0;
+    cv::minMaxLoc(panel.map, &min, &max);
+    if (min < 0) {  // a signed map (E): -|max| .. |max| on a diverging scale, 0 in the middle
+      const double extent = std::max(-min, max);
+      panel.map.convertTo(grey, CV_8U, 127.5 / extent, 127.5);
+      cv::applyColorMap(grey, colour, cv::COLORMAP_TWILIGHT_SHIFTED);
+    } else {
+      panel.map.convertTo(grey, CV_8U, max > 0 ? 255.0 / max : 0.0);
+      cv::applyColorMap(grey, colour, cv::COLORMAP_INFERNO);
+    }
     cv::Mat cell =
         out(cv::Rect(overlay.cols + i % kColumns * width, i / kColumns * height, width, height));
     cv::resize(colour, cell, cell.size(), 0, 0, cv::INTER_NEAREST);

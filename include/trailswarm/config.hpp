@@ -157,6 +157,10 @@ struct TrailConfig {
   int refine_passes = 3;       // pattern-search passes, each halving the steps
   int edge_radius = 6;         // row-by-row edge refinement: largest offset, map pixels
   float edge_step_cost = 0.5f, edge_offset_cost = 0.05f;
+  // P-ants are created on this middle share of the trail's bottom span (0: the bootstrap band).
+  float creation_share = 0.5f;
+  // The field's input S is weighted by this outside the trail region (1: not at all).
+  float field_outside = 1.0f;
   // Presence: log-odds z = bias + sum of weight * cue per frame, filtered as
   // L <- memory * L + z; the trail is present when sigmoid(L) >= threshold.
   float presence_bias = 4.0f, presence_contrast = 0.0f, presence_texture = 0.0f,

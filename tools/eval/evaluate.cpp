@@ -187,6 +187,7 @@ FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
   if (!std::isnan(o.trail_heading))
     o.heading_error = frame.heading ? std::min(90.0f, std::fabs(o.heading - o.trail_heading)) : 90;
   o.confidence = frame.confidence;
+  o.trail_cues = frame.trail_cues;
   if (frame.maps) score_evidence(*frame.maps, trail, o);
   if (!frame.found) return o;
   o.area = static_cast<float>(frame.blob_area);
@@ -309,6 +310,7 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
     frame.centroid = r.centroid_input;
     frame.heading = r.heading_deg;
     frame.confidence = r.confidence;
+    if (config.trail.enabled) frame.trail_cues = detector.stages().trail().cues;
     frame.maps = &maps;
     record(t, frame);
   }
