@@ -478,6 +478,20 @@ const std::vector<Row>& rows() {
     t.push_back(number<float>("trail.presence_bottom", TS_FIELD(trail.presence_bottom), -100.0f,
                               100.0f, kEngine,
                               "presence: weight of the share of the bottom row the shape covers"));
+    t.push_back(number<float>("trail.presence_agreement", TS_FIELD(trail.presence_agreement),
+                              -100.0f, 100.0f, kEngine,
+                              "presence: weight of the interior colours' agreement with the "
+                              "learned trail colours (Bhattacharyya)"));
+    t.push_back(number<float>("trail.presence_interior", TS_FIELD(trail.presence_interior),
+                              -100.0f, 100.0f, kEngine,
+                              "presence: weight of the interior's mean evidence"));
+    t.push_back(number<float>("trail.presence_learned", TS_FIELD(trail.presence_learned), -100.0f,
+                              100.0f, kEngine,
+                              "presence: added once the trail's appearance has been learned"));
+    t.push_back(number<float>("trail.presence_similarity", TS_FIELD(trail.presence_similarity),
+                              -100.0f, 100.0f, kEngine,
+                              "presence: weight of the interior's colour similarity to its flanks "
+                              "(Bhattacharyya)"));
     t.push_back(number<float>("trail.presence_memory", TS_FIELD(trail.presence_memory), 0.0f, 1.0f,
                               kEngine, "presence: share of the log-odds carried to the next frame"));
     t.push_back(number<float>("trail.presence_threshold", TS_FIELD(trail.presence_threshold), 0.0f,

@@ -214,17 +214,20 @@ TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
   return clamp(out);
 }
 
-void TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
+int TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
   for (auto& bins : h) std::fill(bins.begin(), bins.end(), 0.0f);
+  int pixels = 0;
   for (int y = 0; y < cues.rows; ++y) {
     const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
     const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < cues.cols; ++x) {
       if (!m[x]) continue;
+      ++pixels;
       for (int f = 0; f < 4; ++f) h[f][c[4 * x + f]] += 1;
     }
   }
   normalise(h);
+  return pixels;
 }
 
 void TrailModel::normalise(Histograms& h) {
@@ -325,8 +328,21 @@ void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
                               const TrailShape& predicted) {
   TrailEstimate& e = estimate_;
   double inside = 0, flank = 0, inside_texture = 0, flank_texture = 0, on_trail = 0, total = 0;
-  double overlap = 0, joint = 0;
+  // Row spans shared with the previous shape moved with the camera.
+  struct Overlap {
+    const TrailShape& shape;
+    double shared = 0, joint = 0;
+    void add(Columns in, int h, int w, int y) {
+      if (y < top_row(shape)) return;
+      const RowSpan p = row_span(shape, h, y);
+      const Columns q = columns(p.centre - p.half_width, p.centre + p.half_width, w);
+      shared += std::max(0, std::min(in.end, q.end) - std::max(in.first, q.first));
+      joint += std::max(in.end, q.end) - std::min(in.first, q.first);
+    }
+    float iou() const { return joint > 0 ? static_cast<float>(shared / joint) : 0.0f; }
+  } moved{predicted};
   int inside_n = 0, flank_n = 0;
+  std::array<float, TrailCues::kColourBins> colours{}, flank_colours{};
   for (int y = 0; y < h_; ++y) {
     const float* s = saliency.ptr<float>(y);
     for (int x = 0; x < w_; ++x) total += s[x];
@@ -338,33 +354,39 @@ void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
     const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
     const float* ev = evidence_.ptr<float>(y);
     const float* s = saliency.ptr<float>(y);
-    auto add = [&](Columns span, double& sum, double& texture, int& n) {
+    auto add = [&](Columns span, double& sum, double& texture, int& n, auto& histogram) {
       for (int x = span.first; x < span.end; ++x) {
         sum += ev[x];
         texture += c[4 * x + 2];
+        histogram[c[4 * x]] += 1;
       }
       n += span.end - span.first;
     };
     const Columns in = columns(l, r, w_);
-    add(in, inside, inside_texture, inside_n);
-    add(columns(l - margin, l, w_), flank, flank_texture, flank_n);
-    add(columns(r, r + margin, w_), flank, flank_texture, flank_n);
+    add(in, inside, inside_texture, inside_n, colours);
+    add(columns(l - margin, l, w_), flank, flank_texture, flank_n, flank_colours);
+    add(columns(r, r + margin, w_), flank, flank_texture, flank_n, flank_colours);
     for (int x = in.first; x < in.end; ++x) on_trail += s[x];
-    if (has_previous_ && y >= top_row(predicted)) {
-      const RowSpan p = row_span(predicted, h_, y);
-      const Columns q = columns(p.centre - p.half_width, p.centre + p.half_width, w_);
-      overlap += std::max(0, std::min(in.end, q.end) - std::max(in.first, q.first));
-      joint += std::max(in.end, q.end) - std::min(in.first, q.first);
-    }
+    if (has_previous_) moved.add(in, h_, w_, y);
   }
   auto mean = [](double sum, int n) { return n > 0 ? static_cast<float>(sum / n) : 0.0f; };
   const Columns bottom =
       e.left.empty() ? Columns{0, 0} : columns(e.left.back(), e.right.back(), w_);
+  float agreement = 0, similarity = 0;
+  for (int b = 0; b < TrailCues::kColourBins && inside_n > 0; ++b) {
+    const float share = colours[b] / static_cast<float>(inside_n);
+    if (learned_) agreement += std::sqrt(share * trail_[0][b]);
+    if (flank_n > 0) similarity += std::sqrt(share * flank_colours[b] / static_cast<float>(flank_n));
+  }
   e.cues = {mean(inside, inside_n) - mean(flank, flank_n),
             mean(flank_texture, flank_n) - mean(inside_texture, inside_n),
             total > 0 ? static_cast<float>(on_trail / total) : 0.0f,
-            joint > 0 ? static_cast<float>(overlap / joint) : 0.0f,
-            static_cast<float>(bottom.end - bottom.first) / static_cast<float>(w_)};
+            moved.iou(),
+            static_cast<float>(bottom.end - bottom.first) / static_cast<float>(w_),
+            agreement,
+            mean(inside, inside_n),
+            learned_ ? 1.0f : 0.0f,
+            similarity};
 }
 
 void TrailModel::layout_prior(const cv::Mat& cues, const cv::Mat& vehicle) {
@@ -415,7 +437,7 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
   // The previous frame's shapes, moved with the camera, seed the search.
   warped_.clear();
   for (const TrailShape& s : tracked_) warped_.push_back(warp(s, homography));
-  const TrailShape predicted = warped_.empty() ? TrailShape{} : warped_.front();
+  const TrailShape predicted = warp(previous_shape_, homography);
   if (learned_) {
     build_evidence(cues, saliency, vehicle, trail_, background_);
     e.shape = search(warped_);
@@ -438,14 +460,18 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
   make_region(vehicle);
   measure_cues(cues, saliency, predicted);
   const auto& c = e.cues;
-  const float z = params_.presence_bias + params_.presence_contrast * c[0] +
-                  params_.presence_texture * c[1] + params_.presence_pheromone * c[2] +
-                  params_.presence_overlap * c[3] + params_.presence_bottom * c[4];
+  const TrailConfig& p = params_;
+  const float z = p.presence_bias + p.presence_contrast * c[0] + p.presence_texture * c[1] +
+                  p.presence_pheromone * c[2] + p.presence_overlap * c[3] +
+                  p.presence_bottom * c[4] + p.presence_agreement * c[5] +
+                  p.presence_interior * c[6] + p.presence_learned * c[7] +
+                  p.presence_similarity * c[8];
   presence_log_odds_ =
       std::clamp(params_.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
   has_previous_ = true;
+  previous_shape_ = e.shape;
   return e;
 }
 
@@ -461,8 +487,9 @@ void TrailModel::weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) c
 
 void TrailModel::learn(const cv::Mat& cues, const cv::Mat& vehicle) {
   surroundings(vehicle);
-  count(cues, region_, frame_trail_);
-  count(cues, outside_, frame_background_);
+  // Nothing to learn from without both a trail and something beside it.
+  if (count(cues, region_, frame_trail_) == 0 || count(cues, outside_, frame_background_) == 0)
+    return;
   const float rate = learned_ ? params_.learning_rate : 1.0f;
   for (int f = 0; f < 4; ++f)
     for (int b = 0; b < TrailCues::kBins[f]; ++b) {

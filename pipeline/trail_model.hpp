@@ -57,11 +57,19 @@ struct TrailEstimate {
   std::vector<float> left, right;  // refined edges of rows top_row .. h - 1 (unclipped)
   float presence = 0;              // probability that a trail is in view
   bool present = false;
-  // The frame's presence cues (docs/architecture.md): the evidence's contrast between the
-  // interior and the flanks, the texture contrast, the pheromone's share inside, the overlap
-  // with the previous frame's shape warped to this one, the share of the bottom row covered.
-  std::array<float, 5> cues{};
+  // The frame's presence cues (kPresenceCues, docs/architecture.md).
+  std::array<float, 9> cues{};
 };
+
+// The presence cues, in TrailEstimate::cues order: the evidence's mean contrast between the
+// interior and the flanks; the flanks' fine texture level minus the interior's; the share of S
+// inside; the overlap (IoU) with the previous frame's shape warped to this one; the share of
+// the bottom row covered; the Bhattacharyya coefficient of the interior's colours and the
+// learned trail colours (0 before learning); the interior's mean evidence; 1 once learned; the
+// Bhattacharyya coefficient of the interior's and the flanks' colours (0 without flanks).
+constexpr std::array<const char*, 9> kPresenceCues = {
+    "contrast",  "texture",  "pheromone", "overlap",   "bottom",
+    "agreement", "interior", "learned",   "similarity"};
 
 class TrailModel {
  public:
@@ -98,9 +106,10 @@ class TrailModel {
   TrailShape search(const std::vector<TrailShape>& seeds);
   void refine_edges();
   void make_region(const cv::Mat& vehicle);
+  // predicted: the previous frame's shape moved with the camera.
   void measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);
-  // Histograms of the cues under `inside` and under `outside` (CV_8U masks), added with weight.
-  static void count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
+  // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
+  static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
   static void normalise(Histograms& h);
   void layout_prior(const cv::Mat& cues, const cv::Mat& vehicle);
   void surroundings(const cv::Mat& vehicle);
@@ -117,6 +126,7 @@ class TrailModel {
   std::vector<std::pair<float, int>> ranked_;
   float presence_log_odds_ = 0;
   bool has_previous_ = false;
+  TrailShape previous_shape_;
   TrailEstimate estimate_;
   cv::Mat evidence_, region_, outside_, scratch_;
   std::vector<float> prefix_, lut_, initial_, dp_value_;

@@ -164,7 +164,9 @@ struct TrailConfig {
   // Presence: log-odds z = bias + sum of weight * cue per frame, filtered as
   // L <- memory * L + z; the trail is present when sigmoid(L) >= threshold.
   float presence_bias = 4.0f, presence_contrast = 0.0f, presence_texture = 0.0f,
-        presence_pheromone = 0.0f, presence_overlap = 0.0f, presence_bottom = 0.0f;
+        presence_pheromone = 0.0f, presence_overlap = 0.0f, presence_bottom = 0.0f,
+        presence_agreement = 0.0f, presence_interior = 0.0f, presence_learned = 0.0f,
+        presence_similarity = 0.0f;
   float presence_memory = 0.8f;
   float presence_threshold = 0.5f;
 };

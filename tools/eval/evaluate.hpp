@@ -76,7 +76,7 @@ struct FrameOutcome {
   float heading_error = NAN;
   float confidence = NAN;  // the detector's confidence (NaN for the baselines)
   // The trail model's presence cues (TrailEstimate::cues; NaN for the baselines or without it).
-  std::array<float, 5> trail_cues{NAN, NAN, NAN, NAN, NAN};
+  std::array<float, 9> trail_cues{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
   int view_frame = 0;      // frames since the view began (Sequence::view_frame)
   // Per map of kEvidenceMaps: its mass on the trail over its total (NaN for an empty map or a
   // method without maps); and the trail's share of the map area.
@@ -93,7 +93,7 @@ struct MethodFrame {
   cv::Point2d centroid{-1, -1};
   std::optional<double> heading;
   float confidence = NAN;
-  std::array<float, 5> trail_cues{NAN, NAN, NAN, NAN, NAN};
+  std::array<float, 9> trail_cues{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
   const DebugMaps* maps = nullptr;  // the detector's maps (nullptr for the plain baselines)
 };
 
