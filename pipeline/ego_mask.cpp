@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
@@ -10,13 +11,27 @@
 namespace trailswarm {
 namespace {
 
-// The vehicle at the given size: any vehicle pixel under a pixel masks it (area scaling, then
-// anything above 0), and the bottom rows.
+// The source pixels [first, end) that overlap pixel i of n covering the same length as count
+// source pixels: those under [i count / n, (i + 1) count / n).
+std::pair<int, int> footprint(int i, int n, int count) {
+  const auto start = static_cast<std::int64_t>(i) * count, stop = start + count;
+  return {static_cast<int>(start / n), static_cast<int>((stop + n - 1) / n)};
+}
+
+// The vehicle at the given size: any vehicle pixel under a pixel masks it (whatever its value,
+// however little of the pixel it covers), and the bottom rows.
 cv::Mat mask_at(const cv::Mat& source, float bottom, cv::Size size) {
   cv::Mat mask = cv::Mat::zeros(size, CV_8U);
   if (!source.empty()) {
-    cv::resize(source, mask, size, 0, 0, cv::INTER_AREA);
-    mask = mask > 0;
+    cv::Mat rows(size.height, source.cols, CV_8U);  // each target row: any vehicle in its rows
+    for (int y = 0; y < size.height; ++y) {
+      const auto [first, end] = footprint(y, size.height, source.rows);
+      cv::reduce(source.rowRange(first, end) != 0, rows.row(y), 0, cv::REDUCE_MAX);
+    }
+    for (int x = 0; x < size.width; ++x) {
+      const auto [first, end] = footprint(x, size.width, source.cols);
+      cv::reduce(rows.colRange(first, end), mask.col(x), 1, cv::REDUCE_MAX);
+    }
   }
   const int rows = static_cast<int>(std::lround(bottom * size.height));
   if (rows > 0) mask.rowRange(size.height - rows, size.height).setTo(255);

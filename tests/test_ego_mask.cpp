@@ -79,6 +79,23 @@ TEST(EgoMask, BottomRowsAndImageAreScaledToBothSizes) {
   EXPECT_NEAR(mask.clearance().at<float>(kMap.height - 1 - 6 - 4, 10), 5.0f, 1e-3);
 }
 
+// Any vehicle pixel under a map or processing pixel masks it, also for a 0/1 mask (what
+// labelling tools write) whose hood edge falls inside a pixel and for a 1-pixel pole.
+TEST(EgoMask, AnyVehiclePixelUnderAPixelMasksIt) {
+  const cv::Size processing(320, 240), map(160, 120);  // a quarter and an eighth of 640x480
+  cv::Mat labels = cv::Mat::zeros(480, 640, CV_8U);
+  labels.rowRange(403, 480).setTo(1);           // map row 100 holds source rows 400-403
+  labels(cv::Rect(321, 200, 1, 203)).setTo(1);  // a pole: map column 80, processing 160
+  const EgoMask mask(with_mask(write_image("zero_one.png", labels)), processing, map);
+  for (const auto& [size, scale] : {std::pair{map, 4}, std::pair{processing, 2}}) {
+    cv::Mat expected = cv::Mat::zeros(size, CV_8U);
+    expected.rowRange(403 / scale, size.height).setTo(255);
+    expected(cv::Rect(321 / scale, 200 / scale, 1, 403 / scale - 200 / scale)).setTo(255);
+    const cv::Mat& actual = size == map ? mask.map() : mask.processing();
+    EXPECT_EQ(cv::countNonZero(actual != expected), 0) << size;
+  }
+}
+
 TEST(EgoMask, FillCopiesThePixelAboveTheVehicleAndClearZeroesMaps) {
   const EgoMask mask(with_mask("", 0.25f), kProcessing, kMap);
   cv::Mat frame(kProcessing, CV_8UC3);

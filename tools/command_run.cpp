@@ -103,9 +103,9 @@ without a trail) and `long-walk.yaml` (longer walks steered by the trail's colou
 ## The ego vehicle in view
 
 When the camera sees part of the robot (a hood, a bumper, a wheel), tell the detector with
-`frame.ego_mask` (an 8-bit image of any size, non-zero on the vehicle; scaled to the frame;
-a relative path is relative to the config file) and/or `frame.ego_bottom` (a fraction of the
-rows at the bottom). Nothing on the vehicle is then conspicuous, creates p-ants, enters the
+`frame.ego_mask` (an 8-bit image of any size, non-zero on the vehicle, 1 or 255 alike; scaled
+to the frame so that any vehicle pixel under a map pixel masks it; a relative path is relative
+to the config file) and/or `frame.ego_bottom` (a fraction of the rows at the bottom). Nothing on the vehicle is then conspicuous, creates p-ants, enters the
 field, the blob, the region or the colour model, and p-ants start at the mask's top edge in
 each column. To make a mask for your camera:
 

@@ -51,8 +51,8 @@ struct FrameConfig {
   int map_height = 120;
   int max_input_pixels = 50'000'000;  // larger input frames are rejected (InputError)
   // The ego vehicle in view (hood, bumper): excluded from every stage. ego_mask: an 8-bit image,
-  // non-zero on the vehicle, scaled to the frame (empty: none); ego_bottom: the bottom fraction of
-  // the rows. Both may be given; their union is masked.
+  // non-zero on the vehicle, scaled to the frame (any vehicle pixel under a pixel masks it; empty:
+  // none); ego_bottom: the bottom fraction of the rows. Both may be given; their union is masked.
   std::string ego_mask;
   float ego_bottom = 0.0f;
 };
