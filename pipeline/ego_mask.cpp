@@ -75,6 +75,19 @@ EgoMask::EgoMask(const Config& config, cv::Size processing, cv::Size map) {
   } else {
     cv::distanceTransform(~map_, clearance_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   }
+  // Each map row's masked runs.
+  for (int y = 0; y < map.height; ++y) {
+    const std::uint8_t* row = map_.ptr<std::uint8_t>(y);
+    for (int x = 0; x < map.width;) {
+      if (!row[x]) {
+        ++x;
+        continue;
+      }
+      const int first = x;
+      while (x < map.width && row[x]) ++x;
+      clear_runs_.push_back({y, first, x});
+    }
+  }
   // Each column's masked runs and the row each is filled from.
   for (int x = 0; x < processing.width; ++x)
     for (int y = 0; y < processing.height;) {
@@ -100,7 +113,12 @@ void EgoMask::fill(cv::Mat& processing_frame) const {
 void EgoMask::clear(cv::Mat& map) const {
   if (empty_) return;
   CV_Assert((map.type() == CV_32F || map.type() == CV_8U) && map.size() == map_.size());
-  map.setTo(0, map_);
+  for (const ClearRun& run : clear_runs_)
+    if (map.type() == CV_32F)
+      std::fill(map.ptr<float>(run.y) + run.first, map.ptr<float>(run.y) + run.end, 0.0f);
+    else
+      std::fill(map.ptr<std::uint8_t>(run.y) + run.first, map.ptr<std::uint8_t>(run.y) + run.end,
+                0);
 }
 
 }  // namespace trailswarm

@@ -30,7 +30,7 @@ class EgoMask {
   // Replaces each vehicle pixel of the processing frame (CV_8UC3) by the nearest free pixel
   // above it in its column (below it when there is none above).
   void fill(cv::Mat& processing_frame) const;
-  // Sets the map's vehicle pixels to 0 (CV_32F or CV_8U, map size).
+  // Sets the map's vehicle pixels to 0 (CV_32F or CV_8U, map size). Allocates nothing.
   void clear(cv::Mat& map) const;
 
  private:
@@ -42,6 +42,11 @@ class EgoMask {
     int x, first, end, source;
   };
   std::vector<FillRun> fill_runs_;
+  // clear(): each map row's runs of vehicle columns [first, end).
+  struct ClearRun {
+    int y, first, end;
+  };
+  std::vector<ClearRun> clear_runs_;
 };
 
 }  // namespace trailswarm

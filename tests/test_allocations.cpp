@@ -2,8 +2,12 @@
 // (tests/allocation_counter.hpp).
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "pipeline/detector.hpp"
 #include "tests/allocation_counter.hpp"
+#include "tests/scratch_path.hpp"
 #include "tools/demo_sequence.hpp"
 
 namespace trailswarm {
@@ -60,6 +64,36 @@ TEST(Allocations, PrepareAndFinishAllocateNothingInSteadyState) {
       EXPECT_EQ(counts.prepare, 0.0) << name(model) << (motion ? "" : ", motion off");
       EXPECT_EQ(counts.finish, 0.0) << name(model) << (motion ? "" : ", motion off");
     }
+}
+
+// The same with the ego vehicle masked, by bottom rows and by an image (a hood with a slanted
+// edge), for both models and, adaptive, both back-projections: each stage's maps are cleared on
+// the vehicle.
+TEST(Allocations, NothingEitherWithAnEgoMask) {
+  if (!allocation_counter::kCountsAllocations) GTEST_SKIP() << "the sanitizer owns malloc";
+  cv::Mat hood = cv::Mat::zeros(480, 640, CV_8U);
+  const std::vector<cv::Point> outline = {{0, 479}, {0, 430}, {320, 400}, {639, 440}, {639, 479}};
+  cv::fillPoly(hood, std::vector{outline}, 255);
+  const std::string file = testing_scratch::scratch_path("allocations_hood.png").string();
+  ASSERT_TRUE(cv::imwrite(file, hood));
+  for (const auto& [model, backprojection] :
+       {std::pair{Model::kAdaptive, Backprojection::kReference},
+        std::pair{Model::kAdaptive, Backprojection::kRatio},
+        std::pair{Model::kBase, Backprojection::kReference}})
+    for (bool image : {false, true}) {
+      Config config;
+      config.model = model;
+      config.appearance.backprojection = backprojection;
+      config.frame.ego_mask = image ? file : "";
+      config.frame.ego_bottom = image ? 0.0f : 0.15f;
+      const PerFrame counts = allocations_per_frame(config);
+      const std::string what = std::string(name(model)) +
+                               (backprojection == Backprojection::kRatio ? ", ratio" : "") +
+                               (image ? ", mask image" : ", ego_bottom");
+      EXPECT_EQ(counts.prepare, 0.0) << what;
+      EXPECT_EQ(counts.finish, 0.0) << what;
+    }
+  std::filesystem::remove(file);
 }
 
 }  // namespace

@@ -94,6 +94,12 @@ TEST(EgoMask, AnyVehiclePixelUnderAPixelMasksIt) {
     const cv::Mat& actual = size == map ? mask.map() : mask.processing();
     EXPECT_EQ(cv::countNonZero(actual != expected), 0) << size;
   }
+  // clear() zeroes exactly the map's vehicle pixels, in float and byte maps.
+  for (const int type : {CV_32F, CV_8U}) {
+    cv::Mat ones(map, type, cv::Scalar(1));
+    mask.clear(ones);
+    EXPECT_EQ(cv::countNonZero((ones == 0) != mask.map()), 0) << type;
+  }
 }
 
 TEST(EgoMask, FillCopiesThePixelAboveTheVehicleAndClearZeroesMaps) {
