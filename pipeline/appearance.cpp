@@ -180,6 +180,20 @@ bool learning_gate(bool found, double centroid_x, int map_width, float gate_widt
   return found && std::fabs(centroid_x - centre) <= gate_width * map_width;
 }
 
+float trail_evidence(const cv::Mat& saliency, const cv::Mat& backprojection, int free_pixels) {
+  const double marked = cv::sum(saliency)[0];
+  if (marked <= 0 || free_pixels <= 0) return 0;
+  const double on_marked = saliency.dot(backprojection) / marked;
+  const double overall = cv::sum(backprojection)[0] * (1.0 / free_pixels);
+  return overall < 1
+             ? static_cast<float>(std::clamp((on_marked - overall) / (1 - overall), 0.0, 1.0))
+             : 0.0f;
+}
+
+float evidence_weight(float evidence, float floor, float full) {
+  return std::clamp((evidence - floor) / std::max(full - floor, 1e-6f), 0.0f, 1.0f);
+}
+
 void region_margins(const cv::Mat& region, int margin, cv::Mat& core, cv::Mat& outside,
                     cv::Mat& scratch) {
   square_filter(region, margin, true, core, scratch);

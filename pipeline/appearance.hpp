@@ -62,6 +62,18 @@ class AppearanceModel {
 // gate_width * w of the map's centre column.
 bool learning_gate(bool found, double centroid_x, int map_width, float gate_width);
 
+// How much the pheromone lies on trail colours, in [0, 1]: the saliency-weighted mean of the
+// back-projection against its mean over the frame, as a share of what is left above that mean.
+// 1 when the saliency lies on the most trail-coloured pixels only, 0 when it is no more
+// trail-coloured than the frame (a view without the trail it learned, one colour everywhere).
+// Both maps are zero on the ego vehicle; its pixels take no part in the frame's mean, which is
+// over the free_pixels others.
+float trail_evidence(const cv::Mat& saliency, const cv::Mat& backprojection, int free_pixels);
+
+// The field input's weight for a frame's trail evidence (field.evidence: appearance): 0 at and
+// below floor, 1 at and above full, linear between.
+float evidence_weight(float evidence, float floor, float full);
+
 // The ratio variant's learning masks from the trail region (CV_8U, map size): core = the region
 // eroded by margin pixels (a square), outside = the complement of the region dilated by margin.
 // scratch: any CV_8U Mat, reused.

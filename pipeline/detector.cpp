@@ -215,7 +215,9 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
   // E: the dynamic neural field integrates S.
   {
     const StageScope stage("E field", r.times.field, trace_, frame_index_);
-    evidence_ = trail_evidence();
+    evidence_ = config_.adaptive() && !appearance_.empty()
+                    ? trail_evidence(saliency_, backprojection_, ego_.free_pixels())
+                    : 1.0f;
     field_.update(saliency_, field_input_weight());
     field_.activation(field_activation_);
     ego_.clear(field_activation_);
@@ -307,22 +309,7 @@ float Detector::Stages::field_input_weight() const {
   cv::minMaxLoc(last_conspicuity_[1], nullptr, &colour_peak);
   if (intensity_peak <= 0 && colour_peak <= 0) return 0;
   if (config_.field.evidence == FieldEvidence::kNone) return 1;
-  const float floor = config_.field.evidence_floor, full = config_.field.evidence_full;
-  return std::clamp((evidence_ - floor) / std::max(full - floor, 1e-6f), 0.0f, 1.0f);
-}
-
-float Detector::Stages::trail_evidence() const {
-  if (!config_.adaptive() || appearance_.empty()) return 1;
-  // The S-weighted mean of B against B's frame mean, as a share of what is left above it: 1 when
-  // the pheromone lies on the most trail-coloured pixels only, 0 when it is no more trail-coloured
-  // than the frame (a view without the trail it learned, or one colour everywhere).
-  const double marked = cv::sum(saliency_)[0];
-  if (marked <= 0) return 0;
-  const double on_marked = saliency_.dot(backprojection_) / marked;
-  const double overall = cv::mean(backprojection_)[0];
-  return overall < 1
-             ? static_cast<float>(std::clamp((on_marked - overall) / (1 - overall), 0.0, 1.0))
-             : 0.0f;
+  return evidence_weight(evidence_, config_.field.evidence_floor, config_.field.evidence_full);
 }
 
 DebugMaps Detector::Stages::debug_maps() const {

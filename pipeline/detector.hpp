@@ -76,8 +76,6 @@ class Detector::Stages {
   const AppearanceModel& appearance() const { return appearance_; }
 
  private:
-  // How much this frame's pheromone lies on trail colours, in [0, 1]: 1 without a model.
-  float trail_evidence() const;
   // The weight of the field's normalised input: 0 on a featureless frame, else 1 or (with
   // field.evidence) the evidence mapped from [evidence_floor, evidence_full] to [0, 1].
   float field_input_weight() const;
@@ -98,7 +96,7 @@ class Detector::Stages {
   NeuralField field_;
   BlobExtractor blobs_;
   int frame_index_ = 0;  // frames finished since reset
-  float evidence_ = 0;
+  float evidence_ = 0;   // this frame's trail evidence (trail_evidence; 1 without a colour model)
   int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
   Trace* trace_ = nullptr;
 

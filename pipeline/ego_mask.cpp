@@ -60,7 +60,8 @@ EgoMask::EgoMask(const Config& config, cv::Size processing, cv::Size map) {
   }
   processing_ = mask_at(source, config.frame.ego_bottom, processing);
   map_ = mask_at(source, config.frame.ego_bottom, map);
-  empty_ = cv::countNonZero(map_) == 0 && cv::countNonZero(processing_) == 0;
+  free_pixels_ = map.area() - cv::countNonZero(map_);
+  empty_ = free_pixels_ == map.area() && cv::countNonZero(processing_) == 0;
 
   bottom_.assign(map.width, map.height - 1);
   for (int x = 0; x < map.width; ++x)

@@ -22,6 +22,7 @@ class EgoMask {
   bool empty() const { return empty_; }
   const cv::Mat& processing() const { return processing_; }  // CV_8U, 255 on the vehicle
   const cv::Mat& map() const { return map_; }                // CV_8U, 255 on the vehicle
+  int free_pixels() const { return free_pixels_; }           // map pixels off the vehicle
   // Per map column, the lowest row above the vehicle (h - 1 without one; -1: a masked column).
   const std::vector<int>& bottom() const { return bottom_; }
   // Per map pixel, the distance to the nearest vehicle pixel (large without a vehicle).
@@ -35,6 +36,7 @@ class EgoMask {
 
  private:
   bool empty_ = true;
+  int free_pixels_ = 0;
   cv::Mat processing_, map_, clearance_;
   std::vector<int> bottom_;
   // fill(): each column's runs of vehicle rows [first, end) and the row they are filled from.

@@ -287,5 +287,48 @@ TEST(AppearanceModel, RegionMarginsErodeTheCoreAndDilateTheOutside) {
   EXPECT_EQ(cv::countNonZero(outside), 600 - 80);
 }
 
+// The trail evidence on known maps: the saliency-weighted mean of B against B's frame mean.
+TEST(TrailEvidence, KnownMaps) {
+  const cv::Size map(160, 96);
+  cv::Mat b(map, CV_32F);
+  cv::randu(b, 0.0f, 0.9f);
+  b(cv::Rect(60, 40, 20, 30)).setTo(1.0f);  // the most trail-coloured pixels
+  cv::Mat s = cv::Mat::zeros(map, CV_32F);
+  s(cv::Rect(62, 45, 10, 20)).setTo(0.7f);
+  // S only on the highest-B pixels: 1.
+  EXPECT_NEAR(trail_evidence(s, b, map.area()), 1.0f, 1e-6);
+  // Half of S on them, half on pixels of B = 0: (mean_S B - mean B) / (1 - mean B).
+  s(cv::Rect(0, 0, 10, 20)).setTo(0.7f);
+  b(cv::Rect(0, 0, 10, 20)).setTo(0.0f);
+  const double mean = cv::mean(b)[0];
+  EXPECT_NEAR(trail_evidence(s, b, map.area()), (0.5 - mean) / (1 - mean), 1e-5);
+  // Uniform B: nothing is more trail-coloured than the frame, 0 (also for B = 1 everywhere).
+  EXPECT_EQ(trail_evidence(s, cv::Mat(map, CV_32F, cv::Scalar(0.5f)), map.area()), 0.0f);
+  EXPECT_EQ(trail_evidence(s, cv::Mat(map, CV_32F, cv::Scalar(1.0f)), map.area()), 0.0f);
+  // No saliency: 0.
+  EXPECT_EQ(trail_evidence(cv::Mat::zeros(map, CV_32F), b, map.area()), 0.0f);
+  // The same frame above a vehicle (both maps zero there) gives the same evidence.
+  cv::Mat b_above = cv::Mat::zeros(120, 160, CV_32F), s_above = b_above.clone();
+  b.copyTo(b_above.rowRange(0, 96));
+  s.copyTo(s_above.rowRange(0, 96));
+  EXPECT_NEAR(trail_evidence(s_above, b_above, map.area()), trail_evidence(s, b, map.area()), 1e-6);
+  // B = 0.5 off a vehicle covering 20% of the map: 0, not the 0.17 of a mean over every pixel.
+  cv::Mat half = cv::Mat::zeros(120, 160, CV_32F);
+  half.rowRange(0, 96).setTo(0.5f);
+  EXPECT_EQ(trail_evidence(s_above, half, map.area()), 0.0f);
+}
+
+// field.evidence: appearance maps the evidence from [floor, full] to the input weight [0, 1].
+TEST(TrailEvidence, WeightRisesLinearlyFromTheFloorToFull) {
+  EXPECT_EQ(evidence_weight(0.05f, 0.1f, 0.3f), 0.0f);
+  EXPECT_EQ(evidence_weight(0.1f, 0.1f, 0.3f), 0.0f);
+  EXPECT_NEAR(evidence_weight(0.15f, 0.1f, 0.3f), 0.25f, 1e-6);
+  EXPECT_NEAR(evidence_weight(0.2f, 0.1f, 0.3f), 0.5f, 1e-6);
+  EXPECT_EQ(evidence_weight(0.3f, 0.1f, 0.3f), 1.0f);
+  EXPECT_EQ(evidence_weight(0.9f, 0.1f, 0.3f), 1.0f);
+  EXPECT_EQ(evidence_weight(0.2f, 0.2f, 0.2f), 0.0f);  // a step at floor = full
+  EXPECT_EQ(evidence_weight(0.21f, 0.2f, 0.2f), 1.0f);
+}
+
 }  // namespace
 }  // namespace trailswarm

@@ -279,3 +279,70 @@ TEST(Detector, ExternalSaliencyDrivesTheFieldToItsPeak) {
 
 }  // namespace
 }  // namespace trailswarm
+
+namespace trailswarm {
+namespace {
+
+// One hue and saturation everywhere, brightness varying (conspicuous, so the field takes its
+// input): once learned, B is 1 on every pixel, and no pixel is more trail-coloured than another.
+cv::Mat one_colour_frame() {
+  cv::Mat frame(480, 640, CV_8UC3);
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x) {
+      const double k = 0.6 + 0.4 * ((x / 40 + y / 40) % 2);
+      frame.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<std::uint8_t>(50 * k),
+                                            cv::saturate_cast<std::uint8_t>(100 * k),
+                                            cv::saturate_cast<std::uint8_t>(150 * k));
+    }
+  return frame;
+}
+
+// An external saliency square at the bottom centre, where the learning gate opens.
+cv::Mat centred_square() {
+  cv::Mat saliency(120, 160, CV_32F, cv::Scalar(0));
+  saliency(cv::Rect(70, 60, 20, 30)).setTo(1.0f);
+  return saliency;
+}
+
+// Without a colour contrast there is no trail evidence: 0 confidence, with or without the
+// vehicle masked (masked pixels take no part in the frame's mean of B).
+TEST(Confidence, NoneOnAFrameOfOneColourWithOrWithoutAVehicle) {
+  const cv::Mat frame = one_colour_frame(), saliency = centred_square();
+  for (float bottom : {0.0f, 0.2f}) {
+    Config config;
+    config.frame.ego_bottom = bottom;
+    Detector detector(config);
+    for (int i = 0; i < 8; ++i) {
+      const FrameResult& r = detector.process(frame, saliency);
+      ASSERT_TRUE(r.found) << "ego_bottom " << bottom << ", frame " << i;
+      EXPECT_EQ(r.confidence, 0.0f) << "ego_bottom " << bottom << ", frame " << i;
+    }
+    EXPECT_NEAR(cv::mean(detector.debug_maps().backprojection(cv::Rect(0, 0, 160, 90)))[0], 1.0,
+                1e-6);
+  }
+}
+
+// field.evidence: appearance lets the field go where the evidence is 0 (the same frame, the same
+// saliency: the blob fades), and gate_confidence stops learning there; both masked or not.
+TEST(Confidence, NoEvidenceStarvesTheFieldAndClosesTheConfidenceGate) {
+  const cv::Mat frame = one_colour_frame(), saliency = centred_square();
+  for (float bottom : {0.0f, 0.2f}) {
+    Config plain, weighted, gated;
+    plain.frame.ego_bottom = weighted.frame.ego_bottom = gated.frame.ego_bottom = bottom;
+    weighted.field.evidence = FieldEvidence::kAppearance;
+    gated.appearance.gate_confidence = 0.05f;
+    Detector with_input(plain), starved(weighted), sceptic(gated);
+    for (int i = 0; i < 30; ++i) {
+      const std::string at =
+          "ego_bottom " + std::to_string(bottom) + ", frame " + std::to_string(i);
+      EXPECT_TRUE(with_input.process(frame, saliency).learned) << at;
+      EXPECT_EQ(sceptic.process(frame, saliency).learned, i == 0) << at;  // evidence 1: no model
+      const FrameResult& r = starved.process(frame, saliency);
+      if (i >= 20) EXPECT_FALSE(r.found) << at;
+    }
+    EXPECT_TRUE(with_input.process(frame, saliency).found);
+  }
+}
+
+}  // namespace
+}  // namespace trailswarm

@@ -43,8 +43,9 @@ struct FrameResult {
   // least 5 rows.
   std::optional<double> heading_deg;
   // How sure the detector is that the blob lies on a trail, in [0, 1]: the frame's trail evidence
-  // (how much more trail-coloured the pheromone's pixels are than the frame); 0 without a blob and
-  // while no trail colours are learned (a sequence's first frame, the base model).
+  // (how much more trail-coloured the pheromone's pixels are than the frame's pixels off the ego
+  // vehicle); 0 without a blob and while no trail colours are learned (a sequence's first frame,
+  // the base model).
   float confidence = 0;
   float max_activation = 0;                     // max of F
   cv::Matx33d homography = cv::Matx33d::eye();  // H_{t-1 -> t} in map coordinates
