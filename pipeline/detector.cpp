@@ -230,10 +230,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     double max_field = 0;
     cv::minMaxLoc(field_activation_, nullptr, &max_field);
     r.max_activation = static_cast<float>(max_field);
-    const float threshold = config_.output.threshold_mode == BlobThreshold::kAbsolute
-                                ? config_.output.threshold
-                                : config_.output.threshold * r.max_activation;
-    blob = blobs_.extract(field_activation_, threshold, r.mask_map);
+    blob = blobs_.extract(field_activation_, blob_threshold(r.max_activation), r.mask_map);
     const double sx = static_cast<double>(input.width) / map_size_.width;
     const double sy = static_cast<double>(input.height) / map_size_.height;
     r.found = blob.found;
@@ -283,10 +280,12 @@ bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) con
     return false;
   if (a.gate_overlap <= 0 && a.gate_clearance <= 0) return true;  // nothing left to measure
   // Share of the blob inside the previous frame's blob warped to this one (F~ above the blob
-  // threshold), and the blob's distance to the vehicle.
+  // threshold, relative: to F~'s peak, the previous F's), and the blob's distance to the vehicle.
   int inside = 0, previous = 0;
   float clearance = INFINITY;
-  const float threshold = config_.output.threshold;
+  double warped_peak = 0;
+  cv::minMaxLoc(warped_field_, nullptr, &warped_peak);
+  const float threshold = blob_threshold(static_cast<float>(warped_peak));
   for (int y = 0; y < map_size_.height; ++y) {
     const std::uint8_t* in_blob = r.mask_map.ptr<std::uint8_t>(y);
     const float* warped = warped_field_.ptr<float>(y);
@@ -300,6 +299,11 @@ bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) con
   }
   const bool overlaps = previous == 0 || inside >= a.gate_overlap * blob.area;  // (a cold start)
   return overlaps && clearance >= a.gate_clearance;
+}
+
+float Detector::Stages::blob_threshold(float peak) const {
+  const OutputConfig& o = config_.output;
+  return o.threshold_mode == BlobThreshold::kAbsolute ? o.threshold : o.threshold * peak;
 }
 
 float Detector::Stages::field_input_weight() const {

@@ -79,6 +79,8 @@ class Detector::Stages {
   // The weight of the field's normalised input: 0 on a featureless frame, else 1 or (with
   // field.evidence) the evidence mapped from [evidence_floor, evidence_full] to [0, 1].
   float field_input_weight() const;
+  // The blob's threshold on a field whose peak is peak (output.threshold_mode).
+  float blob_threshold(float peak) const;
   // The input frame at processing size (area when shrinking, bilinear when growing, per axis).
   void to_processing_size(const cv::Mat& bgr, cv::Mat& processing);
 

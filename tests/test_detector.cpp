@@ -344,5 +344,79 @@ TEST(Confidence, NoEvidenceStarvesTheFieldAndClosesTheConfidenceGate) {
   }
 }
 
+// Why the learning gate stayed shut on the frames it did (counts over a run).
+struct GateTally {
+  int learned = 0, off_centre = 0, no_overlap = 0, too_close = 0;
+};
+
+// Runs the demo and checks on every frame that the gate opened exactly when its conditions held,
+// recomputed from the outputs: a centred blob, the evidence (the confidence; 1 before the first
+// update), the blob's share inside the previous frame's blob (F above the blob threshold of the
+// previous F, relative or absolute; motion off, so F~ is the previous F) and its clearance from
+// the vehicle.
+GateTally check_learning_gate(const Config& config) {
+  Detector detector(config);
+  const EgoMask ego(config, {config.frame.processing_width, config.frame.processing_height},
+                    {config.frame.map_width, config.frame.map_height});
+  const AppearanceConfig& a = config.appearance;
+  GateTally tally;
+  cv::Mat previous_field;
+  for (int i = 0; i < 60; ++i) {
+    const FrameResult& r = detector.process(demo_sequence().frame(i).bgr);
+    EXPECT_EQ(r.homography, cv::Matx33d::eye());
+    const bool centred = learning_gate(r.found, r.centroid_map.x, r.mask_map.cols, a.gate_width);
+    const float evidence = tally.learned ? r.confidence : 1.0f;
+    bool overlaps = true;
+    if (!previous_field.empty()) {
+      double peak = 0;
+      cv::minMaxLoc(previous_field, nullptr, &peak);
+      const double threshold = config.output.threshold_mode == BlobThreshold::kRelative
+                                   ? config.output.threshold * static_cast<float>(peak)
+                                   : config.output.threshold;
+      const cv::Mat before = previous_field > threshold;
+      const int inside = cv::countNonZero(before & r.mask_map);
+      overlaps = cv::countNonZero(before) == 0 || inside >= a.gate_overlap * r.area_map_px;
+    }
+    double clearance = INFINITY;
+    if (r.found) cv::minMaxLoc(ego.clearance(), &clearance, nullptr, nullptr, nullptr, r.mask_map);
+    const bool clear = clearance >= a.gate_clearance;
+    EXPECT_EQ(r.learned, centred && evidence >= a.gate_confidence && overlaps && clear)
+        << "frame " << i;
+    tally.learned += r.learned;
+    tally.off_centre += !centred;
+    tally.no_overlap += centred && !overlaps;
+    tally.too_close += centred && overlaps && !clear;
+    previous_field = detector.debug_maps().field.clone();
+  }
+  return tally;
+}
+
+// gate_overlap, with the absolute and the relative blob threshold (where the field's peak stays
+// well below 1, so the two differ).
+TEST(LearningGate, OverlapIsMeasuredAgainstThePreviousBlobUnderEitherThreshold) {
+  for (BlobThreshold mode : {BlobThreshold::kAbsolute, BlobThreshold::kRelative}) {
+    SCOPED_TRACE(mode == BlobThreshold::kRelative ? "relative" : "absolute");
+    Config config;
+    config.motion.enabled = false;
+    config.output.threshold_mode = mode;
+    config.appearance.gate_overlap = 0.9f;
+    if (mode == BlobThreshold::kRelative) config.field.input_gain = 1.0f;
+    const GateTally tally = check_learning_gate(config);
+    EXPECT_GT(tally.learned, 5);
+    EXPECT_GT(tally.no_overlap, 5);
+  }
+}
+
+// gate_clearance: no learning from a blob nearer the vehicle than that.
+TEST(LearningGate, ClearanceKeepsLearningAwayFromTheVehicle) {
+  Config config;
+  config.motion.enabled = false;
+  config.frame.ego_bottom = 0.15f;
+  config.appearance.gate_clearance = 6;
+  const GateTally tally = check_learning_gate(config);
+  EXPECT_GT(tally.learned, 5);
+  EXPECT_GT(tally.too_close, 5);
+}
+
 }  // namespace
 }  // namespace trailswarm
