@@ -443,6 +443,29 @@ TEST_F(CliTest, JsonLinesParseAndMatchTheCsv) {
   EXPECT_GT(found, 0);
 }
 
+// A value that is not a finite number (a failed homography, a degenerate moment) is written as
+// null: every line stays valid JSON.
+TEST(JsonRow, NonFiniteNumbersAreNull) {
+  FrameResult r;
+  r.found = true;
+  r.orientation_deg = NAN;
+  r.max_activation = INFINITY;
+  r.homography(0, 2) = -INFINITY;
+  r.heading_deg = NAN;
+  r.times.swarm = 2.5;
+  r.centroid_input = {12.3456, 7.0};
+  nlohmann::json object;
+  ASSERT_NO_THROW(object = nlohmann::json::parse(json_row(r))) << json_row(r);
+  EXPECT_TRUE(object["orientation_deg"].is_null());
+  EXPECT_TRUE(object["max_activation"].is_null());
+  EXPECT_TRUE(object["homography"][2].is_null());
+  EXPECT_TRUE(object["heading_deg"].is_null());
+  EXPECT_EQ(object["homography"][0].get<double>(), 1.0);
+  EXPECT_EQ(object["ms"]["swarm"].get<double>(), 2.5);
+  EXPECT_EQ(object["cx"].get<double>(), 12.346);  // the CSV's 3 decimals
+  EXPECT_EQ(object["found"].get<bool>(), true);
+}
+
 TEST_F(CliTest, MosaicShowsTheMapsBesideTheFrameAndSnapshots) {
   const CliResult r =
       cli("demo --frames 25 --mosaic --out " + path("m") + " --snapshot " + path("m/full.png"));

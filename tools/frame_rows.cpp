@@ -1,7 +1,11 @@
 #include "tools/frame_rows.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+
+#include <nlohmann/json.hpp>
 
 namespace trailswarm {
 namespace {
@@ -50,24 +54,42 @@ std::string without_timing(const std::string& csv_line) {
 }
 
 std::string json_row(const FrameResult& r) {
-  auto boolean = [](bool b) { return b ? "true" : "false"; };
-  const cv::Matx33d& h = r.homography;
+  // The number as printf writes it (the CSV's decimals, the homography's 9 significant digits);
+  // one that is not finite becomes null (nlohmann writes it so).
+  auto written = [](double value, const char* format) {
+    if (!std::isfinite(value)) return value;
+    char text[512];  // the largest double with 6 decimals fits
+    std::snprintf(text, sizeof text, format, value);
+    return std::strtod(text, nullptr);
+  };
   const StageTimes& t = r.times;
-  char line[1024];
-  std::snprintf(line, sizeof line,
-                "{\"frame\":%d,\"found\":%s,\"cx\":%.3f,\"cy\":%.3f,\"orientation_deg\":%.3f,"
-                "\"area_px\":%.1f,\"max_activation\":%.6f,\"motion_ok\":%s,\"learned\":%s,"
-                "\"region_px\":%.1f,\"heading_deg\":%s,\"confidence\":%.4f,\"homography\":[%.9g,%."
-                "9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g],"
-                "\"ms\":{\"total\":%.3f,\"conspicuity\":%.3f,\"appearance\":%.3f,\"motion\":%.3f,"
-                "\"swarm\":%.3f,\"field\":%.3f,\"output\":%.3f,\"learning\":%.3f}}",
-                r.frame_index, boolean(r.found), r.centroid_input.x, r.centroid_input.y,
-                r.orientation_deg, r.area_input_px, r.max_activation, boolean(r.motion_ok),
-                boolean(r.learned), r.region_area_input_px, heading_text(r, "null").c_str(),
-                r.confidence, h(0, 0), h(0, 1), h(0, 2), h(1, 0), h(1, 1), h(1, 2), h(2, 0),
-                h(2, 1), h(2, 2), t.total, t.conspicuity, t.appearance, t.motion, t.swarm, t.field,
-                t.output, t.learning);
-  return line;
+  nlohmann::ordered_json homography = nlohmann::ordered_json::array();
+  for (int i = 0; i < 9; ++i) homography.push_back(written(r.homography.val[i], "%.9g"));
+  const nlohmann::ordered_json row = {
+      {"frame", r.frame_index},
+      {"found", r.found},
+      {"cx", written(r.centroid_input.x, "%.3f")},
+      {"cy", written(r.centroid_input.y, "%.3f")},
+      {"orientation_deg", written(r.orientation_deg, "%.3f")},
+      {"area_px", written(r.area_input_px, "%.1f")},
+      {"max_activation", written(r.max_activation, "%.6f")},
+      {"motion_ok", r.motion_ok},
+      {"learned", r.learned},
+      {"region_px", written(r.region_area_input_px, "%.1f")},
+      {"heading_deg",
+       r.heading_deg ? nlohmann::ordered_json(written(*r.heading_deg, "%.3f")) : nullptr},
+      {"confidence", written(r.confidence, "%.4f")},
+      {"homography", homography},
+      {"ms",
+       {{"total", written(t.total, "%.3f")},
+        {"conspicuity", written(t.conspicuity, "%.3f")},
+        {"appearance", written(t.appearance, "%.3f")},
+        {"motion", written(t.motion, "%.3f")},
+        {"swarm", written(t.swarm, "%.3f")},
+        {"field", written(t.field, "%.3f")},
+        {"output", written(t.output, "%.3f")},
+        {"learning", written(t.learning, "%.3f")}}}};
+  return row.dump();
 }
 
 }  // namespace trailswarm

@@ -13,9 +13,9 @@ std::string csv_row(const FrameResult& r);
 // A frames.csv line (header or row) without its timing columns (ms_total and after), which are
 // the only ones that differ between runs.
 std::string without_timing(const std::string& csv_line);
-// One line of the JSON-lines output: the CSV's values (booleans as true/false), the homography
-// (row-major) and the stage times under "ms". Written by hand (only numbers, true/false and
-// null: nothing to escape), as it is on the per-frame path.
+// One line of the JSON-lines output: the CSV's values (booleans as true/false, at the CSV's
+// decimals), the homography (row-major) and the stage times under "ms"; null for a value that
+// is not a finite number, and for no heading.
 std::string json_row(const FrameResult& r);
 
 }  // namespace trailswarm
