@@ -139,13 +139,11 @@ double blob_orientation_deg(const Blob& blob, double sx, double sy) {
   return degrees;
 }
 
-std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row, double sx,
-                                             double sy) {
+std::optional<double> trail_heading_deg(const cv::Mat& mask, double sx, double sy) {
   CV_Assert(mask.type() == CV_8UC1);
-  // Sums over the rows with mask pixels of y, x (the row's mean column), y^2 and x y.
+  // Sums over the window's rows with mask pixels of y, x (the row's mean column), y^2 and x y.
   double n = 0, sum_y = 0, sum_x = 0, sum_yy = 0, sum_xy = 0;
-  int top = mask.rows, bottom = -1;
-  for (int y = std::max(0, first_row); y < mask.rows; ++y) {
+  for (int y = heading_window_first_row(mask.rows); y < mask.rows; ++y) {
     const std::uint8_t* row = mask.ptr<std::uint8_t>(y);
     double columns = 0, count = 0;
     for (int x = 0; x < mask.cols; ++x)
@@ -160,10 +158,8 @@ std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row,
     sum_x += mean_x;
     sum_yy += static_cast<double>(y) * y;
     sum_xy += mean_x * y;
-    top = std::min(top, y);
-    bottom = y;
   }
-  if (n < 5 || bottom - top < 5) return std::nullopt;
+  if (n < 5) return std::nullopt;
   const double slope = (n * sum_xy - sum_x * sum_y) / (n * sum_yy - sum_y * sum_y);  // dx / dy
   return std::atan(-slope * sx / sy) * 180.0 / std::numbers::pi;
 }

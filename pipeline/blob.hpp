@@ -39,11 +39,17 @@ void scale_mask_nearest(const cv::Mat& mask, cv::Mat& out, cv::Size size);
 // end leans right. sx, sy scale map pixels to the target frame (non-uniform scaling changes it).
 double blob_orientation_deg(const Blob& blob, double sx, double sy);
 
-// The direction of a mask's centreline in degrees, (-90, 90): a least-squares line
-// x = a + b y through the mean column of each row (rows first_row.. with mask pixels), 0 for a
-// line straight up the image, positive when it leans right going up. sx, sy scale mask pixels to
-// the target frame. None with fewer than 5 such rows or rows spanning fewer than 5.
-std::optional<double> centreline_heading_deg(const cv::Mat& mask, int first_row = 0, double sx = 1,
-                                             double sy = 1);
+// The rows a reported heading is fitted over: the lower two thirds of a mask's (from row rows / 3
+// down), the near part of the trail a robot steers by. The detector, colour-seg and eval's ground
+// truth all fit there.
+constexpr int heading_window_first_row(int rows) {
+  return rows / 3;
+}
+
+// The trail's heading from a mask (CV_8U, non-zero on the trail) in degrees, (-90, 90): a
+// least-squares line x = a + b y through the mean column of each row of the heading window with
+// mask pixels; 0 for a line straight up the image, positive when it leans right going up. sx, sy
+// scale mask pixels to the target frame. None with fewer than 5 such rows.
+std::optional<double> trail_heading_deg(const cv::Mat& mask, double sx = 1, double sy = 1);
 
 }  // namespace trailswarm

@@ -247,7 +247,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     r.region_area_map_px = blobs_.grow(through_appearance ? backprojection_ : field_activation_,
                                        config_.output.region_threshold, r.mask_map, r.region_map);
     r.region_area_input_px = r.region_area_map_px * sx * sy;
-    r.heading_deg = centreline_heading_deg(r.region_map, 0, sx, sy);
+    r.heading_deg = trail_heading_deg(r.region_map, sx, sy);
     scale_mask_nearest(r.region_map, r.region_input, input);
     // No colour model yet (the first frames, the base model): no evidence to be confident in,
     // though the field takes the whole input meanwhile.

@@ -239,8 +239,9 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("region_map", &Result::region_map, "uint8 at map size")
       .def_readonly("region_area", &Result::region_area, "region area, input-frame pixels")
       .def_readonly("heading_deg", &Result::heading_deg,
-                    "the trail's direction from the region's centreline: 0 straight up the image, "
-                    "positive leaning right; None without a region of at least 5 rows")
+                    "the trail's direction from the region's centreline over the lower two "
+                    "thirds of the rows: 0 straight up the image, positive leaning right; None "
+                    "without 5 region rows there")
       .def_readonly("confidence", &Result::confidence,
                     "in [0, 1]: the trail evidence; 0 without a blob or a learned colour model")
       .def_readonly("homography", &Result::homography, "3x3 H_{t-1 -> t}, map coordinates")

@@ -215,27 +215,61 @@ cv::Mat band(double top_x, double bottom_x, int rows = kH, int half_width = 2) {
   return mask;
 }
 
-TEST(CentrelineHeading, SignAndAngleOfStraightBands) {
-  EXPECT_NEAR(*centreline_heading_deg(band(20, 20)), 0.0, 1e-9);
+TEST(TrailHeading, SignAndAngleOfStraightBands) {
+  EXPECT_NEAR(*trail_heading_deg(band(20, 20)), 0.0, 1e-9);
   // Far (top) end to the right: leans right, positive; slope 1 pixel per row = 45 degrees.
-  EXPECT_NEAR(*centreline_heading_deg(band(20 + 14.5, 20 - 14.5)), 45.0, 0.5);
-  EXPECT_NEAR(*centreline_heading_deg(band(20 - 14.5, 20 + 14.5)), -45.0, 0.5);
+  EXPECT_NEAR(*trail_heading_deg(band(20 + 14.5, 20 - 14.5)), 45.0, 0.5);
+  EXPECT_NEAR(*trail_heading_deg(band(20 - 14.5, 20 + 14.5)), -45.0, 0.5);
   // Scaling mask pixels: twice as wide pixels double the slope.
-  EXPECT_NEAR(*centreline_heading_deg(band(20 + 7.25, 20 - 7.25), 0, 2, 1),
+  EXPECT_NEAR(*trail_heading_deg(band(20 + 7.25, 20 - 7.25), 2, 1),
               std::atan(2 * 14.5 / 29) * 180 / CV_PI, 0.5);
 }
 
-TEST(CentrelineHeading, NoneWithFewerThanFiveRowsOrRowsSpanningFewerThanFive) {
-  EXPECT_FALSE(centreline_heading_deg(cv::Mat::zeros(kH, kW, CV_8U)));
-  EXPECT_FALSE(centreline_heading_deg(band(20, 20, 4)));  // 4 rows
+// The window is the lower two thirds of the rows (rows 10-29 of 30); at least 5 rows with mask
+// pixels there, none short of that.
+TEST(TrailHeading, FittedOverTheLowerTwoThirdsWithAtLeastFiveRows) {
+  EXPECT_EQ(heading_window_first_row(kH), 10);
+  EXPECT_EQ(heading_window_first_row(120), 40);
+  EXPECT_FALSE(trail_heading_deg(cv::Mat::zeros(kH, kW, CV_8U)));
   cv::Mat mask = band(20, 20);
-  EXPECT_TRUE(centreline_heading_deg(mask, kH - 6));   // rows 24..29: 6 rows spanning 5
-  EXPECT_FALSE(centreline_heading_deg(mask, kH - 5));  // rows 25..29: spanning 4
-  // first_row skips the upper rows: a band that bends only above them reads straight.
-  mask(cv::Rect(0, 0, kW, 10)).setTo(0);
+  mask.rowRange(0, kH - 5).setTo(0);
+  EXPECT_TRUE(trail_heading_deg(mask));  // rows 25-29: 5 rows
+  mask.row(kH - 5).setTo(0);
+  EXPECT_FALSE(trail_heading_deg(mask));  // 4 rows
+  // Rows above the window do not count: a band that bends only there reads straight, and one
+  // that lies only there has no heading.
+  mask = band(20, 20);
+  mask.rowRange(0, 10).setTo(0);
   mask(cv::Rect(0, 0, 5, 10)).setTo(255);
-  EXPECT_NEAR(*centreline_heading_deg(mask, 10), 0.0, 1e-9);
-  EXPECT_GT(std::fabs(*centreline_heading_deg(mask, 0)), 5.0);
+  EXPECT_NEAR(*trail_heading_deg(mask), 0.0, 1e-9);
+  mask.rowRange(10, kH).setTo(0);
+  EXPECT_FALSE(trail_heading_deg(mask));
+}
+
+// A band that curves and widens towards the bottom (a trail seen in perspective): the fit is
+// through each row's mean column, whatever the row's width, over the window's rows only.
+TEST(TrailHeading, OfACurvingBandOfVaryingWidthIsItsCentrelinesFitOverTheWindow) {
+  const int rows = 240, cols = 320;
+  auto centre = [&](int y) {
+    const double far = (rows - 1.0 - y) / (rows - 1);
+    return 100 + 150 * far * far;
+  };
+  cv::Mat mask = cv::Mat::zeros(rows, cols, CV_8U);
+  for (int y = 0; y < rows; ++y) {
+    const int half = 3 + 40 * y / rows;  // an odd width, centred on the rounded centre
+    const int x = cvRound(centre(y));
+    mask(cv::Range(y, y + 1), cv::Range(x - half, x + half + 1)) = 255;
+  }
+  // The least-squares slope dx/dy of the rounded centreline over rows 80-239.
+  double n = 0, sy = 0, sx = 0, syy = 0, sxy = 0;
+  for (int y = rows / 3; y < rows; ++y) {
+    const double x = cvRound(centre(y));
+    n += 1, sy += y, sx += x, syy += 1.0 * y * y, sxy += x * y;
+  }
+  const double slope = (n * sxy - sx * sy) / (n * syy - sy * sy);
+  const double expected = std::atan(-slope) * 180 / CV_PI;
+  EXPECT_NEAR(*trail_heading_deg(mask), expected, 1e-9);
+  EXPECT_NEAR(expected, 22.7, 0.1);  // (over every row: 32.1 degrees)
 }
 
 }  // namespace

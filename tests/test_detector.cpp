@@ -418,5 +418,25 @@ TEST(LearningGate, ClearanceKeepsLearningAwayFromTheVehicle) {
   EXPECT_GT(tally.too_close, 5);
 }
 
+// The reported heading of a curving trail is the trail's, fitted over the rows eval's ground truth
+// uses, in input pixels: at 640x480 and at an input of another aspect (sx = 4, sy = 2).
+TEST(Heading, OfACurvingTrailIsItsHeadingOverTheNearRowsInInputPixels) {
+  const testing_maps::CurvingTrail curve = testing_maps::curving_trail();
+  for (const cv::Size input : {cv::Size(640, 480), cv::Size(640, 240)}) {
+    cv::Mat frame, trail;
+    cv::resize(curve.frame, frame, input, 0, 0, cv::INTER_AREA);
+    cv::resize(curve.trail, trail, input, 0, 0, cv::INTER_NEAREST);
+    const std::optional<double> expected = trail_heading_deg(trail);
+    ASSERT_TRUE(expected);
+    Detector detector{Config{}};
+    for (int i = 0; i < 20; ++i) {
+      const FrameResult& r = detector.process(frame);
+      if (i < 10) continue;
+      ASSERT_TRUE(r.heading_deg) << input << ", frame " << i;
+      EXPECT_NEAR(*r.heading_deg, *expected, 2.0) << input << ", frame " << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace trailswarm

@@ -15,6 +15,7 @@
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
+#include "tests/test_maps.hpp"
 #include "tools/eval/dataset.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/eval/report.hpp"
@@ -254,6 +255,17 @@ TEST(Baselines, ColourSegFindsTheTrailAndConstantStaysPut) {
   EXPECT_EQ(constant.heading, 0.0f);
   EXPECT_NEAR(constant.area, CV_PI * 0.04 * 640 * 0.05 * 480, 0.08 * constant.area);
   EXPECT_FLOAT_EQ(constant.precision, constant.inside_fraction);  // its region is its blob
+}
+
+// colour-seg's region is the curving trail: its heading, fitted over the same rows as the
+// trail's, matches it.
+TEST(Baselines, ColourSegHeadingOfACurvingTrailIsTheTrailsHeading) {
+  const testing_maps::CurvingTrail curve = testing_maps::curving_trail();
+  const FrameOutcome seg = run_variant({{curve.frame}, {curve.trail}, {}, {}, {}},
+                                       {"colour-seg", Method::kColourSeg, Config{}}, 0)
+                               .front();
+  ASSERT_GT(seg.iou, 0.95f);
+  EXPECT_LT(seg.heading_error, 1.0f) << seg.heading << " vs " << seg.trail_heading;
 }
 
 // Two sequences, two variants, two runs, hand-made outcomes.

@@ -61,4 +61,22 @@ inline int count_different_bits(const cv::Mat& a, const cv::Mat& b) {
   return different;
 }
 
+// A trail that curves to the right as it recedes, widening towards the camera, in one colour on
+// grass of another (a little texture, so that the grass is not flat): a 640x480 BGR frame and
+// its trail mask (255 on the trail).
+struct CurvingTrail {
+  cv::Mat frame, trail;
+};
+inline CurvingTrail curving_trail() {
+  CurvingTrail c{cv::Mat(480, 640, CV_8UC3), cv::Mat::zeros(480, 640, CV_8U)};
+  cv::RNG rng(11);
+  rng.fill(c.frame, cv::RNG::UNIFORM, cv::Scalar(30, 125, 50), cv::Scalar(50, 155, 70));
+  for (int y = 0; y < 480; ++y) {
+    const double far = (479.0 - y) / 479, centre = 320 + 300 * far * far, half = 100 - 80 * far;
+    c.trail(cv::Range(y, y + 1), cv::Range(cvRound(centre - half), cvRound(centre + half))) = 255;
+  }
+  c.frame.setTo(cv::Scalar(120, 150, 190), c.trail);
+  return c;
+}
+
 }  // namespace trailswarm::testing_maps

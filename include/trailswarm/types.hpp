@@ -38,9 +38,9 @@ struct FrameResult {
   int region_area_map_px = 0;
   double region_area_input_px = 0;
   // The trail's direction from a least-squares centreline x = a + b y through the region's
-  // per-row mean column, in input-frame pixels: 0 = straight up the image, positive when the
-  // trail leans right as it goes up (like orientation_deg). None without a region spanning at
-  // least 5 rows.
+  // per-row mean column over the lower two thirds of the rows (the near part a robot steers by),
+  // in input-frame pixels: 0 = straight up the image, positive when the trail leans right as it
+  // goes up (like orientation_deg). None without 5 region rows there.
   std::optional<double> heading_deg;
   // How sure the detector is that the blob lies on a trail, in [0, 1]: the frame's trail evidence
   // (how much more trail-coloured the pheromone's pixels are than the frame's pixels off the ego

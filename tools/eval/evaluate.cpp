@@ -122,7 +122,7 @@ class ColourSegmentation {
       const cv::Moments m = cv::moments(f.region, true);
       f.centroid = {m.m10 / m.m00, m.m01 / m.m00};
     }
-    f.heading = centreline_heading_deg(f.region);
+    f.heading = trail_heading_deg(f.region);
     return f;
   }
 
@@ -182,7 +182,7 @@ FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
   o.success = s.success;
   o.inside_fraction = static_cast<float>(s.inside_fraction);
   const double trail_area = cv::countNonZero(trail);
-  if (const auto t = centreline_heading_deg(trail, trail.rows / 3)) o.trail_heading = *t;
+  if (const auto t = trail_heading_deg(trail)) o.trail_heading = *t;
   if (frame.heading) o.heading = static_cast<float>(*frame.heading);
   if (!std::isnan(o.trail_heading))
     o.heading_error = frame.heading ? std::min(90.0f, std::fabs(o.heading - o.trail_heading)) : 90;
