@@ -212,7 +212,7 @@ TEST(Score, RegionIouPrecisionCoverageAndHeadingError) {
   EXPECT_FALSE(o.success);
   EXPECT_EQ(o.coverage, 0.0f);
   EXPECT_EQ(o.iou, 0.0f);
-  EXPECT_EQ(o.precision, -1.0f);
+  EXPECT_EQ(o.precision, 0.0f);
 }
 
 TEST(Score, EvidenceIsEachMapsMassOnTheTrail) {
@@ -266,6 +266,45 @@ TEST(Baselines, ColourSegHeadingOfACurvingTrailIsTheTrailsHeading) {
                                .front();
   ASSERT_GT(seg.iou, 0.95f);
   EXPECT_LT(seg.heading_error, 1.0f) << seg.heading << " vs " << seg.trail_heading;
+}
+
+// Coverage counts the blob's pixels on the trail only: a blob wholly off the trail covers none of
+// it, one half on it covers that half's share.
+TEST(Score, CoverageIsTheShareOfTheTrailUnderTheBlob) {
+  cv::Mat trail = cv::Mat::zeros(90, 100, CV_8U);
+  trail(cv::Rect(40, 0, 20, 90)).setTo(255);  // 1800 px
+  MethodFrame frame;
+  frame.found = true;
+  frame.blob = cv::Mat::zeros(trail.size(), CV_8U);
+  frame.blob(cv::Rect(0, 60, 30, 20)).setTo(255);  // 600 px, all off the trail
+  frame.blob_area = 600;
+  frame.centroid = {15, 70};
+  frame.region = frame.blob;
+  EXPECT_EQ(score(frame, trail).coverage, 0.0f);
+  frame.blob(cv::Rect(45, 0, 10, 30)).setTo(255);  // and 300 px on it
+  frame.blob_area = 900;
+  EXPECT_NEAR(score(frame, trail).coverage, 300.0 / 1800, 1e-6);
+}
+
+// Region precision counts a frame without a region as 0, as the region IoU does: a method that
+// gives a region on one frame of two cannot score the precision of that one alone.
+TEST(Report, PrecisionCountsFramesWithoutARegionAsIouDoes) {
+  cv::Mat trail = cv::Mat::zeros(90, 100, CV_8U);
+  trail(cv::Rect(40, 0, 20, 90)).setTo(255);
+  MethodFrame with_region, without;
+  with_region.found = without.found = true;
+  with_region.blob = with_region.region = trail.clone();
+  with_region.blob_area = 1800;
+  without.blob = trail.clone();
+  without.blob_area = 1800;
+  without.region = cv::Mat::zeros(trail.size(), CV_8U);
+  Results r;
+  r.sequences = {"s"};
+  r.variants = {"m"};
+  r.units = {{score(with_region, trail), score(without, trail)}};
+  const VariantSummary summary = summarise(r).front();
+  EXPECT_DOUBLE_EQ(summary.iou.mean, 0.5);
+  EXPECT_DOUBLE_EQ(summary.precision, 0.5);
 }
 
 // Two sequences, two variants, two runs, hand-made outcomes.

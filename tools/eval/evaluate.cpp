@@ -193,10 +193,13 @@ FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
   o.cx = static_cast<float>(frame.centroid.x);
   o.cy = static_cast<float>(frame.centroid.y);
   o.centroid_error = centroid_error(frame.centroid, trail);
-  o.coverage = trail_area > 0 ? static_cast<float>(frame.blob_area / trail_area) : 0;
+  cv::Mat on_trail;
+  if (trail_area > 0) {
+    cv::bitwise_and(frame.blob, trail, on_trail);
+    o.coverage = static_cast<float>(cv::countNonZero(on_trail) / trail_area);
+  }
   const double region_area = cv::countNonZero(frame.region);
   if (region_area > 0) {
-    cv::Mat on_trail;
     cv::bitwise_and(frame.region, trail, on_trail);
     const double intersection = cv::countNonZero(on_trail);
     o.precision = static_cast<float>(intersection / region_area);

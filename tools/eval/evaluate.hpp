@@ -68,8 +68,8 @@ struct FrameOutcome {
   // (0 when the centroid is on the trail; -1 without a blob or without trail).
   float centroid_error = -1;
   float iou = 0;              // region with the trail (0 without a region)
-  float precision = -1;       // share of the region on the trail (-1 without a region)
-  float coverage = 0;         // blob area / trail area (0 without a blob or trail)
+  float precision = 0;        // share of the region on the trail (0 without a region)
+  float coverage = 0;         // share of the trail under the blob (0 without a blob or trail)
   float heading = NAN;        // the method's heading, degrees (NaN without one)
   float trail_heading = NAN;  // the trail's centreline heading (NaN: fewer than 5 rows)
   // |heading - trail_heading| clamped to 90, and 90 without a heading; NaN without a trail one.

@@ -81,7 +81,7 @@ std::vector<VariantSummary> summarise(const Results& results) {
     std::vector<double> run_rates, run_ious, coverages, heading_errors, recoveries;
     std::vector<std::pair<float, bool>> confident;  // (confidence, success) of counted frames
     long long with_blob = 0, counted_all = 0, alarms = 0, settled = 0, with_error = 0;
-    long long with_region = 0, with_evidence = 0;
+    long long with_evidence = 0;
     double inside = 0, error = 0, precision = 0, trail_share = 0;
     std::array<double, kEvidenceMaps.size()> evidence{};
     std::array<long long, kEvidenceMaps.size()> evidence_frames{};
@@ -113,10 +113,7 @@ std::vector<VariantSummary> summarise(const Results& results) {
           if (!std::isnan(o.confidence)) confident.emplace_back(o.confidence, o.success);
           coverages.push_back(100.0 * o.coverage);
           if (!std::isnan(o.heading_error)) heading_errors.push_back(o.heading_error);
-          if (o.precision >= 0) {
-            ++with_region;
-            precision += o.precision;
-          }
+          precision += o.precision;
           if (!std::isnan(o.trail_share)) {
             ++with_evidence;
             trail_share += o.trail_share;
@@ -143,7 +140,7 @@ std::vector<VariantSummary> summarise(const Results& results) {
     }
     summary.success = statistics(run_rates);
     summary.iou = statistics(run_ious);
-    summary.precision = with_region ? precision / with_region : 0.0;
+    summary.precision = counted_all ? precision / counted_all : 0.0;
     summary.coverage_median = median(coverages);
     summary.heading_median = median(heading_errors);
     summary.heading_within10 =

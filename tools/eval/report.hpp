@@ -39,8 +39,8 @@ struct VariantSummary {
   std::string label;
   Stat success;
   Stat iou;                     // region IoU with the trail: mean per run, then over runs
-  double precision = 0;         // mean share of the region on the trail (frames with one)
-  double coverage_median = 0;   // blob area / trail area, percent (0 without a blob)
+  double precision = 0;         // mean share of the region on the trail (0 without a region)
+  double coverage_median = 0;   // share of the trail under the blob, percent (0 without a blob)
   double heading_median = 0;    // heading error, degrees (frames whose trail has a heading)
   double heading_within10 = 0;  // of those, percent with an error of at most 10 degrees
   int frames = 0;               // counted frames per run
