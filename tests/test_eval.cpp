@@ -181,7 +181,6 @@ TEST(Score, RegionIouPrecisionCoverageAndHeadingError) {
   frame.found = true;
   frame.blob = cv::Mat::zeros(size, CV_8U);
   frame.blob(cv::Rect(45, 60, 10, 18)).setTo(255);  // 180 px, inside
-  frame.blob_area = 180;
   frame.centroid = {50, 69};
   frame.region = cv::Mat::zeros(size, CV_8U);
   frame.region(cv::Rect(50, 0, 20, 90)).setTo(255);  // half on the trail
@@ -277,12 +276,10 @@ TEST(Score, CoverageIsTheShareOfTheTrailUnderTheBlob) {
   frame.found = true;
   frame.blob = cv::Mat::zeros(trail.size(), CV_8U);
   frame.blob(cv::Rect(0, 60, 30, 20)).setTo(255);  // 600 px, all off the trail
-  frame.blob_area = 600;
   frame.centroid = {15, 70};
   frame.region = frame.blob;
   EXPECT_EQ(score(frame, trail).coverage, 0.0f);
   frame.blob(cv::Rect(45, 0, 10, 30)).setTo(255);  // and 300 px on it
-  frame.blob_area = 900;
   EXPECT_NEAR(score(frame, trail).coverage, 300.0 / 1800, 1e-6);
 }
 
@@ -294,9 +291,7 @@ TEST(Report, PrecisionCountsFramesWithoutARegionAsIouDoes) {
   MethodFrame with_region, without;
   with_region.found = without.found = true;
   with_region.blob = with_region.region = trail.clone();
-  with_region.blob_area = 1800;
   without.blob = trail.clone();
-  without.blob_area = 1800;
   without.region = cv::Mat::zeros(trail.size(), CV_8U);
   Results r;
   r.sequences = {"s"};
@@ -586,6 +581,55 @@ TEST(Evaluate, ScoringIgnoresTheEgoVehicle) {
   EXPECT_FALSE(masked[0].found);
 }
 
+// The baselines are given the vehicle, as the detector is: constant's ellipse loses its vehicle
+// pixels (what is left is its blob, its centroid that part's); colour-seg learns its patch's
+// colours off the vehicle and grows its region off it, so a grey hood does not carry it onto grey
+// rock.
+TEST(Evaluate, TheBaselinesAreGivenTheVehicle) {
+  const cv::Size size(640, 480);
+  cv::Mat frame(size, CV_8UC3, cv::Scalar(40, 140, 60)), trail = cv::Mat::zeros(size, CV_8U);
+  trail(cv::Rect(230, 100, 180, 300)).setTo(255);
+  frame.setTo(cv::Scalar(120, 150, 190), trail);
+  cv::Mat vehicle = cv::Mat::zeros(size, CV_8U);
+  vehicle.rowRange(390, 480).setTo(255);
+  frame.setTo(cv::Scalar(128, 128, 128), vehicle);
+  frame(cv::Rect(0, 250, 150, 140)).setTo(cv::Scalar(128, 128, 128));  // rock beside the hood
+  const FrameOutcome seg = run_variant({{frame}, {trail}, {}, vehicle, ""},
+                                       {"colour-seg", Method::kColourSeg, Config{}}, 0)
+                               .front();
+  EXPECT_TRUE(seg.found);
+  EXPECT_GT(seg.precision, 0.99f);
+  EXPECT_GT(seg.iou, 0.95f);
+  // The constant ellipse (rows 336-384) with the vehicle from row 360: its upper half is left.
+  vehicle.rowRange(360, 390).setTo(255);
+  const FrameOutcome constant =
+      run_variant({{frame}, {trail}, {}, vehicle, ""}, {"constant", Method::kConstant, Config{}}, 0)
+          .front();
+  EXPECT_TRUE(constant.found);
+  EXPECT_NEAR(constant.cy, 360 - 4 * 24 / (3 * CV_PI), 1.0);
+  EXPECT_NEAR(constant.area, CV_PI * 0.04 * 640 * 0.05 * 480 / 2, 0.08 * constant.area);
+}
+
+// A vehicle mask without pixels changes no score: the blob's area has one definition on both
+// scoring paths (its pixels at frame size), here for the detector at a non-integer scale.
+TEST(Evaluate, AnEmptyVehicleMaskChangesNoScore) {
+  const SyntheticStill still = synthetic_still();  // 1024x544: 6.4 x 4.53 frame pixels per map px
+  Sequence sequence{std::vector<cv::Mat>(6, still.image), std::vector<cv::Mat>(6, still.trail)};
+  const Variant adaptive{"adaptive", Method::kAdaptive, Config{}};
+  const auto plain = run_variant(sequence, adaptive, 0);
+  sequence.ego_mask = cv::Mat::zeros(kSource, CV_8U);
+  const auto masked = run_variant(sequence, adaptive, 0);
+  ASSERT_EQ(plain.size(), masked.size());
+  for (std::size_t t = 0; t < plain.size(); ++t) {
+    ASSERT_TRUE(plain[t].found) << t;
+    EXPECT_EQ(plain[t].found, masked[t].found) << t;
+    EXPECT_EQ(plain[t].area, masked[t].area) << t;
+    EXPECT_EQ(plain[t].coverage, masked[t].coverage) << t;
+    EXPECT_EQ(plain[t].iou, masked[t].iou) << t;
+    EXPECT_EQ(plain[t].cx, masked[t].cx) << t;
+  }
+}
+
 using testing_cli::cli;
 using testing_cli::CliResult;
 
@@ -626,6 +670,13 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
       {"eval" + seq + " --sweep field.input_gain=1,-500 --methods adaptive",
        "config key 'field.input_gain'", 1},
       {"eval" + seq + " --export tmp/out", "--export expects seq:<dir>", 2},
+      // the sway camera moves the vehicle: a fixed mask would be in the wrong place
+      {"eval --dataset ycor:" + dir.string() + " --ego-mask hood.png",
+       "--ego-mask serves the static and runs protocols; the sway protocol's virtual camera", 2},
+      {"eval --dataset ycor:" + dir.string() + " --protocol cut --ego-mask hood.png",
+       "the cut protocol's virtual camera", 2},
+      {"eval --dataset ycor:" + dir.string() + " --protocol no-trail --ego-mask auto",
+       "the no-trail protocol's virtual camera", 2},
   };
   for (const Case& c : cases) {
     const CliResult r = cli(c.args);

@@ -202,9 +202,9 @@ Action declare_eval(CLI::App& app) {
                  "failing frames of the worst sequences for the first method, as images")
       ->type_name("DIR");
   app.add_option("--ego-mask", o->ego_mask,
-                 "auto builds a mask per camera mount from the YCOR void labels, static and runs "
-                 "protocols; FILE applies one mask to every sequence; scoring ignores masked "
-                 "pixels")
+                 "the ego vehicle, static and runs protocols only: auto builds a mask per camera "
+                 "mount from the YCOR void labels; FILE applies one mask to every sequence; every "
+                 "method is given it and scoring ignores its pixels")
       ->type_name("auto|FILE");
   app.add_flag("--quiet", o->quiet, "no progress lines");
   app.add_option("--export", o->export_to,

@@ -167,14 +167,15 @@ void append_sway(const Still& still, const SwayOptions& sway, std::uint64_t key,
 }
 
 std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& options) {
+  if (!options.ego_mask.empty() && options.protocol != Protocol::kStatic &&
+      options.protocol != Protocol::kRuns)
+    throw std::invalid_argument(
+        std::string("--ego-mask serves the static and runs protocols; the ") +
+        protocol_name(options.protocol) +
+        " protocol's virtual camera moves the vehicle in the frame");
   const std::map<int, fs::path> stills = ycor_stills(dir);
   EgoMasks masks;
   if (options.ego_mask == "auto") {
-    if (options.protocol != Protocol::kStatic && options.protocol != Protocol::kRuns)
-      throw std::invalid_argument(std::string("--ego-mask auto serves the static and runs "
-                                              "protocols; the ") +
-                                  protocol_name(options.protocol) +
-                                  " protocol's virtual camera moves the vehicle in the frame");
     masks = build_ycor_ego_masks(dir, !options.ego_mask_dir.empty()
                                           ? options.ego_mask_dir
                                           : fs::temp_directory_path() / ("trailswarm-ego-masks-" +

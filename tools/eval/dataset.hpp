@@ -58,10 +58,10 @@ const char* protocol_name(Protocol protocol);
 struct ProtocolOptions {
   Protocol protocol = Protocol::kSway;
   SwayOptions sway;  // sway: its frames, size and seed; static: frames (the still's own size)
-  // The ego vehicle: "" none; a file: that mask for every sequence; "auto" (ycor:, protocols
-  // static and runs): a mask per camera mount, from the void labels of the tuning split's stills
-  // (build_ycor_ego_masks), written to ego_mask_dir (empty: a folder in the temporary
-  // directory named after the process).
+  // The ego vehicle (protocols static and runs only: the others' virtual camera moves it): ""
+  // none; a file: that mask for every sequence; "auto" (ycor:): a mask per camera mount, from
+  // the void labels of the tuning split's stills (build_ycor_ego_masks), written to ego_mask_dir
+  // (empty: a folder in the temporary directory named after the process).
   std::string ego_mask;
   std::filesystem::path ego_mask_dir;
 };

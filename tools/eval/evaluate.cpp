@@ -72,24 +72,32 @@ void score_evidence(const DebugMaps& maps, const cv::Mat& trail, FrameOutcome& o
   }
 }
 
-MethodFrame constant_frame(cv::Size size) {
+// The centroid of a non-empty mask's pixels.
+cv::Point2d centroid_of(const cv::Mat& mask) {
+  const cv::Moments m = cv::moments(mask, true);
+  return {m.m10 / m.m00, m.m01 / m.m00};
+}
+
+// vehicle: CV_8U at frame size, 255 on the ego vehicle, or empty.
+MethodFrame constant_frame(cv::Size size, const cv::Mat& vehicle) {
   MethodFrame f;
-  f.found = true;
   f.blob = cv::Mat::zeros(size, CV_8UC1);
   cv::ellipse(f.blob, cv::Point(size.width / 2, size.height * 3 / 4),
               cv::Size(cvRound(0.04 * size.width), cvRound(0.05 * size.height)), 0, 0, 360, 255,
               cv::FILLED);
+  if (!vehicle.empty()) f.blob.setTo(0, vehicle);
   f.region = f.blob;
-  f.blob_area = cv::countNonZero(f.blob);
-  f.centroid = {0.5 * size.width, 0.75 * size.height};
+  f.found = cv::countNonZero(f.blob) > 0;
+  if (f.found) f.centroid = centroid_of(f.blob);
   f.heading = 0.0;
   return f;
 }
 
-// The classic alternative (see evaluate.hpp), written plainly with OpenCV.
+// The classic alternative (see evaluate.hpp), written plainly with OpenCV. The vehicle (CV_8U at
+// frame size, 255 on it, or empty) takes no part in the patch's histogram nor in the region.
 class ColourSegmentation {
  public:
-  MethodFrame segment(const cv::Mat& bgr) {
+  MethodFrame segment(const cv::Mat& bgr, const cv::Mat& vehicle) {
     cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
     const cv::Rect patch(cvRound(0.4 * bgr.cols), cvRound(0.75 * bgr.rows), cvRound(0.2 * bgr.cols),
                          cvRound(0.15 * bgr.rows));
@@ -97,13 +105,15 @@ class ColourSegmentation {
     const float hue[] = {0, 180}, saturation[] = {0, 256};
     const float* ranges[] = {hue, saturation};
     const cv::Mat patch_hsv = hsv_(patch);
-    cv::calcHist(&patch_hsv, 1, channels, cv::Mat(), histogram_, 2, bins, ranges);
+    const cv::Mat patch_free = vehicle.empty() ? cv::Mat() : cv::Mat(~vehicle(patch));
+    cv::calcHist(&patch_hsv, 1, channels, patch_free, histogram_, 2, bins, ranges);
     cv::normalize(histogram_, histogram_, 0, 255, cv::NORM_MINMAX);
     cv::calcBackProject(&hsv_, 1, channels, histogram_, likelihood_, ranges);
     cv::threshold(likelihood_, mask_, kThreshold, 255, cv::THRESH_BINARY);
     const cv::Mat round = cv::getStructuringElement(cv::MORPH_ELLIPSE, {7, 7});
     cv::morphologyEx(mask_, mask_, cv::MORPH_OPEN, round);
     cv::morphologyEx(mask_, mask_, cv::MORPH_CLOSE, round);
+    if (!vehicle.empty()) mask_.setTo(0, vehicle);
     const int count = cv::connectedComponents(mask_, labels_, 8, CV_32S);
     std::vector<bool> touches(count, false);
     for (int y = patch.y; y < patch.y + patch.height; ++y)
@@ -116,12 +126,8 @@ class ColourSegmentation {
         if (label > 0 && touches[label]) f.region.at<std::uint8_t>(y, x) = 255;
       }
     f.blob = f.region;
-    f.blob_area = cv::countNonZero(f.region);
-    f.found = f.blob_area > 0;
-    if (f.found) {
-      const cv::Moments m = cv::moments(f.region, true);
-      f.centroid = {m.m10 / m.m00, m.m01 / m.m00};
-    }
+    f.found = cv::countNonZero(f.region) > 0;
+    if (f.found) f.centroid = centroid_of(f.region);
     f.heading = trail_heading_deg(f.region);
     return f;
   }
@@ -176,9 +182,10 @@ struct OpencvSaliency {
 
 FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
   const FrameScore s = score_frame(frame.blob, frame.found, trail);
+  const int blob_area = frame.found ? cv::countNonZero(frame.blob) : 0;
   FrameOutcome o;
   o.counted = s.counted;
-  o.found = frame.found;
+  o.found = blob_area > 0;
   o.success = s.success;
   o.inside_fraction = static_cast<float>(s.inside_fraction);
   const double trail_area = cv::countNonZero(trail);
@@ -188,8 +195,8 @@ FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
     o.heading_error = frame.heading ? std::min(90.0f, std::fabs(o.heading - o.trail_heading)) : 90;
   o.confidence = frame.confidence;
   if (frame.maps) score_evidence(*frame.maps, trail, o);
-  if (!frame.found) return o;
-  o.area = static_cast<float>(frame.blob_area);
+  if (!o.found) return o;
+  o.area = static_cast<float>(blob_area);
   o.cx = static_cast<float>(frame.centroid.x);
   o.cy = static_cast<float>(frame.centroid.y);
   o.centroid_error = centroid_error(frame.centroid, trail);
@@ -271,8 +278,6 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
       MethodFrame seen = frame;
       if (!frame.blob.empty()) seen.blob = frame.blob & ~vehicle;
       if (!frame.region.empty()) seen.region = frame.region & ~vehicle;
-      seen.blob_area = seen.blob.empty() ? 0 : cv::countNonZero(seen.blob);
-      seen.found = frame.found && seen.blob_area > 0;
       trail_seen = sequence.trails[t] & ~vehicle;
       outcomes.push_back(score(seen, trail_seen));
     }
@@ -282,13 +287,13 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
   };
   if (variant.method == Method::kConstant) {
     for (std::size_t t = 0; t < sequence.frames.size(); ++t)
-      record(t, constant_frame(sequence.frames[t].size()));
+      record(t, constant_frame(sequence.frames[t].size(), vehicle));
     return outcomes;
   }
   if (variant.method == Method::kColourSeg) {
     ColourSegmentation segmentation;
     for (std::size_t t = 0; t < sequence.frames.size(); ++t)
-      record(t, segmentation.segment(sequence.frames[t]));
+      record(t, segmentation.segment(sequence.frames[t], vehicle));
     return outcomes;
   }
   Config config = method_config(variant, run);
@@ -308,7 +313,6 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
     frame.found = r.found;
     frame.blob = r.mask_input;
     frame.region = r.region_input;
-    frame.blob_area = r.area_input_px;
     frame.centroid = r.centroid_input;
     frame.heading = r.heading_deg;
     frame.confidence = r.confidence;

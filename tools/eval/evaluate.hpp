@@ -15,6 +15,9 @@
 //   colour-seg the classic alternative, per frame and without tracking: the H-S histogram of a
 //              bottom-centre patch back-projected over the frame, thresholded, and the connected
 //              region touching the patch as blob and region
+// With an ego vehicle (Sequence::ego_mask) every method is given it: the detector's methods as
+// frame.ego_mask, constant loses the ellipse's vehicle pixels (its centroid is the rest's),
+// colour-seg leaves them out of its patch histogram and its region.
 // Every unit is deterministic: run r uses the detector seed config.seed + r. Only the swarm
 // (adaptive, base) draws random numbers; the other methods are run once and their result is
 // reported for every run.
@@ -86,8 +89,7 @@ struct FrameOutcome {
 // What a method gives for one frame, at frame size.
 struct MethodFrame {
   bool found = false;
-  cv::Mat blob, region;  // CV_8U, 255 inside
-  double blob_area = 0;  // frame pixels
+  cv::Mat blob, region;  // CV_8U, 255 inside; the score counts their pixels
   cv::Point2d centroid{-1, -1};
   std::optional<double> heading;
   float confidence = NAN;
