@@ -234,8 +234,9 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("mask", &Result::mask, "uint8 (H, W) at input size, 255 inside the blob")
       .def_readonly("mask_map", &Result::mask_map, "uint8 at map size")
       .def_readonly("region", &Result::region,
-                    "uint8 (H, W) at input size, 255 inside the trail region (F above "
-                    "output.region_threshold, connected to the blob)")
+                    "uint8 (H, W) at input size, 255 inside the trail region: the blob grown "
+                    "through the pixels whose learned trail colour B (output.region: field, or "
+                    "the base model: F) exceeds output.region_threshold")
       .def_readonly("region_map", &Result::region_map, "uint8 at map size")
       .def_readonly("region_area", &Result::region_area, "region area, input-frame pixels")
       .def_readonly("heading_deg", &Result::heading_deg,

@@ -32,8 +32,10 @@ struct FrameResult {
   double orientation_deg = 0;
   int area_map_px = 0;       // blob pixels at map size
   double area_input_px = 0;  // blob area scaled to input-frame pixels
-  // The trail region: F above output.region_threshold, connected to the blob (empty masks
-  // without a blob). CV_8U, 255 inside.
+  // The trail region: the blob grown through the pixels whose learned trail colour B exceeds
+  // output.region_threshold (output.region: appearance, the default), or whose F does
+  // (output.region: field; the base model, which has no B, always), 8-connected to the blob
+  // (empty masks without a blob). CV_8U, 255 inside.
   cv::Mat region_map, region_input;
   int region_area_map_px = 0;
   double region_area_input_px = 0;
