@@ -1,7 +1,7 @@
 // The stages behind trailswarm::Detector (include/trailswarm/detector.hpp): what crosses frames,
 // the per-frame buffers, and process(), the whole frame's data flow (spec section 1) stage by
 // stage, in detector.cpp. Internal: not installed; the stream, the tools and the tests reach it
-// through Detector::stages().
+// through DetectorAccess::stages().
 #pragma once
 
 #include <array>
@@ -113,6 +113,13 @@ class Detector::Stages {
   cv::Mat warped_field_, saliency_, field_activation_, external_;
   cv::Mat trail_core_, background_, margin_scratch_;  // stage G, ratio variant
   FrameResult result_;
+};
+
+// How trailswarm's own stream, tools and tests reach a detector's stages (Detector's friend; the
+// installed header names no more than that).
+struct DetectorAccess {
+  using Stages = Detector::Stages;
+  static Stages& stages(Detector& detector) { return *detector.stages_; }
 };
 
 }  // namespace trailswarm

@@ -25,7 +25,7 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
                const StreamOptions& options) {
   if (options.max_in_flight < 1)
     throw std::invalid_argument("run_stream: max_in_flight must be at least 1");
-  Detector::Stages& stages = detector.stages();
+  DetectorAccess::Stages& stages = DetectorAccess::stages(detector);
   namespace flow = tbb::flow;
   // The input node may hold one frame beyond the limiter.
   std::vector<std::unique_ptr<Slot>> slots;
@@ -78,7 +78,7 @@ int run_stream(Detector& detector, const NextFrame& next, const ResultCallback& 
   flow::function_node<Slot*, Slot*> prepare_input(
       graph, flow::serial,
       guarded([&](Slot* slot) { stages.prepare_input(slot->frame, slot->prepared); }));
-  using Step = Detector::Stages::PrepareStep;
+  using Step = DetectorAccess::Stages::PrepareStep;
   auto step_node = [&](Step step) {
     return flow::function_node<Slot*, Slot*>(graph, flow::serial, guarded([&, step](Slot* slot) {
                                                stages.prepare_step(step, slot->prepared);

@@ -24,15 +24,16 @@ PerFrame allocations_per_frame(const Config& config) {
   std::vector<cv::Mat> frames;
   for (int i = 0; i < sequence.size(); ++i) frames.push_back(sequence.frame(i).bgr);
   Detector detector(config);
+  DetectorAccess::Stages& stages = DetectorAccess::stages(detector);
   PreparedFrame prepared;
   for (int i = 0; i < 30; ++i) {
-    detector.stages().prepare(frames[i], prepared);
-    detector.stages().finish(prepared);
+    stages.prepare(frames[i], prepared);
+    stages.finish(prepared);
   }
   PerFrame counts;
   for (int i = 30; i < 60; ++i) {
-    counts.prepare += allocations_in([&] { detector.stages().prepare(frames[i], prepared); });
-    counts.finish += allocations_in([&] { detector.stages().finish(prepared); });
+    counts.prepare += allocations_in([&] { stages.prepare(frames[i], prepared); });
+    counts.finish += allocations_in([&] { stages.finish(prepared); });
   }
   return {counts.prepare / 30, counts.finish / 30};
 }

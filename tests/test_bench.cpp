@@ -30,7 +30,7 @@ TEST(Trace, OneSpanPerStagePerFrame) {
   const demo::DemoSequence sequence(demo::DemoOptions{.frames = 3});
   Trace trace;
   Detector detector{Config{}};
-  detector.stages().set_trace(&trace);
+  DetectorAccess::stages(detector).set_trace(&trace);
   for (int i = 0; i < 3; ++i) detector.process(sequence.frame(i).bgr);
   EXPECT_EQ(trace.size(), 27u);  // 3 prepare + 6 finish spans per frame
   const std::string path = testing_scratch::scratch_path("trailswarm_trace.json").string();

@@ -47,7 +47,7 @@ TEST(Detector, BaseModelNeverLearns) {
   config.model = Model::kBase;
   Detector detector(config);
   for (int i = 0; i < 40; ++i) EXPECT_FALSE(detector.process(demo_sequence().frame(i).bgr).learned);
-  EXPECT_TRUE(detector.stages().appearance().empty());
+  EXPECT_TRUE(DetectorAccess::stages(detector).appearance().empty());
   EXPECT_EQ(cv::countNonZero(detector.debug_maps().backprojection), 0);
 }
 
@@ -96,6 +96,20 @@ static_assert(std::is_nothrow_move_constructible_v<Detector>);
 static_assert(std::is_nothrow_move_assignable_v<Detector>);
 // The stages are behind a pointer: the class's layout does not change with them.
 static_assert(sizeof(Detector) == sizeof(void*));
+
+// The installed header keeps the stages internal: a user can neither name them nor reach them.
+template <typename D>
+concept ReachesItsStages = requires(D& d) {
+  d.stages();
+};
+template <typename D>
+concept NamesItsStages = requires {
+  typename D::Stages;
+};
+TEST(Detector, ThePublicClassKeepsItsStagesInternal) {
+  EXPECT_FALSE(ReachesItsStages<Detector>);
+  EXPECT_FALSE(NamesItsStages<Detector>);
+}
 
 // A moved detector carries the whole sequence with it: its results continue exactly as those of
 // a detector that was never moved.

@@ -85,7 +85,7 @@ int bench(const BenchArguments& o) {
 
   Detector detector(config);
   Trace trace(static_cast<std::size_t>(frames) * 12 + 16);
-  if (!o.trace.empty()) detector.stages().set_trace(&trace);
+  if (!o.trace.empty()) DetectorAccess::stages(detector).set_trace(&trace);
   std::vector<double> latency;
   std::vector<std::vector<double>> stages(7);
   latency.reserve(frames);

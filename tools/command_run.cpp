@@ -144,7 +144,7 @@ Action declare_run(CLI::App& app) {
     auto source = FrameSource::open(o->input);
     Detector detector(config);
     Trace trace;
-    if (!o->trace.empty()) detector.stages().set_trace(&trace);
+    if (!o->trace.empty()) DetectorAccess::stages(detector).set_trace(&trace);
     const RunSummary summary = run_session(detector, *source, options);
     if (!o->trace.empty()) trace.write_json(o->trace);
     std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("

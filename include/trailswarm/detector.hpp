@@ -52,13 +52,9 @@ class Detector {
   // The maps of the last processed frame (views into the detector's buffers, valid as the result).
   DebugMaps debug_maps() const;
 
-  // The stages themselves, for trailswarm's own stream, tools and tests (defined in its
-  // internal pipeline/detector.hpp, which is not installed).
-  class Stages;
-  Stages& stages() { return *stages_; }
-  const Stages& stages() const { return *stages_; }
-
  private:
+  class Stages;  // the pipeline, internal to the library
+  friend struct DetectorAccess;
   std::unique_ptr<Stages> stages_;
 };
 
