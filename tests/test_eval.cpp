@@ -804,6 +804,34 @@ TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
   fs::remove_all(options.ego_mask_dir);
 }
 
+// The presets in examples/configs do what their comments promise, on a few YCOR stills (30-frame
+// views): long-walk a larger blob and fewer false alarms than the defaults, trail-evidence far
+// fewer false alarms on views without a trail (the defaults ignite a blob on every one).
+TEST(EvalRealData, PresetsKeepTheirPromises) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  const fs::path presets = fs::path(TRAILSWARM_SOURCE_DIR) / "examples/configs";
+  const std::vector<Variant> variants = {
+      {"defaults", Method::kAdaptive, Config{}},
+      {"long-walk", Method::kAdaptive, Config::load((presets / "long-walk.yaml").string())},
+      {"trail-evidence", Method::kAdaptive,
+       Config::load((presets / "trail-evidence.yaml").string())}};
+  ProtocolOptions options;
+  options.sway.frames = 30;
+  const auto trail = summarise(
+      evaluate(select(open_dataset(ycor, options), "report,stride:100"), variants, 1, false));
+  options.protocol = Protocol::kNoTrail;
+  const auto no_trail =
+      summarise(evaluate(select(open_dataset(ycor, options), "stride:4"), variants, 1, false));
+  std::cout << summary_table(trail) << summary_table(no_trail);
+  ASSERT_GT(trail[0].frames, 150);
+  ASSERT_GT(no_trail[0].uncounted, 150);
+  EXPECT_GT(trail[1].coverage_median, 2 * trail[0].coverage_median);
+  EXPECT_LT(no_trail[1].false_alarm_percent, no_trail[0].false_alarm_percent - 20);
+  EXPECT_GT(no_trail[0].false_alarm_percent, 90);
+  EXPECT_LT(no_trail[2].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
+}
+
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.
 TEST(EvalRealData, AdaptiveBeatsPriorAndMatchesBaseOnTenSwayedStills) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
