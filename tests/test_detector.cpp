@@ -175,11 +175,12 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   EXPECT_GT(r->region_area_map_px, r->area_map_px);
   cv::Mat supported = maps.backprojection > Config{}.output.region_threshold;
   EXPECT_EQ(cv::countNonZero(r->region_map & ~(supported | r->mask_map)), 0);
+  // The heading is the region's (4 input pixels per map pixel), the confidence the evidence of
+  // the frame's S and B.
   ASSERT_TRUE(r->heading_deg);
-  EXPECT_GT(*r->heading_deg, -90.0);
-  EXPECT_LT(*r->heading_deg, 90.0);
-  EXPECT_GT(r->confidence, 0.0f);
-  EXPECT_LE(r->confidence, 1.0f);
+  EXPECT_EQ(*r->heading_deg, *trail_heading_deg(r->region_map, 4, 4));
+  EXPECT_EQ(r->confidence, trail_evidence(maps.saliency, maps.backprojection, 160 * 120));
+  EXPECT_GT(r->confidence, 0.5f);
 }
 
 // The confidence claims nothing before the colour model has learned, nor for the base model.
