@@ -231,7 +231,9 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
   // E: the dynamic neural field integrates S (less of it outside the trail).
   {
     const StageScope stage("E field", r.times.field, trace_, frame_index_);
-    evidence_ = trail_evidence();
+    evidence_ = config_.adaptive() && !appearance_.empty()
+                    ? trail_evidence(saliency_, backprojection_, ego_.free_pixels())
+                    : 1.0f;
     const bool weigh = config_.trail.enabled && config_.trail.field_outside < 1;
     if (weigh) trail_.weigh_outside(saliency_, config_.trail.field_outside, field_input_);
     field_.update(weigh ? field_input_ : saliency_, field_input_weight());
@@ -248,14 +250,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     double max_field = 0;
     cv::minMaxLoc(field_activation_, nullptr, &max_field);
     r.max_activation = static_cast<float>(max_field);
-    const float threshold = config_.output.threshold_mode == BlobThreshold::kAbsolute
-                                ? config_.output.threshold
-                                : config_.output.threshold * r.max_activation;
-    blob = blobs_.extract(field_activation_, threshold, r.mask_map);
-  }
-
-  {
-    const StageScope stage("F blob", r.times.output, trace_, frame_index_);
+    blob = blobs_.extract(field_activation_, blob_threshold(r.max_activation), r.mask_map);
     if (!present) {  // no trail in view: no blob either
       blob = Blob{};
       r.mask_map.setTo(0);
@@ -280,7 +275,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
       r.confidence = blob.found && !appearance_.empty() ? evidence_ : 0.0f;
     }
     r.region_area_input_px = r.region_area_map_px * sx * sy;
-    r.heading_deg = centreline_heading_deg(r.region_map, map_size_.height / 3, sx, sy);
+    r.heading_deg = trail_heading_deg(r.region_map, sx, sy);
     scale_mask_nearest(r.region_map, r.region_input, input);
   }
 
@@ -368,10 +363,12 @@ bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) con
     return false;
   if (a.gate_overlap <= 0 && a.gate_clearance <= 0) return true;  // nothing left to measure
   // Share of the blob inside the previous frame's blob warped to this one (F~ above the blob
-  // threshold), and the blob's distance to the vehicle.
+  // threshold, relative: to F~'s peak, the previous F's), and the blob's distance to the vehicle.
   int inside = 0, previous = 0;
   float clearance = INFINITY;
-  const float threshold = config_.output.threshold;
+  double warped_peak = 0;
+  cv::minMaxLoc(warped_field_, nullptr, &warped_peak);
+  const float threshold = blob_threshold(static_cast<float>(warped_peak));
   for (int y = 0; y < map_size_.height; ++y) {
     const std::uint8_t* in_blob = r.mask_map.ptr<std::uint8_t>(y);
     const float* warped = warped_field_.ptr<float>(y);
@@ -387,6 +384,11 @@ bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) con
   return overlaps && clearance >= a.gate_clearance;
 }
 
+float Detector::Stages::blob_threshold(float peak) const {
+  const OutputConfig& o = config_.output;
+  return o.threshold_mode == BlobThreshold::kAbsolute ? o.threshold : o.threshold * peak;
+}
+
 float Detector::Stages::field_input_weight() const {
   // A featureless frame (both conspicuity maps zero) carries no evidence at all.
   double intensity_peak = 0, colour_peak = 0;
@@ -394,22 +396,7 @@ float Detector::Stages::field_input_weight() const {
   cv::minMaxLoc(last_conspicuity_[1], nullptr, &colour_peak);
   if (intensity_peak <= 0 && colour_peak <= 0) return 0;
   if (config_.field.evidence == FieldEvidence::kNone) return 1;
-  const float floor = config_.field.evidence_floor, full = config_.field.evidence_full;
-  return std::clamp((evidence_ - floor) / std::max(full - floor, 1e-6f), 0.0f, 1.0f);
-}
-
-float Detector::Stages::trail_evidence() const {
-  if (!config_.adaptive() || appearance_.empty()) return 1;
-  // The S-weighted mean of B against B's frame mean, as a share of what is left above it: 1 when
-  // the pheromone lies on the most trail-coloured pixels only, 0 when it is no more trail-coloured
-  // than the frame (a view without the trail it learned, or one colour everywhere).
-  const double marked = cv::sum(saliency_)[0];
-  if (marked <= 0) return 0;
-  const double on_marked = saliency_.dot(backprojection_) / marked;
-  const double overall = cv::mean(backprojection_)[0];
-  return overall < 1
-             ? static_cast<float>(std::clamp((on_marked - overall) / (1 - overall), 0.0, 1.0))
-             : 0.0f;
+  return evidence_weight(evidence_, config_.field.evidence_floor, config_.field.evidence_full);
 }
 
 DebugMaps Detector::Stages::debug_maps() const {

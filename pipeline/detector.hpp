@@ -1,7 +1,7 @@
 // The stages behind trailswarm::Detector (include/trailswarm/detector.hpp): what crosses frames,
 // the per-frame buffers, and process(), the whole frame's data flow (spec section 1) stage by
 // stage, in detector.cpp. Internal: not installed; the stream, the tools and the tests reach it
-// through Detector::stages().
+// through DetectorAccess::stages().
 #pragma once
 
 #include <array>
@@ -80,11 +80,11 @@ class Detector::Stages {
   const TrailEstimate& trail() const { return trail_.estimate(); }
 
  private:
-  // How much this frame's pheromone lies on trail colours, in [0, 1]: 1 without a model.
-  float trail_evidence() const;
   // The weight of the field's normalised input: 0 on a featureless frame, else 1 or (with
   // field.evidence) the evidence mapped from [evidence_floor, evidence_full] to [0, 1].
   float field_input_weight() const;
+  // The blob's threshold on a field whose peak is peak (output.threshold_mode).
+  float blob_threshold(float peak) const;
   // The input frame at processing size (area when shrinking, bilinear when growing, per axis).
   void to_processing_size(const cv::Mat& bgr, cv::Mat& processing);
 
@@ -106,7 +106,7 @@ class Detector::Stages {
   TrailCues trail_cues_;
   TrailModel trail_;
   int frame_index_ = 0;  // frames finished since reset
-  float evidence_ = 0;
+  float evidence_ = 0;   // this frame's trail evidence (trail_evidence; 1 without a colour model)
   SwarmPlan::Band creation_band_{0, 0};  // from the last frame's trail (width 0: the bootstrap)
   int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
   Trace* trace_ = nullptr;
@@ -122,6 +122,13 @@ class Detector::Stages {
   cv::Mat warped_field_, saliency_, field_input_, field_activation_, external_;
   cv::Mat trail_core_, background_, margin_scratch_;  // stage G, ratio variant
   FrameResult result_;
+};
+
+// How trailswarm's own stream, tools and tests reach a detector's stages (Detector's friend; the
+// installed header names no more than that).
+struct DetectorAccess {
+  using Stages = Detector::Stages;
+  static Stages& stages(Detector& detector) { return *detector.stages_; }
 };
 
 }  // namespace trailswarm

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
@@ -10,13 +11,27 @@
 namespace trailswarm {
 namespace {
 
-// The vehicle at the given size: any vehicle pixel under a pixel masks it (area scaling, then
-// anything above 0), and the bottom rows.
+// The source pixels [first, end) that overlap pixel i of n covering the same length as count
+// source pixels: those under [i count / n, (i + 1) count / n).
+std::pair<int, int> footprint(int i, int n, int count) {
+  const auto start = static_cast<std::int64_t>(i) * count, stop = start + count;
+  return {static_cast<int>(start / n), static_cast<int>((stop + n - 1) / n)};
+}
+
+// The vehicle at the given size: any vehicle pixel under a pixel masks it (whatever its value,
+// however little of the pixel it covers), and the bottom rows.
 cv::Mat mask_at(const cv::Mat& source, float bottom, cv::Size size) {
   cv::Mat mask = cv::Mat::zeros(size, CV_8U);
   if (!source.empty()) {
-    cv::resize(source, mask, size, 0, 0, cv::INTER_AREA);
-    mask = mask > 0;
+    cv::Mat rows(size.height, source.cols, CV_8U);  // each target row: any vehicle in its rows
+    for (int y = 0; y < size.height; ++y) {
+      const auto [first, end] = footprint(y, size.height, source.rows);
+      cv::reduce(source.rowRange(first, end) != 0, rows.row(y), 0, cv::REDUCE_MAX);
+    }
+    for (int x = 0; x < size.width; ++x) {
+      const auto [first, end] = footprint(x, size.width, source.cols);
+      cv::reduce(rows.colRange(first, end), mask.col(x), 1, cv::REDUCE_MAX);
+    }
   }
   const int rows = static_cast<int>(std::lround(bottom * size.height));
   if (rows > 0) mask.rowRange(size.height - rows, size.height).setTo(255);
@@ -45,7 +60,8 @@ EgoMask::EgoMask(const Config& config, cv::Size processing, cv::Size map) {
   }
   processing_ = mask_at(source, config.frame.ego_bottom, processing);
   map_ = mask_at(source, config.frame.ego_bottom, map);
-  empty_ = cv::countNonZero(map_) == 0 && cv::countNonZero(processing_) == 0;
+  free_pixels_ = map.area() - cv::countNonZero(map_);
+  empty_ = free_pixels_ == map.area() && cv::countNonZero(processing_) == 0;
 
   bottom_.assign(map.width, map.height - 1);
   for (int x = 0; x < map.width; ++x)
@@ -59,6 +75,19 @@ EgoMask::EgoMask(const Config& config, cv::Size processing, cv::Size map) {
     clearance_ = cv::Mat(map, CV_32F, cv::Scalar(static_cast<float>(map.width + map.height)));
   } else {
     cv::distanceTransform(~map_, clearance_, cv::DIST_L2, cv::DIST_MASK_PRECISE);
+  }
+  // Each map row's masked runs.
+  for (int y = 0; y < map.height; ++y) {
+    const std::uint8_t* row = map_.ptr<std::uint8_t>(y);
+    for (int x = 0; x < map.width;) {
+      if (!row[x]) {
+        ++x;
+        continue;
+      }
+      const int first = x;
+      while (x < map.width && row[x]) ++x;
+      clear_runs_.push_back({y, first, x});
+    }
   }
   // Each column's masked runs and the row each is filled from.
   for (int x = 0; x < processing.width; ++x)
@@ -85,7 +114,12 @@ void EgoMask::fill(cv::Mat& processing_frame) const {
 void EgoMask::clear(cv::Mat& map) const {
   if (empty_) return;
   CV_Assert((map.type() == CV_32F || map.type() == CV_8U) && map.size() == map_.size());
-  map.setTo(0, map_);
+  for (const ClearRun& run : clear_runs_)
+    if (map.type() == CV_32F)
+      std::fill(map.ptr<float>(run.y) + run.first, map.ptr<float>(run.y) + run.end, 0.0f);
+    else
+      std::fill(map.ptr<std::uint8_t>(run.y) + run.first, map.ptr<std::uint8_t>(run.y) + run.end,
+                0);
 }
 
 }  // namespace trailswarm

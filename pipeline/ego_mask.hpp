@@ -22,6 +22,7 @@ class EgoMask {
   bool empty() const { return empty_; }
   const cv::Mat& processing() const { return processing_; }  // CV_8U, 255 on the vehicle
   const cv::Mat& map() const { return map_; }                // CV_8U, 255 on the vehicle
+  int free_pixels() const { return free_pixels_; }           // map pixels off the vehicle
   // Per map column, the lowest row above the vehicle (h - 1 without one; -1: a masked column).
   const std::vector<int>& bottom() const { return bottom_; }
   // Per map pixel, the distance to the nearest vehicle pixel (large without a vehicle).
@@ -30,11 +31,12 @@ class EgoMask {
   // Replaces each vehicle pixel of the processing frame (CV_8UC3) by the nearest free pixel
   // above it in its column (below it when there is none above).
   void fill(cv::Mat& processing_frame) const;
-  // Sets the map's vehicle pixels to 0 (CV_32F or CV_8U, map size).
+  // Sets the map's vehicle pixels to 0 (CV_32F or CV_8U, map size). Allocates nothing.
   void clear(cv::Mat& map) const;
 
  private:
   bool empty_ = true;
+  int free_pixels_ = 0;
   cv::Mat processing_, map_, clearance_;
   std::vector<int> bottom_;
   // fill(): each column's runs of vehicle rows [first, end) and the row they are filled from.
@@ -42,6 +44,11 @@ class EgoMask {
     int x, first, end, source;
   };
   std::vector<FillRun> fill_runs_;
+  // clear(): each map row's runs of vehicle columns [first, end).
+  struct ClearRun {
+    int y, first, end;
+  };
+  std::vector<ClearRun> clear_runs_;
 };
 
 }  // namespace trailswarm

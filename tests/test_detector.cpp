@@ -47,7 +47,7 @@ TEST(Detector, BaseModelNeverLearns) {
   config.model = Model::kBase;
   Detector detector(config);
   for (int i = 0; i < 40; ++i) EXPECT_FALSE(detector.process(demo_sequence().frame(i).bgr).learned);
-  EXPECT_TRUE(detector.stages().appearance().empty());
+  EXPECT_TRUE(DetectorAccess::stages(detector).appearance().empty());
   EXPECT_EQ(cv::countNonZero(detector.debug_maps().backprojection), 0);
 }
 
@@ -96,6 +96,20 @@ static_assert(std::is_nothrow_move_constructible_v<Detector>);
 static_assert(std::is_nothrow_move_assignable_v<Detector>);
 // The stages are behind a pointer: the class's layout does not change with them.
 static_assert(sizeof(Detector) == sizeof(void*));
+
+// The installed header keeps the stages internal: a user can neither name them nor reach them.
+template <typename D>
+concept ReachesItsStages = requires(D& d) {
+  d.stages();
+};
+template <typename D>
+concept NamesItsStages = requires {
+  typename D::Stages;
+};
+TEST(Detector, ThePublicClassKeepsItsStagesInternal) {
+  EXPECT_FALSE(ReachesItsStages<Detector>);
+  EXPECT_FALSE(NamesItsStages<Detector>);
+}
 
 // A moved detector carries the whole sequence with it: its results continue exactly as those of
 // a detector that was never moved.
@@ -161,11 +175,12 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   EXPECT_GT(r->region_area_map_px, r->area_map_px);
   cv::Mat supported = maps.backprojection > Config{}.output.region_threshold;
   EXPECT_EQ(cv::countNonZero(r->region_map & ~(supported | r->mask_map)), 0);
+  // The heading is the region's (4 input pixels per map pixel), the confidence the evidence of
+  // the frame's S and B.
   ASSERT_TRUE(r->heading_deg);
-  EXPECT_GT(*r->heading_deg, -90.0);
-  EXPECT_LT(*r->heading_deg, 90.0);
-  EXPECT_GT(r->confidence, 0.0f);
-  EXPECT_LE(r->confidence, 1.0f);
+  EXPECT_EQ(*r->heading_deg, *trail_heading_deg(r->region_map, 4, 4));
+  EXPECT_EQ(r->confidence, trail_evidence(maps.saliency, maps.backprojection, 160 * 120));
+  EXPECT_GT(r->confidence, 0.5f);
 }
 
 // The confidence claims nothing before the colour model has learned, nor for the base model.
@@ -275,6 +290,167 @@ TEST(Detector, ExternalSaliencyDrivesTheFieldToItsPeak) {
   EXPECT_NEAR(r->centroid_map.y, 90, 3);
   EXPECT_THROW(detector.process(demo_sequence().frame(0).bgr, cv::Mat()), InputError);
   EXPECT_THROW(detector.process(demo_sequence().frame(0).bgr, cv::Mat(9, 9, CV_8UC3)), InputError);
+}
+
+}  // namespace
+}  // namespace trailswarm
+
+namespace trailswarm {
+namespace {
+
+// One hue and saturation everywhere, brightness varying (conspicuous, so the field takes its
+// input): once learned, B is 1 on every pixel, and no pixel is more trail-coloured than another.
+cv::Mat one_colour_frame() {
+  cv::Mat frame(480, 640, CV_8UC3);
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x) {
+      const double k = 0.6 + 0.4 * ((x / 40 + y / 40) % 2);
+      frame.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<std::uint8_t>(50 * k),
+                                            cv::saturate_cast<std::uint8_t>(100 * k),
+                                            cv::saturate_cast<std::uint8_t>(150 * k));
+    }
+  return frame;
+}
+
+// An external saliency square at the bottom centre, where the learning gate opens.
+cv::Mat centred_square() {
+  cv::Mat saliency(120, 160, CV_32F, cv::Scalar(0));
+  saliency(cv::Rect(70, 60, 20, 30)).setTo(1.0f);
+  return saliency;
+}
+
+// Without a colour contrast there is no trail evidence: 0 confidence, with or without the
+// vehicle masked (masked pixels take no part in the frame's mean of B).
+TEST(Confidence, NoneOnAFrameOfOneColourWithOrWithoutAVehicle) {
+  const cv::Mat frame = one_colour_frame(), saliency = centred_square();
+  for (float bottom : {0.0f, 0.2f}) {
+    Config config;
+    config.frame.ego_bottom = bottom;
+    Detector detector(config);
+    for (int i = 0; i < 8; ++i) {
+      const FrameResult& r = detector.process(frame, saliency);
+      ASSERT_TRUE(r.found) << "ego_bottom " << bottom << ", frame " << i;
+      EXPECT_EQ(r.confidence, 0.0f) << "ego_bottom " << bottom << ", frame " << i;
+    }
+    EXPECT_NEAR(cv::mean(detector.debug_maps().backprojection(cv::Rect(0, 0, 160, 90)))[0], 1.0,
+                1e-6);
+  }
+}
+
+// field.evidence: appearance lets the field go where the evidence is 0 (the same frame, the same
+// saliency: the blob fades), and gate_confidence stops learning there; both masked or not.
+TEST(Confidence, NoEvidenceStarvesTheFieldAndClosesTheConfidenceGate) {
+  const cv::Mat frame = one_colour_frame(), saliency = centred_square();
+  for (float bottom : {0.0f, 0.2f}) {
+    Config plain, weighted, gated;
+    plain.frame.ego_bottom = weighted.frame.ego_bottom = gated.frame.ego_bottom = bottom;
+    weighted.field.evidence = FieldEvidence::kAppearance;
+    gated.appearance.gate_confidence = 0.05f;
+    Detector with_input(plain), starved(weighted), sceptic(gated);
+    for (int i = 0; i < 30; ++i) {
+      const std::string at =
+          "ego_bottom " + std::to_string(bottom) + ", frame " + std::to_string(i);
+      EXPECT_TRUE(with_input.process(frame, saliency).learned) << at;
+      EXPECT_EQ(sceptic.process(frame, saliency).learned, i == 0) << at;  // evidence 1: no model
+      const FrameResult& r = starved.process(frame, saliency);
+      if (i >= 20) EXPECT_FALSE(r.found) << at;
+    }
+    EXPECT_TRUE(with_input.process(frame, saliency).found);
+  }
+}
+
+// Why the learning gate stayed shut on the frames it did (counts over a run).
+struct GateTally {
+  int learned = 0, off_centre = 0, no_overlap = 0, too_close = 0;
+};
+
+// Runs the demo and checks on every frame that the gate opened exactly when its conditions held,
+// recomputed from the outputs: a centred blob, the evidence (the confidence; 1 before the first
+// update), the blob's share inside the previous frame's blob (F above the blob threshold of the
+// previous F, relative or absolute; motion off, so F~ is the previous F) and its clearance from
+// the vehicle.
+GateTally check_learning_gate(const Config& config) {
+  Detector detector(config);
+  const EgoMask ego(config, {config.frame.processing_width, config.frame.processing_height},
+                    {config.frame.map_width, config.frame.map_height});
+  const AppearanceConfig& a = config.appearance;
+  GateTally tally;
+  cv::Mat previous_field;
+  for (int i = 0; i < 60; ++i) {
+    const FrameResult& r = detector.process(demo_sequence().frame(i).bgr);
+    EXPECT_EQ(r.homography, cv::Matx33d::eye());
+    const bool centred = learning_gate(r.found, r.centroid_map.x, r.mask_map.cols, a.gate_width);
+    const float evidence = tally.learned ? r.confidence : 1.0f;
+    bool overlaps = true;
+    if (!previous_field.empty()) {
+      double peak = 0;
+      cv::minMaxLoc(previous_field, nullptr, &peak);
+      const double threshold = config.output.threshold_mode == BlobThreshold::kRelative
+                                   ? config.output.threshold * static_cast<float>(peak)
+                                   : config.output.threshold;
+      const cv::Mat before = previous_field > threshold;
+      const int inside = cv::countNonZero(before & r.mask_map);
+      overlaps = cv::countNonZero(before) == 0 || inside >= a.gate_overlap * r.area_map_px;
+    }
+    double clearance = INFINITY;
+    if (r.found) cv::minMaxLoc(ego.clearance(), &clearance, nullptr, nullptr, nullptr, r.mask_map);
+    const bool clear = clearance >= a.gate_clearance;
+    EXPECT_EQ(r.learned, centred && evidence >= a.gate_confidence && overlaps && clear)
+        << "frame " << i;
+    tally.learned += r.learned;
+    tally.off_centre += !centred;
+    tally.no_overlap += centred && !overlaps;
+    tally.too_close += centred && overlaps && !clear;
+    previous_field = detector.debug_maps().field.clone();
+  }
+  return tally;
+}
+
+// gate_overlap, with the absolute and the relative blob threshold (where the field's peak stays
+// well below 1, so the two differ).
+TEST(LearningGate, OverlapIsMeasuredAgainstThePreviousBlobUnderEitherThreshold) {
+  for (BlobThreshold mode : {BlobThreshold::kAbsolute, BlobThreshold::kRelative}) {
+    SCOPED_TRACE(mode == BlobThreshold::kRelative ? "relative" : "absolute");
+    Config config;
+    config.motion.enabled = false;
+    config.output.threshold_mode = mode;
+    config.appearance.gate_overlap = 0.9f;
+    if (mode == BlobThreshold::kRelative) config.field.input_gain = 1.0f;
+    const GateTally tally = check_learning_gate(config);
+    EXPECT_GT(tally.learned, 5);
+    EXPECT_GT(tally.no_overlap, 5);
+  }
+}
+
+// gate_clearance: no learning from a blob nearer the vehicle than that.
+TEST(LearningGate, ClearanceKeepsLearningAwayFromTheVehicle) {
+  Config config;
+  config.motion.enabled = false;
+  config.frame.ego_bottom = 0.15f;
+  config.appearance.gate_clearance = 6;
+  const GateTally tally = check_learning_gate(config);
+  EXPECT_GT(tally.learned, 5);
+  EXPECT_GT(tally.too_close, 5);
+}
+
+// The reported heading of a curving trail is the trail's, fitted over the rows eval's ground truth
+// uses, in input pixels: at 640x480 and at an input of another aspect (sx = 4, sy = 2).
+TEST(Heading, OfACurvingTrailIsItsHeadingOverTheNearRowsInInputPixels) {
+  const testing_maps::CurvingTrail curve = testing_maps::curving_trail();
+  for (const cv::Size input : {cv::Size(640, 480), cv::Size(640, 240)}) {
+    cv::Mat frame, trail;
+    cv::resize(curve.frame, frame, input, 0, 0, cv::INTER_AREA);
+    cv::resize(curve.trail, trail, input, 0, 0, cv::INTER_NEAREST);
+    const std::optional<double> expected = trail_heading_deg(trail);
+    ASSERT_TRUE(expected);
+    Detector detector{Config{}};
+    for (int i = 0; i < 20; ++i) {
+      const FrameResult& r = detector.process(frame);
+      if (i < 10) continue;
+      ASSERT_TRUE(r.heading_deg) << input << ", frame " << i;
+      EXPECT_NEAR(*r.heading_deg, *expected, 2.0) << input << ", frame " << i;
+    }
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "tests/scratch_path.hpp"
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
+#include "tests/test_maps.hpp"
 #include "tools/eval/dataset.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/eval/report.hpp"
@@ -180,7 +181,6 @@ TEST(Score, RegionIouPrecisionCoverageAndHeadingError) {
   frame.found = true;
   frame.blob = cv::Mat::zeros(size, CV_8U);
   frame.blob(cv::Rect(45, 60, 10, 18)).setTo(255);  // 180 px, inside
-  frame.blob_area = 180;
   frame.centroid = {50, 69};
   frame.region = cv::Mat::zeros(size, CV_8U);
   frame.region(cv::Rect(50, 0, 20, 90)).setTo(255);  // half on the trail
@@ -211,7 +211,7 @@ TEST(Score, RegionIouPrecisionCoverageAndHeadingError) {
   EXPECT_FALSE(o.success);
   EXPECT_EQ(o.coverage, 0.0f);
   EXPECT_EQ(o.iou, 0.0f);
-  EXPECT_EQ(o.precision, -1.0f);
+  EXPECT_EQ(o.precision, 0.0f);
 }
 
 TEST(Score, EvidenceIsEachMapsMassOnTheTrail) {
@@ -254,6 +254,52 @@ TEST(Baselines, ColourSegFindsTheTrailAndConstantStaysPut) {
   EXPECT_EQ(constant.heading, 0.0f);
   EXPECT_NEAR(constant.area, CV_PI * 0.04 * 640 * 0.05 * 480, 0.08 * constant.area);
   EXPECT_FLOAT_EQ(constant.precision, constant.inside_fraction);  // its region is its blob
+}
+
+// colour-seg's region is the curving trail: its heading, fitted over the same rows as the
+// trail's, matches it.
+TEST(Baselines, ColourSegHeadingOfACurvingTrailIsTheTrailsHeading) {
+  const testing_maps::CurvingTrail curve = testing_maps::curving_trail();
+  const FrameOutcome seg = run_variant({{curve.frame}, {curve.trail}, {}, {}, {}},
+                                       {"colour-seg", Method::kColourSeg, Config{}}, 0)
+                               .front();
+  ASSERT_GT(seg.iou, 0.95f);
+  EXPECT_LT(seg.heading_error, 1.0f) << seg.heading << " vs " << seg.trail_heading;
+}
+
+// Coverage counts the blob's pixels on the trail only: a blob wholly off the trail covers none of
+// it, one half on it covers that half's share.
+TEST(Score, CoverageIsTheShareOfTheTrailUnderTheBlob) {
+  cv::Mat trail = cv::Mat::zeros(90, 100, CV_8U);
+  trail(cv::Rect(40, 0, 20, 90)).setTo(255);  // 1800 px
+  MethodFrame frame;
+  frame.found = true;
+  frame.blob = cv::Mat::zeros(trail.size(), CV_8U);
+  frame.blob(cv::Rect(0, 60, 30, 20)).setTo(255);  // 600 px, all off the trail
+  frame.centroid = {15, 70};
+  frame.region = frame.blob;
+  EXPECT_EQ(score(frame, trail).coverage, 0.0f);
+  frame.blob(cv::Rect(45, 0, 10, 30)).setTo(255);  // and 300 px on it
+  EXPECT_NEAR(score(frame, trail).coverage, 300.0 / 1800, 1e-6);
+}
+
+// Region precision counts a frame without a region as 0, as the region IoU does: a method that
+// gives a region on one frame of two cannot score the precision of that one alone.
+TEST(Report, PrecisionCountsFramesWithoutARegionAsIouDoes) {
+  cv::Mat trail = cv::Mat::zeros(90, 100, CV_8U);
+  trail(cv::Rect(40, 0, 20, 90)).setTo(255);
+  MethodFrame with_region, without;
+  with_region.found = without.found = true;
+  with_region.blob = with_region.region = trail.clone();
+  without.blob = trail.clone();
+  without.region = cv::Mat::zeros(trail.size(), CV_8U);
+  Results r;
+  r.sequences = {"s"};
+  r.variants = {"m"};
+  r.units = {{score(with_region, trail), score(without, trail)}};
+  const VariantSummary summary = summarise(r).front();
+  EXPECT_DOUBLE_EQ(summary.iou.mean, 0.5);
+  EXPECT_DOUBLE_EQ(summary.precision, 0.5);
 }
 
 // Two sequences, two variants, two runs, hand-made outcomes.
@@ -535,6 +581,55 @@ TEST(Evaluate, ScoringIgnoresTheEgoVehicle) {
   EXPECT_FALSE(masked[0].found);
 }
 
+// The baselines are given the vehicle, as the detector is: constant's ellipse loses its vehicle
+// pixels (what is left is its blob, its centroid that part's); colour-seg learns its patch's
+// colours off the vehicle and grows its region off it, so a grey hood does not carry it onto grey
+// rock.
+TEST(Evaluate, TheBaselinesAreGivenTheVehicle) {
+  const cv::Size size(640, 480);
+  cv::Mat frame(size, CV_8UC3, cv::Scalar(40, 140, 60)), trail = cv::Mat::zeros(size, CV_8U);
+  trail(cv::Rect(230, 100, 180, 300)).setTo(255);
+  frame.setTo(cv::Scalar(120, 150, 190), trail);
+  cv::Mat vehicle = cv::Mat::zeros(size, CV_8U);
+  vehicle.rowRange(390, 480).setTo(255);
+  frame.setTo(cv::Scalar(128, 128, 128), vehicle);
+  frame(cv::Rect(0, 250, 150, 140)).setTo(cv::Scalar(128, 128, 128));  // rock beside the hood
+  const FrameOutcome seg = run_variant({{frame}, {trail}, {}, vehicle, ""},
+                                       {"colour-seg", Method::kColourSeg, Config{}}, 0)
+                               .front();
+  EXPECT_TRUE(seg.found);
+  EXPECT_GT(seg.precision, 0.99f);
+  EXPECT_GT(seg.iou, 0.95f);
+  // The constant ellipse (rows 336-384) with the vehicle from row 360: its upper half is left.
+  vehicle.rowRange(360, 390).setTo(255);
+  const FrameOutcome constant =
+      run_variant({{frame}, {trail}, {}, vehicle, ""}, {"constant", Method::kConstant, Config{}}, 0)
+          .front();
+  EXPECT_TRUE(constant.found);
+  EXPECT_NEAR(constant.cy, 360 - 4 * 24 / (3 * CV_PI), 1.0);
+  EXPECT_NEAR(constant.area, CV_PI * 0.04 * 640 * 0.05 * 480 / 2, 0.08 * constant.area);
+}
+
+// A vehicle mask without pixels changes no score: the blob's area has one definition on both
+// scoring paths (its pixels at frame size), here for the detector at a non-integer scale.
+TEST(Evaluate, AnEmptyVehicleMaskChangesNoScore) {
+  const SyntheticStill still = synthetic_still();  // 1024x544: 6.4 x 4.53 frame pixels per map px
+  Sequence sequence{std::vector<cv::Mat>(6, still.image), std::vector<cv::Mat>(6, still.trail)};
+  const Variant adaptive{"adaptive", Method::kAdaptive, Config{}};
+  const auto plain = run_variant(sequence, adaptive, 0);
+  sequence.ego_mask = cv::Mat::zeros(kSource, CV_8U);
+  const auto masked = run_variant(sequence, adaptive, 0);
+  ASSERT_EQ(plain.size(), masked.size());
+  for (std::size_t t = 0; t < plain.size(); ++t) {
+    ASSERT_TRUE(plain[t].found) << t;
+    EXPECT_EQ(plain[t].found, masked[t].found) << t;
+    EXPECT_EQ(plain[t].area, masked[t].area) << t;
+    EXPECT_EQ(plain[t].coverage, masked[t].coverage) << t;
+    EXPECT_EQ(plain[t].iou, masked[t].iou) << t;
+    EXPECT_EQ(plain[t].cx, masked[t].cx) << t;
+  }
+}
+
 using testing_cli::cli;
 using testing_cli::CliResult;
 
@@ -575,6 +670,13 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
       {"eval" + seq + " --sweep field.input_gain=1,-500 --methods adaptive",
        "config key 'field.input_gain'", 1},
       {"eval" + seq + " --export tmp/out", "--export expects seq:<dir>", 2},
+      // the sway camera moves the vehicle: a fixed mask would be in the wrong place
+      {"eval --dataset ycor:" + dir.string() + " --ego-mask hood.png",
+       "--ego-mask serves the static and runs protocols; the sway protocol's virtual camera", 2},
+      {"eval --dataset ycor:" + dir.string() + " --protocol cut --ego-mask hood.png",
+       "the cut protocol's virtual camera", 2},
+      {"eval --dataset ycor:" + dir.string() + " --protocol no-trail --ego-mask auto",
+       "the no-trail protocol's virtual camera", 2},
   };
   for (const Case& c : cases) {
     const CliResult r = cli(c.args);
@@ -700,6 +802,34 @@ TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
   options.protocol = Protocol::kSway;
   EXPECT_THROW(open_dataset(ycor, options), std::invalid_argument);
   fs::remove_all(options.ego_mask_dir);
+}
+
+// The presets in examples/configs do what their comments promise, on a few YCOR stills (30-frame
+// views): long-walk a larger blob and fewer false alarms than the defaults, trail-evidence far
+// fewer false alarms on views without a trail (the defaults ignite a blob on every one).
+TEST(EvalRealData, PresetsKeepTheirPromises) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  const fs::path presets = fs::path(TRAILSWARM_SOURCE_DIR) / "examples/configs";
+  const std::vector<Variant> variants = {
+      {"defaults", Method::kAdaptive, Config{}},
+      {"long-walk", Method::kAdaptive, Config::load((presets / "long-walk.yaml").string())},
+      {"trail-evidence", Method::kAdaptive,
+       Config::load((presets / "trail-evidence.yaml").string())}};
+  ProtocolOptions options;
+  options.sway.frames = 30;
+  const auto trail = summarise(
+      evaluate(select(open_dataset(ycor, options), "report,stride:100"), variants, 1, false));
+  options.protocol = Protocol::kNoTrail;
+  const auto no_trail =
+      summarise(evaluate(select(open_dataset(ycor, options), "stride:4"), variants, 1, false));
+  std::cout << summary_table(trail) << summary_table(no_trail);
+  ASSERT_GT(trail[0].frames, 150);
+  ASSERT_GT(no_trail[0].uncounted, 150);
+  EXPECT_GT(trail[1].coverage_median, 2 * trail[0].coverage_median);
+  EXPECT_LT(no_trail[1].false_alarm_percent, no_trail[0].false_alarm_percent - 20);
+  EXPECT_GT(no_trail[0].false_alarm_percent, 90);
+  EXPECT_LT(no_trail[2].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

@@ -103,9 +103,9 @@ without a trail) and `long-walk.yaml` (longer walks steered by the trail's colou
 ## The ego vehicle in view
 
 When the camera sees part of the robot (a hood, a bumper, a wheel), tell the detector with
-`frame.ego_mask` (an 8-bit image of any size, non-zero on the vehicle; scaled to the frame;
-a relative path is relative to the config file) and/or `frame.ego_bottom` (a fraction of the
-rows at the bottom). Nothing on the vehicle is then conspicuous, creates p-ants, enters the
+`frame.ego_mask` (an 8-bit image of any size, non-zero on the vehicle, 1 or 255 alike; scaled
+to the frame so that any vehicle pixel under a map pixel masks it; a relative path is relative
+to the config file) and/or `frame.ego_bottom` (a fraction of the rows at the bottom). Nothing on the vehicle is then conspicuous, creates p-ants, enters the
 field, the blob, the region or the colour model, and p-ants start at the mask's top edge in
 each column. To make a mask for your camera:
 
@@ -144,7 +144,7 @@ Action declare_run(CLI::App& app) {
     auto source = FrameSource::open(o->input);
     Detector detector(config);
     Trace trace;
-    if (!o->trace.empty()) detector.stages().set_trace(&trace);
+    if (!o->trace.empty()) DetectorAccess::stages(detector).set_trace(&trace);
     const RunSummary summary = run_session(detector, *source, options);
     if (!o->trace.empty()) trace.write_json(o->trace);
     std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("

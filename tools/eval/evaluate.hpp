@@ -15,6 +15,9 @@
 //   colour-seg the classic alternative, per frame and without tracking: the H-S histogram of a
 //              bottom-centre patch back-projected over the frame, thresholded, and the connected
 //              region touching the patch as blob and region
+// With an ego vehicle (Sequence::ego_mask) every method is given it: the detector's methods as
+// frame.ego_mask, constant loses the ellipse's vehicle pixels (its centroid is the rest's),
+// colour-seg leaves them out of its patch histogram and its region.
 // Every unit is deterministic: run r uses the detector seed config.seed + r. Only the swarm
 // (adaptive, base) draws random numbers; the other methods are run once and their result is
 // reported for every run.
@@ -68,8 +71,8 @@ struct FrameOutcome {
   // (0 when the centroid is on the trail; -1 without a blob or without trail).
   float centroid_error = -1;
   float iou = 0;              // region with the trail (0 without a region)
-  float precision = -1;       // share of the region on the trail (-1 without a region)
-  float coverage = 0;         // blob area / trail area (0 without a blob or trail)
+  float precision = 0;        // share of the region on the trail (0 without a region)
+  float coverage = 0;         // share of the trail under the blob (0 without a blob or trail)
   float heading = NAN;        // the method's heading, degrees (NaN without one)
   float trail_heading = NAN;  // the trail's centreline heading (NaN: fewer than 5 rows)
   // |heading - trail_heading| clamped to 90, and 90 without a heading; NaN without a trail one.
@@ -88,8 +91,7 @@ struct FrameOutcome {
 // What a method gives for one frame, at frame size.
 struct MethodFrame {
   bool found = false;
-  cv::Mat blob, region;  // CV_8U, 255 inside
-  double blob_area = 0;  // frame pixels
+  cv::Mat blob, region;  // CV_8U, 255 inside; the score counts their pixels
   cv::Point2d centroid{-1, -1};
   std::optional<double> heading;
   float confidence = NAN;
