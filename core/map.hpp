@@ -3,6 +3,7 @@
 // OpenCV and of ownership.
 #pragma once
 
+#include <algorithm>
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
@@ -54,6 +55,13 @@ inline PlaneView<std::uint8_t> byte_span(cv::Mat& m) {
   assert(m.depth() == CV_8U);
   return {m.ptr<std::uint8_t>(), m.cols * m.channels(), m.rows,
           static_cast<std::ptrdiff_t>(m.step1())};
+}
+
+// Sets every element of an 8-bit image to value (cv::Mat::setTo allocates a scalar buffer).
+inline void fill_bytes(cv::Mat& m, std::uint8_t value) {
+  assert(m.depth() == CV_8U);
+  for (int y = 0; y < m.rows; ++y)
+    std::fill_n(m.ptr<std::uint8_t>(y), static_cast<std::size_t>(m.cols) * m.channels(), value);
 }
 
 }  // namespace trailswarm

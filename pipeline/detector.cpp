@@ -77,12 +77,15 @@ void Detector::Stages::reset() {
   appearance_.reset();
   motion_.reset();
   trail_.reset();
+  creation_band_ = {0, 0};
   for (cv::Mat* m :
        {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
         &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_activation_})
     m->setTo(0);
   last_conspicuity_ = {prepared_.conspicuity_intensity, prepared_.conspicuity_colour};
   result_ = FrameResult{};
+  for (auto* points : {&result_.trail.centre, &result_.trail.left, &result_.trail.right})
+    points->reserve(map_size_.height);  // one point per map row at most: no allocation later
 }
 
 const FrameResult& Detector::Stages::process(const cv::Mat& bgr) {
@@ -222,8 +225,8 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
   bool present = true;
   if (config_.trail.enabled) {
     const StageScope stage("T trail", r.times.trail, trace_, frame_index_);
-    const TrailEstimate& trail = trail_.update(
-        frame.trail_cues, saliency_, ego_.empty() ? cv::Mat() : ego_.map(), r.homography);
+    const TrailEstimate& trail =
+        trail_.update(frame.trail_cues, saliency_, ego_, r.homography, featureless());
     present = trail.present;
     trail_outputs(trail, input, r);
   }
@@ -253,7 +256,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     blob = blobs_.extract(field_activation_, blob_threshold(r.max_activation), r.mask_map);
     if (!present) {  // no trail in view: no blob either
       blob = Blob{};
-      r.mask_map.setTo(0);
+      fill_bytes(r.mask_map, 0);
     }
     r.found = blob.found;
     r.area_map_px = blob.area;
@@ -284,7 +287,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     const StageScope stage("G learning", r.times.learning, trace_, frame_index_);
     r.learned = config_.adaptive() && present && learning_gate(blob, r);
     if (config_.trail.enabled && present)
-      trail_.learn(frame.trail_cues, ego_.empty() ? cv::Mat() : ego_.map());
+      trail_.learn(frame.trail_cues, ego_);
     if (r.learned && config_.appearance.backprojection == Backprojection::kRatio) {
       region_margins(r.region_map, config_.appearance.margin, trail_core_, background_,
                      margin_scratch_);
@@ -314,7 +317,7 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
   creation_band_ = {0, 0};
   if (!trail.present) {
     r.region_map.create(map_size_, CV_8U);
-    r.region_map.setTo(0);
+    fill_bytes(r.region_map, 0);
     r.region_area_map_px = 0;
     return;
   }
@@ -389,12 +392,15 @@ float Detector::Stages::blob_threshold(float peak) const {
   return o.threshold_mode == BlobThreshold::kAbsolute ? o.threshold : o.threshold * peak;
 }
 
-float Detector::Stages::field_input_weight() const {
-  // A featureless frame (both conspicuity maps zero) carries no evidence at all.
+bool Detector::Stages::featureless() const {
   double intensity_peak = 0, colour_peak = 0;
   cv::minMaxLoc(last_conspicuity_[0], nullptr, &intensity_peak);
   cv::minMaxLoc(last_conspicuity_[1], nullptr, &colour_peak);
-  if (intensity_peak <= 0 && colour_peak <= 0) return 0;
+  return intensity_peak <= 0 && colour_peak <= 0;
+}
+
+float Detector::Stages::field_input_weight() const {
+  if (featureless()) return 0;  // no evidence at all
   if (config_.field.evidence == FieldEvidence::kNone) return 1;
   return evidence_weight(evidence_, config_.field.evidence_floor, config_.field.evidence_full);
 }

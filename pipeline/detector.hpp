@@ -80,6 +80,8 @@ class Detector::Stages {
   const TrailEstimate& trail() const { return trail_.estimate(); }
 
  private:
+  // Both conspicuity maps of the last frame are zero: a frame without any structure.
+  bool featureless() const;
   // The weight of the field's normalised input: 0 on a featureless frame, else 1 or (with
   // field.evidence) the evidence mapped from [evidence_floor, evidence_full] to [0, 1].
   float field_input_weight() const;

@@ -118,13 +118,19 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   reset();
 }
 
-void TrailModel::reset() {
+void TrailModel::forget() {
   learned_ = false;
-  has_previous_ = false;
-  presence_log_odds_ = 0;
-  tracked_.clear();
   for (Histograms* hist : {&trail_, &background_})
     for (auto& bins : *hist) std::fill(bins.begin(), bins.end(), 0.0f);
+}
+
+void TrailModel::reset() {
+  forget();
+  absent_frames_ = 0;
+  has_previous_ = false;
+  previous_shape_ = TrailShape{};
+  presence_log_odds_ = 0;
+  tracked_.clear();
   estimate_ = TrailEstimate{};
   estimate_.left.reserve(h_);
   estimate_.right.reserve(h_);
@@ -240,7 +246,7 @@ void TrailModel::normalise(Histograms& h) {
 }
 
 void TrailModel::build_evidence(const cv::Mat& cues, const cv::Mat& saliency,
-                                const cv::Mat& vehicle, const Histograms& trail,
+                                const EgoMask& vehicle, const Histograms& trail,
                                 const Histograms& background) {
   for (int f = 0; f < 4; ++f)
     for (int b = 0; b < TrailCues::kBins[f]; ++b)
@@ -253,7 +259,7 @@ void TrailModel::build_evidence(const cv::Mat& cues, const cv::Mat& saliency,
   for (int y = 0; y < h_; ++y) {
     const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
     const float* s = saliency.ptr<float>(y);
-    const std::uint8_t* v = vehicle.empty() ? nullptr : vehicle.ptr<std::uint8_t>(y);
+    const std::uint8_t* v = vehicle.empty() ? nullptr : vehicle.map().ptr<std::uint8_t>(y);
     float* e = evidence_.ptr<float>(y);
     for (int x = 0; x < w_; ++x) {
       const std::uint8_t* p = c + 4 * x;
@@ -271,8 +277,9 @@ TrailShape TrailModel::search(const std::vector<TrailShape>& seeds) {
   for (std::size_t i = 0; i < candidates_.size(); ++i)
     ranked_.push_back({score(candidates_[i]), static_cast<int>(i)});
   // Best first; ties to the earlier candidate (the tracked ones come first).
-  std::stable_sort(ranked_.begin(), ranked_.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::sort(ranked_.begin(), ranked_.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
   tracked_.clear();
   TrailShape best;
   float best_score = -INFINITY;
@@ -313,15 +320,15 @@ void TrailModel::refine_edges() {
     if (e.left[k] > e.right[k]) e.left[k] = e.right[k] = 0.5f * (e.left[k] + e.right[k]);
 }
 
-void TrailModel::make_region(const cv::Mat& vehicle) {
-  region_.setTo(0);
+void TrailModel::make_region(const EgoMask& vehicle) {
+  fill_bytes(region_, 0);
   const TrailEstimate& e = estimate_;
   for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
     const Columns c = columns(e.left[k], e.right[k], w_);
     std::uint8_t* row = region_.ptr<std::uint8_t>(e.top_row + k);
     std::fill(row + c.first, row + c.end, 255);
   }
-  if (!vehicle.empty()) region_.setTo(0, vehicle);
+  vehicle.clear(region_);
 }
 
 void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
@@ -389,11 +396,11 @@ void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
             similarity};
 }
 
-void TrailModel::layout_prior(const cv::Mat& cues, const cv::Mat& vehicle) {
+void TrailModel::layout_prior(const cv::Mat& cues, const EgoMask& vehicle) {
   // Where a trail most often is (the bottom centre) against what lies well away from it.
   cv::Mat& inside = scratch_;
-  inside.setTo(0);
-  outside_.setTo(0);
+  fill_bytes(inside, 0);
+  fill_bytes(outside_, 0);
   const float fw = static_cast<float>(w_), fh = static_cast<float>(h_);
   for (int y = 0; y < h_; ++y) {
     const float t = (fh - (static_cast<float>(y) + 0.5f)) / (0.5f * fh);  // 0 bottom, 1 at h/2
@@ -406,18 +413,16 @@ void TrailModel::layout_prior(const cv::Mat& cues, const cv::Mat& vehicle) {
       out[x] = t > 1.2f || d > half + 0.15f * fw ? 255 : 0;
     }
   }
-  if (!vehicle.empty()) {
-    inside.setTo(0, vehicle);
-    outside_.setTo(0, vehicle);
-  }
+  vehicle.clear(inside);
+  vehicle.clear(outside_);
   count(cues, inside, frame_trail_);
   count(cues, outside_, frame_background_);
 }
 
-void TrailModel::surroundings(const cv::Mat& vehicle) {
+void TrailModel::surroundings(const EgoMask& vehicle) {
   // outside_: every pixel more than learning_margin pixels from the region.
   const int m = params_.learning_margin;
-  outside_.setTo(255);
+  fill_bytes(outside_, 255);
   const TrailEstimate& e = estimate_;
   for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
     const int y = e.top_row + k;
@@ -428,11 +433,12 @@ void TrailModel::surroundings(const cv::Mat& vehicle) {
       std::fill(out + c.first, out + c.end, 0);
     }
   }
-  if (!vehicle.empty()) outside_.setTo(0, vehicle);
+  vehicle.clear(outside_);
 }
 
 const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& saliency,
-                                        const cv::Mat& vehicle, const cv::Matx33d& homography) {
+                                        const EgoMask& vehicle, const cv::Matx33d& homography,
+                                        bool featureless) {
   TrailEstimate& e = estimate_;
   // The previous frame's shapes, moved with the camera, seed the search.
   warped_.clear();
@@ -466,10 +472,15 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
                   p.presence_bottom * c[4] + p.presence_agreement * c[5] +
                   p.presence_interior * c[6] + p.presence_learned * c[7] +
                   p.presence_similarity * c[8];
-  presence_log_odds_ =
-      std::clamp(params_.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
+  presence_log_odds_ = featureless ? -kMaxLogOdds
+                                   : std::clamp(params_.presence_memory * presence_log_odds_ + z,
+                                                -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
+  // A model learned from what is no longer in view (or was never a trail) is forgotten after a
+  // while, so that the next trail is looked for afresh.
+  absent_frames_ = e.present ? 0 : absent_frames_ + 1;
+  if (absent_frames_ >= params_.forget_after) forget();
   has_previous_ = true;
   previous_shape_ = e.shape;
   return e;
@@ -485,7 +496,7 @@ void TrailModel::weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) c
   }
 }
 
-void TrailModel::learn(const cv::Mat& cues, const cv::Mat& vehicle) {
+void TrailModel::learn(const cv::Mat& cues, const EgoMask& vehicle) {
   surroundings(vehicle);
   // Nothing to learn from without both a trail and something beside it.
   if (count(cues, region_, frame_trail_) == 0 || count(cues, outside_, frame_background_) == 0)

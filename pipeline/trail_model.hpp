@@ -19,6 +19,7 @@
 
 #include "core/map.hpp"
 #include "kernels/resample_kernels.hpp"
+#include "pipeline/ego_mask.hpp"
 
 namespace trailswarm {
 
@@ -76,13 +77,16 @@ class TrailModel {
   TrailModel(const Config& config, int map_width, int map_height);
 
   void reset();
+  // Forgets the learned appearance (keeps tracking the shape).
+  void forget();
   bool learned() const { return learned_; }
   const TrailEstimate& estimate() const { return estimate_; }
 
-  // One frame: cues from TrailCues; saliency S (CV_32F); vehicle: CV_8U map mask (empty: none);
-  // homography: previous -> current map coordinates.
-  const TrailEstimate& update(const cv::Mat& cues, const cv::Mat& saliency, const cv::Mat& vehicle,
-                              const cv::Matx33d& homography);
+  // One frame: cues from TrailCues; saliency S (CV_32F); the vehicle's pixels take no part;
+  // homography: previous -> current map coordinates; featureless: the frame has no structure
+  // at all (no trail can be present).
+  const TrailEstimate& update(const cv::Mat& cues, const cv::Mat& saliency, const EgoMask& vehicle,
+                              const cv::Matx33d& homography, bool featureless);
   // The trail region of the last update (CV_8U, 255 inside; empty when no trail is present).
   const cv::Mat& region() const { return region_; }
   // E of the last update (CV_32F), for the mosaic.
@@ -92,7 +96,7 @@ class TrailModel {
   void weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) const;
   // Learns the trail's appearance from the last update's interior against its surroundings
   // (call when the trail is present).
-  void learn(const cv::Mat& cues, const cv::Mat& vehicle);
+  void learn(const cv::Mat& cues, const EgoMask& vehicle);
 
  private:
   using Histograms = std::array<std::vector<float>, 4>;  // one per cue, bins of TrailCues
@@ -101,18 +105,18 @@ class TrailModel {
   TrailShape refine(TrailShape s, float& best) const;
   TrailShape warp(const TrailShape& s, const cv::Matx33d& h) const;
   TrailShape clamp(TrailShape s) const;
-  void build_evidence(const cv::Mat& cues, const cv::Mat& saliency, const cv::Mat& vehicle,
+  void build_evidence(const cv::Mat& cues, const cv::Mat& saliency, const EgoMask& vehicle,
                       const Histograms& trail, const Histograms& background);
   TrailShape search(const std::vector<TrailShape>& seeds);
   void refine_edges();
-  void make_region(const cv::Mat& vehicle);
+  void make_region(const EgoMask& vehicle);
   // predicted: the previous frame's shape moved with the camera.
   void measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);
   // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
   static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
   static void normalise(Histograms& h);
-  void layout_prior(const cv::Mat& cues, const cv::Mat& vehicle);
-  void surroundings(const cv::Mat& vehicle);
+  void layout_prior(const cv::Mat& cues, const EgoMask& vehicle);
+  void surroundings(const EgoMask& vehicle);
 
   TrailConfig params_;
   int w_, h_;
@@ -125,6 +129,7 @@ class TrailModel {
   std::vector<TrailShape> candidates_;
   std::vector<std::pair<float, int>> ranked_;
   float presence_log_odds_ = 0;
+  int absent_frames_ = 0;  // frames in a row without a trail
   bool has_previous_ = false;
   TrailShape previous_shape_;
   TrailEstimate estimate_;

@@ -32,13 +32,13 @@ TEST(Trace, OneSpanPerStagePerFrame) {
   Detector detector{Config{}};
   DetectorAccess::stages(detector).set_trace(&trace);
   for (int i = 0; i < 3; ++i) detector.process(sequence.frame(i).bgr);
-  EXPECT_EQ(trace.size(), 27u);  // 3 prepare + 6 finish spans per frame
+  EXPECT_EQ(trace.size(), 30u);  // 3 prepare + 7 finish spans per frame
   const std::string path = testing_scratch::scratch_path("trailswarm_trace.json").string();
   trace.write_json(path);
   const nlohmann::json json = nlohmann::json::parse(read_file(path));
   EXPECT_EQ(json["displayTimeUnit"], "ms");
   const nlohmann::json& events = json["traceEvents"];
-  ASSERT_EQ(events.size(), 27u);
+  ASSERT_EQ(events.size(), 30u);
   std::map<std::string, int> per_stage, per_frame;
   for (const nlohmann::json& e : events) {
     EXPECT_EQ(e["ph"], "X");
@@ -46,7 +46,7 @@ TEST(Trace, OneSpanPerStagePerFrame) {
     ++per_stage[e["name"].get<std::string>()];
     ++per_frame[std::to_string(e["args"]["frame"].get<int>())];
   }
-  for (const char* stage : {"A conspicuity", "C motion", "D swarm", "E field", "F blob"})
+  for (const char* stage : {"A conspicuity", "C motion", "D swarm", "T trail", "E field", "F blob"})
     EXPECT_EQ(per_stage[stage], 3) << stage;
   EXPECT_EQ(per_frame["2"], 9);
   EXPECT_FALSE(

@@ -473,12 +473,12 @@ TEST_F(CliTest, MosaicShowsTheMapsBesideTheFrameAndSnapshots) {
   cv::VideoCapture video(path("m/overlay.mp4"));
   cv::Mat frame;
   ASSERT_TRUE(video.read(frame));
-  // 640x480 frame + two columns of 160-row panels at the map's 4:3 aspect: 2 x 213 pixels
-  EXPECT_EQ(frame.size(), cv::Size(640 + 2 * 213, 480));
+  // 640x480 frame + two columns of four 120-row panels at the map's 4:3 aspect: 2 x 160 pixels
+  EXPECT_EQ(frame.size(), cv::Size(640 + 2 * 160, 480));
   const cv::Mat full = cv::imread(path("m/full.png"));
   ASSERT_EQ(full.size(), frame.size());
   // the field panel (third row, left) is not black once the trail is found
-  const cv::Mat field_panel = full(cv::Rect(640, 320, 213, 160));
+  const cv::Mat field_panel = full(cv::Rect(640, 240, 160, 120));
   EXPECT_GT(cv::countNonZero(field_panel.reshape(1) > 100), 0);
 
   const CliResult small = cli("demo --frames 3 --no-video --out " + path("s") + " --snapshot " +

@@ -135,6 +135,7 @@ TEST(Detector, MovingKeepsTheSequence) {
             0);
 }
 
+// The blob, the maps and the trail of a frame agree with each other.
 TEST(Detector, ResultIsCompleteAndConsistent) {
   Detector detector{Config{}};
   const FrameResult* r = nullptr;
@@ -151,7 +152,8 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   EXPECT_GT(r->orientation_deg, -90.0);
   EXPECT_LE(r->orientation_deg, 90.0);
   EXPECT_GT(r->times.total, 0.0);
-  EXPECT_GE(r->times.total, r->times.swarm + r->times.field);
+  EXPECT_GE(r->times.total, r->times.swarm + r->times.field + r->times.trail);
+  EXPECT_GT(r->times.trail, 0.0);
   const DebugMaps maps = detector.debug_maps();
   for (const cv::Mat& m :
        {maps.conspicuity_intensity, maps.conspicuity_colour, maps.backprojection,
@@ -164,33 +166,77 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
     EXPECT_LE(hi, 1.0);
     EXPECT_TRUE(cv::checkRange(m));
   }
+  ASSERT_EQ(maps.trail_evidence.size(), cv::Size(160, 120));
+  EXPECT_TRUE(cv::checkRange(maps.trail_evidence));
   cv::Mat s_expected = 0.5 * maps.pheromone_intensity + 0.5 * maps.pheromone_colour;
   EXPECT_LT(cv::norm(s_expected, maps.saliency, cv::NORM_INF), 1e-6);
-  // The region holds the blob and what B supports around it; it has a heading.
-  EXPECT_EQ(r->region_map.size(), cv::Size(160, 120));
-  EXPECT_EQ(r->region_input.size(), input);
+  // The trail is present; its region is the span between its edges on each of its rows (4 input
+  // pixels per map pixel, pixel centres at x + 0.5), bottom row first; the heading is the
+  // region's, the confidence the presence probability.
+  const TrailOutline& trail = r->trail;
+  ASSERT_TRUE(trail.present);
+  EXPECT_EQ(r->confidence, trail.probability);
+  EXPECT_GE(trail.probability, Config{}.trail.presence_threshold);
+  ASSERT_FALSE(trail.centre.empty());
+  ASSERT_EQ(trail.left.size(), trail.centre.size());
+  ASSERT_EQ(trail.right.size(), trail.centre.size());
+  EXPECT_NEAR(trail.centre.front().y, input.height - 2.5, 1e-4);  // the bottom map row's centre
+  for (std::size_t k = 0; k < trail.centre.size(); ++k) {
+    EXPECT_LE(trail.left[k].x, trail.centre[k].x);
+    EXPECT_LE(trail.centre[k].x, trail.right[k].x);
+    EXPECT_GE(trail.left[k].x, -0.5f);
+    EXPECT_LE(trail.right[k].x, input.width - 0.5f);
+    if (k > 0) EXPECT_LT(trail.centre[k].y, trail.centre[k - 1].y);
+    const int row = static_cast<int>(std::lround((trail.centre[k].y + 0.5) / 4 - 0.5));
+    for (int x = 0; x < 160; ++x) {
+      const double centre = (x + 0.5) * 4 - 0.5;
+      const bool inside = centre >= trail.left[k].x && centre < trail.right[k].x;
+      EXPECT_EQ(r->region_map.at<std::uint8_t>(row, x) != 0, inside) << row << ", " << x;
+    }
+  }
   EXPECT_EQ(cv::countNonZero(r->region_map), r->region_area_map_px);
   EXPECT_NEAR(r->region_area_input_px, r->region_area_map_px * 16.0, 1e-9);
+  ASSERT_TRUE(r->heading_deg);
+  EXPECT_EQ(*r->heading_deg, *trail_heading_deg(r->region_map, 4, 4));
+  // Most of the blob lies on the trail's region.
+  EXPECT_GT(cv::countNonZero(r->mask_map & r->region_map), r->area_map_px / 2);
+}
+
+// Without the trail model (trail.enabled false, the older output) the region is the blob grown
+// through B and the confidence the frame's trail evidence.
+TEST(Detector, WithoutTheTrailModelTheRegionGrowsFromTheBlob) {
+  Config config;
+  config.trail.enabled = false;
+  Detector detector(config);
+  const FrameResult* r = nullptr;
+  for (int i = 0; i < 30; ++i) r = &detector.process(demo_sequence().frame(i).bgr);
+  ASSERT_TRUE(r->found);
+  const DebugMaps maps = detector.debug_maps();
+  EXPECT_TRUE(maps.trail_evidence.empty());
+  EXPECT_FALSE(r->trail.present);
+  EXPECT_TRUE(r->trail.centre.empty());
+  EXPECT_EQ(r->times.trail, 0.0);
+  EXPECT_EQ(cv::countNonZero(r->region_map), r->region_area_map_px);
   EXPECT_EQ(cv::countNonZero(r->mask_map & ~r->region_map), 0);
   EXPECT_GT(r->region_area_map_px, r->area_map_px);
-  cv::Mat supported = maps.backprojection > Config{}.output.region_threshold;
+  cv::Mat supported = maps.backprojection > config.output.region_threshold;
   EXPECT_EQ(cv::countNonZero(r->region_map & ~(supported | r->mask_map)), 0);
-  // The heading is the region's (4 input pixels per map pixel), the confidence the evidence of
-  // the frame's S and B.
   ASSERT_TRUE(r->heading_deg);
   EXPECT_EQ(*r->heading_deg, *trail_heading_deg(r->region_map, 4, 4));
   EXPECT_EQ(r->confidence, trail_evidence(maps.saliency, maps.backprojection, 160 * 120));
   EXPECT_GT(r->confidence, 0.5f);
 }
 
-// The confidence claims nothing before the colour model has learned, nor for the base model.
-TEST(Detector, NoConfidenceWithoutAColourModel) {
-  Detector adaptive{Config{}};
+// The older confidence claims nothing before the colour model has learned, nor for the base
+// model.
+TEST(Detector, WithoutTheTrailModelNoConfidenceWithoutAColourModel) {
+  Config config;
+  config.trail.enabled = false;
+  Detector adaptive(config);
   const FrameResult& first = adaptive.process(demo_sequence().frame(0).bgr);
   ASSERT_TRUE(first.found);
   EXPECT_EQ(first.confidence, 0.0f);
   EXPECT_GT(adaptive.process(demo_sequence().frame(1).bgr).confidence, 0.0f);
-  Config config;
   config.model = Model::kBase;
   Detector base(config);
   for (int i = 0; i < 5; ++i) EXPECT_EQ(base.process(demo_sequence().frame(i).bgr).confidence, 0);
@@ -198,6 +244,7 @@ TEST(Detector, NoConfidenceWithoutAColourModel) {
 
 TEST(Detector, FieldRegionVariantGrowsThroughTheField) {
   Config config;
+  config.trail.enabled = false;
   config.output.region = RegionSource::kField;
   config.output.region_threshold = 0.3f;
   Detector detector(config);
@@ -325,6 +372,7 @@ TEST(Confidence, NoneOnAFrameOfOneColourWithOrWithoutAVehicle) {
   const cv::Mat frame = one_colour_frame(), saliency = centred_square();
   for (float bottom : {0.0f, 0.2f}) {
     Config config;
+    config.trail.enabled = false;  // the older confidence: the evidence
     config.frame.ego_bottom = bottom;
     Detector detector(config);
     for (int i = 0; i < 8; ++i) {

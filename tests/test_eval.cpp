@@ -483,7 +483,9 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
   std::getline(csv, header);
   EXPECT_EQ(header,
             "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
-            "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence");
+            "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
+            "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
+            "cue_interior,cue_learned,cue_similarity");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 11 * 4 + 10 * 4);

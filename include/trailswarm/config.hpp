@@ -161,14 +161,17 @@ struct TrailConfig {
   float creation_share = 0.5f;
   // The field's input S is weighted by this outside the trail region (1: not at all).
   float field_outside = 1.0f;
-  // Presence: log-odds z = bias + sum of weight * cue per frame, filtered as
-  // L <- memory * L + z; the trail is present when sigmoid(L) >= threshold.
-  float presence_bias = 4.0f, presence_contrast = 0.0f, presence_texture = 0.0f,
-        presence_pheromone = 0.0f, presence_overlap = 0.0f, presence_bottom = 0.0f,
-        presence_agreement = 0.0f, presence_interior = 0.0f, presence_learned = 0.0f,
-        presence_similarity = 0.0f;
-  float presence_memory = 0.8f;
+  // Presence: log-odds z = bias + sum of weight * cue per frame (TrailEstimate::cues), filtered
+  // as L <- memory * L + z; the trail is present when sigmoid(L) >= threshold. The weights are a
+  // logistic fit on the YCOR tuning split (docs/architecture.md, "Presence").
+  float presence_bias = 3.85f, presence_contrast = -0.28f, presence_texture = 0.29f,
+        presence_pheromone = -3.27f, presence_overlap = 0.0f, presence_bottom = -1.25f,
+        presence_agreement = 10.0f, presence_interior = 1.82f, presence_learned = -9.0f,
+        presence_similarity = -0.64f;
+  float presence_memory = 0.5f;
   float presence_threshold = 0.5f;
+  // The learned appearance is forgotten after this many frames in a row without a trail.
+  int forget_after = 15;
 };
 
 struct Config {
