@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <trailswarm/config.hpp>
+#include <trailswarm/detector.hpp>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -28,6 +30,7 @@
 #include "tests/test_cli_runner.hpp"
 #include "tests/test_data.hpp"
 #include "tools/cli.hpp"
+#include "tools/demo_sequence.hpp"
 #include "tools/frame_rows.hpp"
 
 namespace trailswarm {
@@ -355,6 +358,27 @@ std::string field(const std::string& row, int index) {
   return value;
 }
 
+// frames.csv's fields, the empty ones included.
+std::vector<std::string> fields(const std::string& row) {
+  std::vector<std::string> out(1);
+  for (const char c : row) {
+    if (c == ',')
+      out.emplace_back();
+    else
+      out.back().push_back(c);
+  }
+  return out;
+}
+
+// A frames.csv row's values by column name.
+std::map<std::string, std::string> columns(const std::string& row) {
+  const std::vector<std::string> names = fields(csv_header()), values = fields(row);
+  EXPECT_EQ(values.size(), names.size()) << row;
+  std::map<std::string, std::string> out;
+  for (std::size_t i = 0; i < std::min(names.size(), values.size()); ++i) out[names[i]] = values[i];
+  return out;
+}
+
 // --ego-mask sets frame.ego_mask over the configuration's: the blob stays off the masked rows;
 // a file the detector cannot use is an error that names the key and the file, before any output.
 TEST_F(CliTest, EgoMaskKeepsTheBlobOffTheVehicleAndBadFilesFail) {
@@ -438,6 +462,16 @@ TEST_F(CliTest, JsonLinesParseAndMatchTheCsv) {
     EXPECT_DOUBLE_EQ(object["confidence"].get<double>(), std::stod(field(row, 11)));
     EXPECT_DOUBLE_EQ(object["ms"]["total"].get<double>(), std::stod(field(row, 12)));
     EXPECT_EQ(object["homography"].size(), 9u);
+    auto c = columns(row);
+    EXPECT_DOUBLE_EQ(object["ms"]["trail"].get<double>(), std::stod(c["ms_trail"]));
+    EXPECT_EQ(object["trail"]["present"].get<bool>(), c["trail_present"] == "1");
+    EXPECT_DOUBLE_EQ(object["trail"]["probability"].get<double>(),
+                     std::stod(c["trail_probability"]));
+    if (c["centre_x_bottom"].empty())
+      EXPECT_TRUE(object["trail"]["centre"].empty()) << json[i];
+    else
+      EXPECT_DOUBLE_EQ(object["trail"]["centre"][0][0].get<double>(),
+                       std::stod(c["centre_x_bottom"]));
     found += object["found"].get<bool>();
   }
   EXPECT_GT(found, 0);
@@ -464,6 +498,178 @@ TEST(JsonRow, NonFiniteNumbersAreNull) {
   EXPECT_EQ(object["ms"]["swarm"].get<double>(), 2.5);
   EXPECT_EQ(object["cx"].get<double>(), 12.346);  // the CSV's 3 decimals
   EXPECT_EQ(object["found"].get<bool>(), true);
+}
+
+TEST(FrameRows, TrailColumnsFollowTheOldOnesAndOnlyTimesAreDropped) {
+  const std::string old_columns =
+      "frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,region_px,"
+      "heading_deg,confidence,ms_total,ms_conspicuity,ms_appearance,ms_motion,ms_swarm,ms_field,"
+      "ms_output,ms_learning";
+  EXPECT_EQ(csv_header().rfind(old_columns + ",ms_trail,trail_present,", 0), 0u) << csv_header();
+  EXPECT_EQ(without_timing(csv_header()),
+            "frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,region_px,"
+            "heading_deg,confidence,trail_present,trail_probability,curvature,centre_x_bottom,"
+            "left_x_bottom,right_x_bottom,centre_x_75,left_x_75,right_x_75,centre_x_50,left_x_50,"
+            "right_x_50,centre_x_top,centre_y_top");
+  FrameResult r;
+  r.times.trail = 1.5;
+  EXPECT_EQ(fields(without_timing(csv_row(r))).size(), fields(without_timing(csv_header())).size());
+}
+
+// A straight trail leaning right and narrowing, up to below the frame's middle: the samples are
+// the outline's points, linear between them, and empty above its top.
+TEST(FrameRows, TrailSamplesAreTheOutlineAtFixedHeights) {
+  FrameResult r;
+  r.mask_input = cv::Mat(480, 640, CV_8U, cv::Scalar(0));
+  r.trail.present = true;
+  r.trail.probability = 0.875f;
+  r.trail.curvature = -1.25e-3;
+  for (float y = 477.5f; y >= 289.5f; y -= 4) {  // one point per 4-pixel map row
+    const float up = 477.5f - y, centre = 200 + 0.25f * up, half = 100 - 0.125f * up;
+    r.trail.centre.emplace_back(centre, y);
+    r.trail.left.emplace_back(centre - half, y);
+    r.trail.right.emplace_back(centre + half, y);
+  }
+  auto c = columns(csv_row(r));
+  EXPECT_EQ(c["trail_present"], "1");
+  EXPECT_EQ(c["trail_probability"], "0.8750");
+  EXPECT_EQ(c["curvature"], "-0.00125");
+  EXPECT_EQ(c["centre_x_bottom"], "200.000");
+  EXPECT_EQ(c["left_x_bottom"], "100.000");
+  EXPECT_EQ(c["right_x_bottom"], "300.000");
+  // 75% of 480 rows from the top is y = 359.5, 118 pixels up: halfway between two points
+  EXPECT_EQ(c["centre_x_75"], "229.500");
+  EXPECT_EQ(c["left_x_75"], "144.250");
+  EXPECT_EQ(c["right_x_75"], "314.750");
+  for (const char* above_the_top : {"centre_x_50", "left_x_50", "right_x_50"})
+    EXPECT_EQ(c[above_the_top], "") << above_the_top;
+  EXPECT_EQ(c["centre_x_top"], "247.000");
+  EXPECT_EQ(c["centre_y_top"], "289.500");
+
+  r.trail = TrailOutline{};  // no trail: no shape, no curvature
+  c = columns(csv_row(r));
+  EXPECT_EQ(c["trail_present"], "0");
+  EXPECT_EQ(c["curvature"], "0");
+  for (const char* shape : {"centre_x_bottom", "left_x_bottom", "right_x_bottom", "centre_x_75",
+                            "centre_x_50", "centre_x_top", "centre_y_top"})
+    EXPECT_EQ(c[shape], "") << shape;
+}
+
+// The outline is what TrailOutline promises: one point per map row from the bottom row up,
+// inside the frame, left <= centre <= right; none without a trail.
+void expect_outline_valid(const FrameResult& r) {
+  const TrailOutline& t = r.trail;
+  ASSERT_EQ(t.left.size(), t.centre.size());
+  ASSERT_EQ(t.right.size(), t.centre.size());
+  if (!t.present) {
+    EXPECT_TRUE(t.centre.empty());
+    EXPECT_EQ(t.curvature, 0);
+    EXPECT_FALSE(r.found);
+    return;
+  }
+  ASSERT_FALSE(t.centre.empty());
+  const float width = static_cast<float>(r.mask_input.cols),
+              height = static_cast<float>(r.mask_input.rows);
+  const float row_height = height / static_cast<float>(r.mask_map.rows);
+  EXPECT_NEAR(t.centre.front().y, height - 0.5f * row_height - 0.5f, 1e-3);  // the bottom row
+  for (std::size_t k = 0; k < t.centre.size(); ++k) {
+    SCOPED_TRACE("point " + std::to_string(k));
+    const cv::Point2f l = t.left[k], c = t.centre[k], rt = t.right[k];
+    EXPECT_EQ(l.y, c.y);
+    EXPECT_EQ(rt.y, c.y);
+    if (k > 0) {  // one point per map row, upwards
+      EXPECT_NEAR(t.centre[k - 1].y - c.y, row_height, 1e-3);
+    }
+    EXPECT_LE(l.x, c.x);
+    EXPECT_LE(c.x, rt.x);
+    EXPECT_NEAR(c.x, 0.5f * (l.x + rt.x), 1e-3);
+    EXPECT_GE(l.x, -0.5f);  // the frame spans -0.5 .. size - 0.5 in pixel-centre coordinates
+    EXPECT_LE(rt.x, width - 0.5f);
+    EXPECT_GE(c.y, -0.5f);
+  }
+}
+
+// frames.csv's trail columns and the JSON line's trail object hold the result's values.
+void expect_rows_match(const FrameResult& r) {
+  const TrailOutline& t = r.trail;
+  auto c = columns(csv_row(r));
+  EXPECT_EQ(c["trail_present"], t.present ? "1" : "0");
+  EXPECT_NEAR(std::stod(c["trail_probability"]), t.probability, 5e-5);
+  EXPECT_EQ(c["confidence"], c["trail_probability"]);  // confidence is the presence probability
+  EXPECT_NEAR(std::stod(c["curvature"]), t.curvature, 1e-5 * std::fabs(t.curvature));
+  EXPECT_NEAR(std::stod(c["ms_trail"]), r.times.trail, 5e-4);
+  const std::vector<cv::Point2f>* outline[] = {&t.centre, &t.left, &t.right};
+  const char* sides[] = {"centre", "left", "right"};
+  for (int side = 0; side < 3; ++side) {
+    const std::vector<cv::Point2f>& points = *outline[side];
+    const std::string bottom = c[sides[side] + std::string("_x_bottom")];
+    if (points.empty()) {
+      EXPECT_EQ(bottom, "");
+    } else {
+      EXPECT_NEAR(std::stod(bottom), points.front().x, 5e-4) << sides[side];
+    }
+    // at a fixed height: within the x of the points less than a map row away, empty beyond
+    const float row_height = static_cast<float>(r.mask_input.rows) / r.mask_map.rows;
+    for (const double fraction : {0.75, 0.5}) {
+      const std::string name =
+          sides[side] + std::string("_x_") + std::to_string(static_cast<int>(fraction * 100));
+      const double y = fraction * r.mask_input.rows - 0.5;
+      const bool reached = !points.empty() && points.back().y <= y && y <= points.front().y;
+      ASSERT_EQ(!c[name].empty(), reached) << name << " " << c[name];
+      if (!reached) continue;
+      double low = INFINITY, high = -INFINITY;
+      for (const cv::Point2f& p : points) {
+        if (std::fabs(p.y - y) > row_height) continue;
+        low = std::min<double>(low, p.x);
+        high = std::max<double>(high, p.x);
+      }
+      EXPECT_GE(std::stod(c[name]), low - 5e-4) << name;
+      EXPECT_LE(std::stod(c[name]), high + 5e-4) << name;
+    }
+  }
+  if (!t.centre.empty()) {
+    EXPECT_NEAR(std::stod(c["centre_x_top"]), t.centre.back().x, 5e-4);
+    EXPECT_NEAR(std::stod(c["centre_y_top"]), t.centre.back().y, 5e-4);
+  }
+
+  const nlohmann::json object = nlohmann::json::parse(json_row(r));
+  const nlohmann::json& trail = object.at("trail");
+  EXPECT_EQ(trail.at("present").get<bool>(), t.present);
+  EXPECT_EQ(trail.at("probability").get<double>(), std::stod(c["trail_probability"]));
+  EXPECT_EQ(trail.at("curvature").get<double>(), std::stod(c["curvature"]));
+  EXPECT_EQ(object.at("ms").at("trail").get<double>(), std::stod(c["ms_trail"]));
+  for (int side = 0; side < 3; ++side) {
+    const std::vector<cv::Point2f>& points = *outline[side];
+    const nlohmann::json& list = trail.at(sides[side]);
+    ASSERT_EQ(list.size(), points.size()) << sides[side];
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      ASSERT_EQ(list[k].size(), 2u);
+      EXPECT_NEAR(list[k][0].get<double>(), points[k].x, 5e-4) << sides[side] << " " << k;
+      EXPECT_NEAR(list[k][1].get<double>(), points[k].y, 5e-4) << sides[side] << " " << k;
+    }
+  }
+}
+
+// On the demo sequence, and with presence forced off (no probability reaches 1).
+TEST(FrameRows, TrailOutputsHoldTheResultsOutlineOnTheDemo) {
+  const demo::DemoSequence sequence(demo::DemoOptions{.frames = 30});
+  for (const bool never_present : {false, true}) {
+    Config config;
+    if (never_present) config.trail.presence_threshold = 1;
+    Detector detector(config);
+    int present = 0;
+    for (int i = 0; i < sequence.size(); ++i) {
+      SCOPED_TRACE("frame " + std::to_string(i));
+      const FrameResult& r = detector.process(sequence.frame(i).bgr);
+      present += r.trail.present;
+      expect_outline_valid(r);
+      expect_rows_match(r);
+    }
+    if (never_present)
+      EXPECT_EQ(present, 0);
+    else
+      EXPECT_GT(present, 0);
+  }
 }
 
 TEST_F(CliTest, MosaicShowsTheMapsBesideTheFrameAndSnapshots) {
@@ -555,7 +761,10 @@ TEST_F(CliTest, SigintStopsWithCompleteValidOutputs) {
   const auto json = lines(out + "/f.jsonl");
   ASSERT_GE(csv.size(), 12u);
   const std::size_t frames = csv.size() - 1;
-  EXPECT_EQ(std::count(csv.back().begin(), csv.back().end(), ','), 19) << csv.back();
+  const std::string header = csv_header();
+  EXPECT_EQ(std::count(csv.back().begin(), csv.back().end(), ','),
+            std::count(header.begin(), header.end(), ','))
+      << csv.back();
   EXPECT_EQ(std::stoul(field(csv.back(), 0)), frames - 1);
   ASSERT_EQ(json.size(), frames);
   EXPECT_EQ(json.back().back(), '}');

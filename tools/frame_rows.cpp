@@ -1,9 +1,11 @@
 #include "tools/frame_rows.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
+#include <sstream>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,12 +20,58 @@ std::string heading_text(const FrameResult& r, const char* none) {
   return text;
 }
 
+// The heights, as fractions of the frame's height from its top, of frames.csv's trail samples
+// between the bottom and the top (their columns _75 and _50).
+constexpr double kSampledHeights[] = {0.75, 0.5};
+
+// `value` after a comma, printed with `format`; only the comma for none.
+void append(std::string& row, const char* format, std::optional<double> value) {
+  row += ',';
+  if (!value) return;
+  char text[512];  // the largest double with 6 decimals fits
+  std::snprintf(text, sizeof text, format, *value);
+  row += text;
+}
+
+// The x of an outline (points bottom first, y falling) at height y, linear between the two
+// points around it; none where the outline does not reach.
+std::optional<double> x_at(const std::vector<cv::Point2f>& points, double y) {
+  for (std::size_t k = 1; k < points.size(); ++k) {
+    const cv::Point2f &below = points[k - 1], &above = points[k];
+    if (y > below.y || y < above.y) continue;
+    const double t = (below.y - y) / (below.y - above.y);
+    return below.x + t * (above.x - below.x);
+  }
+  return std::nullopt;
+}
+
+// The trail's columns after ms_trail: presence, curvature, and the outline where a robot steers
+// by it (see csv_header).
+void append_trail(std::string& row, const TrailOutline& trail, int frame_height) {
+  row += trail.present ? ",1" : ",0";
+  append(row, "%.4f", trail.probability);
+  append(row, "%.6g", trail.curvature);
+  const std::vector<cv::Point2f>* outline[] = {&trail.centre, &trail.left, &trail.right};
+  for (const auto* points : outline)
+    append(row, "%.3f", points->empty() ? std::optional<double>() : points->front().x);
+  for (const double fraction : kSampledHeights)
+    for (const auto* points : outline)
+      append(row, "%.3f", x_at(*points, fraction * frame_height - 0.5));
+  const bool none = trail.centre.empty();
+  append(row, "%.3f", none ? std::optional<double>() : trail.centre.back().x);
+  append(row, "%.3f", none ? std::optional<double>() : trail.centre.back().y);
+}
+
 }  // namespace
 
 std::string csv_header() {
   return "frame,found,cx,cy,orientation_deg,area_px,max_activation,motion_ok,learned,region_px,"
          "heading_deg,confidence,ms_total,"
-         "ms_conspicuity,ms_appearance,ms_motion,ms_swarm,ms_field,ms_output,ms_learning";
+         "ms_conspicuity,ms_appearance,ms_motion,ms_swarm,ms_field,ms_output,ms_learning,"
+         // appended after the stage times, so that scripts reading the columns above still work
+         "ms_trail,trail_present,trail_probability,curvature,"
+         "centre_x_bottom,left_x_bottom,right_x_bottom,centre_x_75,left_x_75,right_x_75,"
+         "centre_x_50,left_x_50,right_x_50,centre_x_top,centre_y_top";
 }
 
 std::string csv_row(const FrameResult& r) {
@@ -37,20 +85,32 @@ std::string csv_row(const FrameResult& r) {
                 r.learned ? 1 : 0, r.region_area_input_px, heading_text(r, "").c_str(),
                 r.confidence, t.total, t.conspicuity, t.appearance, t.motion, t.swarm, t.field,
                 t.output, t.learning);
-  return line;
+  std::string row = line;
+  append(row, "%.3f", t.trail);
+  append_trail(row, r.trail, r.mask_input.rows);
+  return row;
 }
 
 std::string without_timing(const std::string& csv_line) {
-  static const std::string header = csv_header();
-  static const auto kTimingColumn =
-      std::count(header.begin(), header.begin() + header.find(",ms_total"), ',') + 1;
-  std::size_t at = 0;
-  for (int comma = 0; comma < kTimingColumn; ++comma) {
-    at = csv_line.find(',', at);
-    if (at == std::string::npos) return csv_line;
-    ++at;
+  static const std::vector<bool> timing = [] {
+    std::vector<bool> columns;
+    std::istringstream header(csv_header());
+    for (std::string name; std::getline(header, name, ',');)
+      columns.push_back(name.starts_with("ms_"));
+    return columns;
+  }();
+  std::string kept;
+  bool first = true;
+  for (std::size_t column = 0, start = 0;; ++column) {
+    const std::size_t end = csv_line.find(',', start);
+    if (column >= timing.size() || !timing[column]) {
+      if (!first) kept += ',';
+      kept.append(csv_line, start, end - start);
+      first = false;
+    }
+    if (end == std::string::npos) return kept;
+    start = end + 1;
   }
-  return csv_line.substr(0, at);
 }
 
 std::string json_row(const FrameResult& r) {
@@ -61,6 +121,13 @@ std::string json_row(const FrameResult& r) {
     char text[512];  // the largest double with 6 decimals fits
     std::snprintf(text, sizeof text, format, value);
     return std::strtod(text, nullptr);
+  };
+  // An outline as [[x, y], ...], bottom first.
+  auto points = [&](const std::vector<cv::Point2f>& outline) {
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const cv::Point2f& p : outline)
+      list.push_back(nlohmann::ordered_json::array({written(p.x, "%.3f"), written(p.y, "%.3f")}));
+    return list;
   };
   const StageTimes& t = r.times;
   nlohmann::ordered_json homography = nlohmann::ordered_json::array();
@@ -88,7 +155,15 @@ std::string json_row(const FrameResult& r) {
         {"swarm", written(t.swarm, "%.3f")},
         {"field", written(t.field, "%.3f")},
         {"output", written(t.output, "%.3f")},
-        {"learning", written(t.learning, "%.3f")}}}};
+        {"trail", written(t.trail, "%.3f")},
+        {"learning", written(t.learning, "%.3f")}}},
+      {"trail",
+       {{"present", r.trail.present},
+        {"probability", written(r.trail.probability, "%.4f")},
+        {"curvature", written(r.trail.curvature, "%.6g")},
+        {"centre", points(r.trail.centre)},
+        {"left", points(r.trail.left)},
+        {"right", points(r.trail.right)}}}};
   return row.dump();
 }
 
