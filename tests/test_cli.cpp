@@ -679,13 +679,17 @@ TEST_F(CliTest, MosaicShowsTheMapsBesideTheFrameAndSnapshots) {
   cv::VideoCapture video(path("m/overlay.mp4"));
   cv::Mat frame;
   ASSERT_TRUE(video.read(frame));
-  // 640x480 frame + two columns of 160-row panels at the map's 4:3 aspect: 2 x 213 pixels
-  EXPECT_EQ(frame.size(), cv::Size(640 + 2 * 213, 480));
+  // 640x480 frame + two columns of four 120-row panels at the map's 4:3 aspect: 2 x 160 pixels
+  EXPECT_EQ(frame.size(), cv::Size(640 + 2 * 160, 480));
   const cv::Mat full = cv::imread(path("m/full.png"));
   ASSERT_EQ(full.size(), frame.size());
-  // the field panel (third row, left) is not black once the trail is found
-  const cv::Mat field_panel = full(cv::Rect(640, 320, 213, 160));
-  EXPECT_GT(cv::countNonZero(field_panel.reshape(1) > 100), 0);
+  // the field panel (third row, left) and B's (fourth row, left) are not black once the trail is
+  // found and its colours learned; E's (fourth row, right) is not one colour
+  for (const cv::Rect panel : {cv::Rect(640, 240, 160, 120), cv::Rect(640, 360, 160, 120)})
+    EXPECT_GT(cv::countNonZero(full(panel).reshape(1) > 100), 0) << panel;
+  cv::Scalar mean, spread;
+  cv::meanStdDev(full(cv::Rect(800, 360, 160, 120)), mean, spread);
+  EXPECT_GT(spread[0] + spread[1] + spread[2], 10);
 
   const CliResult small = cli("demo --frames 3 --no-video --out " + path("s") + " --snapshot " +
                               path("s/small.png") + " --snapshot-width 320");
