@@ -46,6 +46,23 @@ py::array_t<T> to_numpy(const cv::Mat& mat) {
   return out;
 }
 
+// An outline's points (x, y) as a float32 array of shape (n, 2).
+py::array_t<float> to_numpy(const std::vector<cv::Point2f>& points) {
+  static_assert(sizeof(cv::Point2f) == 2 * sizeof(float));
+  py::array_t<float> out({static_cast<py::ssize_t>(points.size()), py::ssize_t{2}});
+  if (!points.empty())
+    std::memcpy(out.mutable_data(), points.data(), points.size() * sizeof(cv::Point2f));
+  return out;
+}
+
+// The trail model's outline (TrailOutline) as Python values.
+struct Trail {
+  bool present;
+  float probability;
+  double curvature;
+  py::array_t<float> centre, left, right;  // (n, 2): (x, y), bottom row first
+};
+
 // What process() returns: a copy of the FrameResult and of the debug maps, as Python values.
 struct Result {
   int frame_index;
@@ -61,6 +78,7 @@ struct Result {
   double region_area;                            // input-frame pixels
   py::object heading_deg;                        // float, or None
   float confidence;
+  Trail trail;
   py::array_t<double> homography;
   py::dict maps, times;
 };
@@ -83,6 +101,8 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
              r.region_area_input_px,
              r.heading_deg ? py::object(py::float_(*r.heading_deg)) : py::object(py::none()),
              r.confidence,
+             {r.trail.present, r.trail.probability, r.trail.curvature, to_numpy(r.trail.centre),
+              to_numpy(r.trail.left), to_numpy(r.trail.right)},
              to_numpy<double>(cv::Mat(r.homography)),
              {},
              {}};
@@ -95,6 +115,9 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
       {"saliency", &m.saliency},
       {"field", &m.field}};
   for (const auto& [name, map] : maps) out.maps[name] = to_numpy<float>(*map);
+  // Signed, and only with the trail model (trail.enabled): None without it.
+  out.maps["trail_evidence"] =
+      m.trail_evidence.empty() ? py::object(py::none()) : to_numpy<float>(m.trail_evidence);
   const StageTimes& t = r.times;
   const std::pair<const char*, double> times[] = {{"conspicuity", t.conspicuity},
                                                   {"appearance", t.appearance},
@@ -102,6 +125,7 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
                                                   {"swarm", t.swarm},
                                                   {"field", t.field},
                                                   {"output", t.output},
+                                                  {"trail", t.trail},
                                                   {"learning", t.learning},
                                                   {"total", t.total}};
   for (const auto& [name, ms] : times) out.times[name] = ms;
@@ -221,7 +245,9 @@ PYBIND11_MODULE(trailswarm, m) {
 
   py::class_<Result>(m, "Result", "One frame's detection; arrays are copies.")
       .def_readonly("frame_index", &Result::frame_index)
-      .def_readonly("found", &Result::found, "a blob of the field above the threshold exists")
+      .def_readonly("found", &Result::found,
+                    "a trail is in view (trail.present) and a blob of the field F above the "
+                    "threshold exists")
       .def_readonly("centroid", &Result::centroid, "(x, y) of the blob, input-frame pixels")
       .def_readonly("centroid_map", &Result::centroid_map, "(x, y) of the blob, map pixels")
       .def_readonly("orientation_deg", &Result::orientation_deg,
@@ -234,28 +260,55 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("mask", &Result::mask, "uint8 (H, W) at input size, 255 inside the blob")
       .def_readonly("mask_map", &Result::mask_map, "uint8 at map size")
       .def_readonly("region", &Result::region,
-                    "uint8 (H, W) at input size, 255 inside the trail region: the blob grown "
-                    "through the pixels whose learned trail colour B (output.region: field, or "
-                    "the base model: F) exceeds output.region_threshold")
+                    "uint8 (H, W) at input size, 255 inside the trail region: the trail "
+                    "model's shape, all 0 without a trail (trail.enabled: false: the blob grown "
+                    "through the pixels whose learned trail colour B, or F, exceeds "
+                    "output.region_threshold)")
       .def_readonly("region_map", &Result::region_map, "uint8 at map size")
       .def_readonly("region_area", &Result::region_area, "region area, input-frame pixels")
       .def_readonly("heading_deg", &Result::heading_deg,
-                    "the trail's direction from the region's centreline over the lower two "
-                    "thirds of the rows: 0 straight up the image, positive leaning right; None "
-                    "without 5 region rows there")
+                    "the trail's direction from the centreline of the region (the trail's "
+                    "shape) over the lower two thirds of the rows: 0 straight up the image, "
+                    "positive leaning right; None without 5 region rows there")
       .def_readonly("confidence", &Result::confidence,
-                    "in [0, 1]: the trail evidence; 0 without a blob or a learned colour model")
+                    "in [0, 1]: the probability that a trail is in view (trail.probability); "
+                    "trail.enabled: false: the trail evidence, 0 without a blob or a learned "
+                    "colour model")
+      .def_readonly("trail", &Result::trail, "the trail model's shape and presence")
       .def_readonly("homography", &Result::homography, "3x3 H_{t-1 -> t}, map coordinates")
       .def_readonly("maps", &Result::maps,
                     "float32 maps at map size: conspicuity_intensity (C^I), conspicuity_colour "
                     "(C^C), backprojection (B), pheromone_intensity (P^I), pheromone_colour "
-                    "(P^C), saliency (S), field (F)")
-      .def_readonly("times", &Result::times, "milliseconds per stage and total")
+                    "(P^C), saliency (S), field (F), in [0, 1]; trail_evidence (the trail "
+                    "model's evidence E, any sign; None with trail.enabled: false)")
+      .def_readonly("times", &Result::times,
+                    "milliseconds per stage (conspicuity, appearance, motion, swarm, field, "
+                    "output, trail, learning) and total")
       .def("__repr__", [](const Result& r) {
         return "<trailswarm.Result frame " + std::to_string(r.frame_index) +
                (r.found ? " found, centroid " + py::repr(r.centroid).cast<std::string>()
                         : std::string(" not found")) +
                ">";
+      });
+
+  py::class_<Trail>(m, "TrailOutline",
+                    "The trail as one shape, in input-frame pixels; arrays are copies.")
+      .def_readonly("present", &Trail::present, "a trail is judged to be in view")
+      .def_readonly("probability", &Trail::probability,
+                    "the probability that a trail is in view, in [0, 1]")
+      .def_readonly("curvature", &Trail::curvature,
+                    "the centreline's curvature at the bottom of the frame, 1 / input pixel: "
+                    "positive when the trail bends right as it goes up; 0 for none")
+      .def_readonly("centre", &Trail::centre,
+                    "float32 (n, 2): (x, y) of the centreline, one point per map row of the "
+                    "trail, the bottom of the frame first, clipped to the frame; (0, 2) without "
+                    "a trail")
+      .def_readonly("left", &Trail::left, "float32 (n, 2): the left edge, as centre")
+      .def_readonly("right", &Trail::right, "float32 (n, 2): the right edge, as centre")
+      .def("__repr__", [](const Trail& t) {
+        return "<trailswarm.TrailOutline " + std::string(t.present ? "present" : "absent") +
+               ", probability " + cv::format("%.2f", t.probability) + ", " +
+               std::to_string(t.centre.shape(0)) + " rows>";
       });
 
   py::class_<Detector>(m, "Detector", "The trail detector: one object per camera stream.")

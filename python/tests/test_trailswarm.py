@@ -3,6 +3,7 @@
 Run by ctest (python_bindings) with PYTHONPATH at the built module and TRAILSWARM_CLI at the
 built command line tool.
 """
+import json
 import os
 import re
 import subprocess
@@ -83,12 +84,20 @@ class DetectorTest(unittest.TestCase):
         self.assertEqual(result.homography.shape, (3, 3))
         self.assertEqual(set(result.maps), {
             "conspicuity_intensity", "conspicuity_colour", "backprojection",
-            "pheromone_intensity", "pheromone_colour", "saliency", "field"})
+            "pheromone_intensity", "pheromone_colour", "saliency", "field", "trail_evidence"})
+        evidence = result.maps["trail_evidence"]
+        self.assertEqual(evidence.dtype, np.float32)
+        self.assertEqual(evidence.shape, (120, 160))
+        self.assertLess(evidence.min(), 0)  # signed: trail against background
+        self.assertGreater(evidence.max(), 0)
         field = result.maps["field"]
         self.assertEqual(field.dtype, np.float32)
         self.assertEqual(field.shape, (120, 160))
         self.assertAlmostEqual(float(field.max()), result.max_activation, places=5)
         self.assertGreater(result.times["total"], 0)
+        self.assertEqual(set(result.times), {"conspicuity", "appearance", "motion", "swarm",
+                                             "field", "output", "trail", "learning", "total"})
+        self.assertGreater(result.times["trail"], 0)
         self.assertEqual(result.region.shape, (480, 640))
         self.assertEqual(result.region_map.shape, (120, 160))
         self.assertFalse(np.any((result.mask > 0) & (result.region == 0)))  # region holds the blob
@@ -98,6 +107,79 @@ class DetectorTest(unittest.TestCase):
         self.assertLess(abs(result.heading_deg), 90)
         self.assertGreaterEqual(result.confidence, 0)
         self.assertLessEqual(result.confidence, 1)
+
+    def assert_outline_valid(self, result):
+        """The outline is what TrailOutline promises (one point per map row from the bottom,
+        inside the frame, left <= centre <= right; none without a trail)."""
+        trail = result.trail
+        for points in (trail.centre, trail.left, trail.right):
+            self.assertEqual(points.dtype, np.float32)
+            self.assertEqual(points.shape, (len(trail.centre), 2))
+        self.assertEqual(result.confidence, trail.probability)
+        if not trail.present:
+            self.assertEqual(len(trail.centre), 0)
+            self.assertEqual(trail.curvature, 0)
+            self.assertFalse(result.found)
+            self.assertEqual(np.count_nonzero(result.region), 0)
+            return
+        self.assertGreater(len(trail.centre), 0)
+        height, width = result.mask.shape
+        row_height = height / result.mask_map.shape[0]
+        self.assertAlmostEqual(trail.centre[0, 1], height - 0.5 * row_height - 0.5, places=3)
+        np.testing.assert_allclose(np.diff(trail.centre[:, 1]), -row_height, atol=1e-3)
+        np.testing.assert_array_equal(trail.left[:, 1], trail.centre[:, 1])
+        np.testing.assert_array_equal(trail.right[:, 1], trail.centre[:, 1])
+        self.assertTrue(np.all(trail.left[:, 0] <= trail.centre[:, 0]))
+        self.assertTrue(np.all(trail.centre[:, 0] <= trail.right[:, 0]))
+        self.assertGreaterEqual(trail.left[:, 0].min(), -0.5)  # pixel centres: -0.5 .. W - 0.5
+        self.assertLessEqual(trail.right[:, 0].max(), width - 0.5)
+        self.assertGreaterEqual(trail.centre[:, 1].min(), -0.5)
+
+    def test_trail_outline(self):
+        detector = trailswarm.Detector()
+        present = 0
+        for i in range(25):
+            result = detector.process(self.sequence[i][0])
+            with self.subTest(frame=i):
+                self.assert_outline_valid(result)
+            present += result.trail.present
+        self.assertGreater(present, 0)
+        self.assertIsInstance(result.trail.curvature, float)
+        self.assertRegex(repr(result.trail), r"<trailswarm.TrailOutline (present|absent), "
+                                             r"probability [0-9.]+, \d+ rows>")
+
+    def test_no_trail_no_outline(self):
+        never_present = trailswarm.Detector({"trail.presence_threshold": 1.0})
+        for i in range(5):
+            result = never_present.process(self.sequence[i][0])
+            self.assertFalse(result.trail.present)
+            self.assert_outline_valid(result)
+        without_model = trailswarm.Detector({"trail.enabled": False})
+        result = without_model.process(self.sequence[0][0])
+        self.assertFalse(result.trail.present)
+        self.assertEqual(result.trail.centre.shape, (0, 2))
+        self.assertIsNone(result.maps["trail_evidence"])
+
+    def test_trail_equals_the_command_line_json_lines(self):
+        frames = 12
+        with tempfile.TemporaryDirectory() as tmp:
+            jsonl = os.path.join(tmp, "f.jsonl")
+            subprocess.run([os.environ["TRAILSWARM_CLI"], "demo", "--frames", str(frames),
+                            "--no-video", "--out", tmp, "--force", "--jsonl", jsonl],
+                           check=True, capture_output=True)
+            with open(jsonl) as f:
+                lines = [json.loads(line) for line in f]
+        self.assertEqual(len(lines), frames)
+        detector = trailswarm.Detector()
+        for i, line in enumerate(lines):
+            trail = detector.process(self.sequence[i][0]).trail
+            with self.subTest(frame=i):
+                self.assertEqual(line["trail"]["present"], trail.present)
+                self.assertAlmostEqual(line["trail"]["probability"], trail.probability, delta=5e-5)
+                for side in ("centre", "left", "right"):
+                    np.testing.assert_allclose(
+                        np.array(line["trail"][side], np.float32).reshape(-1, 2),
+                        getattr(trail, side), atol=5e-4)
 
     def test_same_seed_same_results_and_reset(self):
         a, b = trailswarm.Detector(), trailswarm.Detector(trailswarm.Config())
