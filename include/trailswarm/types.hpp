@@ -48,22 +48,23 @@ struct FrameResult {
   double orientation_deg = 0;
   int area_map_px = 0;       // blob pixels at map size
   double area_input_px = 0;  // blob area scaled to input-frame pixels
-  // The trail region: the blob grown through the pixels whose learned trail colour B exceeds
-  // output.region_threshold (output.region: appearance, the default), or whose F does
-  // (output.region: field; the base model, which has no B, always), 8-connected to the blob
-  // (empty masks without a blob). CV_8U, 255 inside.
+  // The trail region, CV_8U, 255 inside: the trail's shape (trail), each row filled between its
+  // edges, off the ego vehicle; no pixels without a trail. With trail.enabled false: the blob
+  // grown through the pixels whose learned trail colour B exceeds output.region_threshold
+  // (output.region: appearance), or whose F does (output.region: field; the base model, which
+  // has no B, always), 8-connected to the blob (empty masks without a blob).
   cv::Mat region_map, region_input;
   int region_area_map_px = 0;
   double region_area_input_px = 0;
-  // The trail's direction from a least-squares centreline x = a + b y through the region's
-  // per-row mean column over the lower two thirds of the rows (the near part a robot steers by),
-  // in input-frame pixels: 0 = straight up the image, positive when the trail leans right as it
-  // goes up (like orientation_deg). None without 5 region rows there.
+  // The trail's direction from a least-squares centreline x = a + b y through the region's (so
+  // the trail shape's) per-row mean column over the lower two thirds of the rows (the near part a
+  // robot steers by), in input-frame pixels: 0 = straight up the image, positive when the trail
+  // leans right as it goes up (like orientation_deg). None without 5 region rows there.
   std::optional<double> heading_deg;
-  // How sure the detector is that the blob lies on a trail, in [0, 1]: the frame's trail evidence
-  // (how much more trail-coloured the pheromone's pixels are than the frame's pixels off the ego
-  // vehicle); 0 without a blob and while no trail colours are learned (a sequence's first frame,
-  // the base model).
+  // How sure the detector is that a trail is in view, in [0, 1]: trail.probability. With
+  // trail.enabled false: the frame's trail evidence (how much more trail-coloured the
+  // pheromone's pixels are than the frame's pixels off the ego vehicle); 0 without a blob and
+  // while no trail colours are learned (a sequence's first frame, the base model).
   float confidence = 0;
   TrailOutline trail;                           // the trail model's shape and presence
   float max_activation = 0;                     // max of F
