@@ -13,8 +13,20 @@ option(TRAILSWARM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TRAILSWARM_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(TRAILSWARM_WITH_OPENCV_CONTRIB
   "Build the eval's OpenCV saliency baselines when contrib's saliency module is found" ON)
+# The default suits a checkout with the data beside it; docs/data.md says how to point it (or the
+# environment variable of the same name) at a copy elsewhere.
 set(TRAILSWARM_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
-    "Real trail data (ycor/, orfd_sequence/); tests skip when absent")
+    "Real trail data (ycor/, orfd_sequence/, redtail/; docs/data.md); tests skip when absent")
+
+# The one version, project(VERSION) above, with the git commit when built from a checkout: what
+# trailswarm::version(), `trailswarm --version` and the Python module's __version__ report.
+include(version)
+find_package(Git QUIET)
+trailswarm_version(TRAILSWARM_VERSION_STRING ${PROJECT_VERSION} ${CMAKE_CURRENT_SOURCE_DIR}
+  "${GIT_EXECUTABLE}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${TRAILSWARM_VERSION_STRING_DEPENDS})  # a new commit configures again
+message(STATUS "trailswarm ${TRAILSWARM_VERSION_STRING}")
 
 set(opencv_optional "")
 if(TRAILSWARM_WITH_OPENCV_CONTRIB)
@@ -40,6 +52,7 @@ add_library(trailswarm
   core/staged_file.cpp
   core/threads.cpp
   core/trace.cpp
+  core/version.cpp
   kernels/map_kernels.cpp
   kernels/field_kernels.cpp
   kernels/philox.cpp
@@ -68,6 +81,9 @@ target_compile_features(trailswarm PUBLIC cxx_std_20)
 # Highway's scalar target in every build, so TRAILSWARM_SIMD=scalar and the identity tests have it:
 # by default Highway leaves out targets below the compiler's baseline, which on arm64 is NEON.
 target_compile_definitions(trailswarm PRIVATE HWY_COMPILE_ALL_ATTAINABLE)
+# On this one file only, so that a new commit recompiles nothing else.
+set_source_files_properties(core/version.cpp PROPERTIES
+  COMPILE_DEFINITIONS "TRAILSWARM_VERSION_STRING=\"${TRAILSWARM_VERSION_STRING}\"")
 # The public headers use OpenCV's core (cv::Mat) and threads (the stream); the rest is only
 # linked: imgproc, imgcodecs (the ego-vehicle mask is read from its file, frame.ego_mask), oneTBB
 # and Highway.
@@ -186,6 +202,11 @@ if(TRAILSWARM_BUILD_TESTS)
     "-DPYTHON_DIR=$<$<TARGET_EXISTS:trailswarm_python>:${TRAILSWARM_PYTHON_INSTALL_DIR}>"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/test_consumer.cmake)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+  # The version the command line prints, with or without a git checkout (tests/check_version.cmake).
+  add_test(NAME version COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:trailswarm_cli>
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DRELEASE=${PROJECT_VERSION} "-DGIT=${GIT_EXECUTABLE}"
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/check_version
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_version.cmake)
   # docs/api.md must show the examples as they are.
   set(examples ${CMAKE_CURRENT_SOURCE_DIR}/examples/trail_overlay.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/examples/trail_stream.cpp)

@@ -22,7 +22,8 @@ foreach(file bin/trailswarm lib/cmake/trailswarm/trailswarmConfig.cmake
   endif()
 endforeach()
 # The headers installed are exactly the public API: no kernels, no stages, no test oracle.
-set(public_headers config.hpp detector.hpp stream.hpp threads.hpp trailswarm.hpp types.hpp)
+set(public_headers config.hpp detector.hpp stream.hpp threads.hpp trailswarm.hpp types.hpp
+  version.hpp)
 file(GLOB_RECURSE installed RELATIVE ${prefix}/include ${prefix}/include/*)
 list(TRANSFORM public_headers PREPEND trailswarm/ OUTPUT_VARIABLE expected)
 list(SORT installed)
@@ -37,9 +38,11 @@ file(WRITE ${WORK_DIR}/probe/probe.cpp [=[
 #if __has_include(<trailswarm.hpp>) || __has_include(<detector.hpp>)
 #error "include/trailswarm itself is on the include path"
 #endif
+#include <iostream>
 static_assert(__cplusplus >= 202002L, "the package gives its users C++20");
 int main() {
   trailswarm::Detector detector{trailswarm::Config{}};
+  std::cout << "trailswarm " << trailswarm::version() << "\n";  // as the installed tool says
   return detector.config().seed == 1 ? 0 : 1;
 }
 ]=])
@@ -54,6 +57,11 @@ run(${CMAKE_COMMAND} -S ${WORK_DIR}/probe -B ${WORK_DIR}/probe/build -G ${GENERA
   -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
 run(${CMAKE_COMMAND} --build ${WORK_DIR}/probe/build)
 run(${WORK_DIR}/probe/build/probe)
+execute_process(COMMAND ${WORK_DIR}/probe/build/probe OUTPUT_VARIABLE probe_version)
+execute_process(COMMAND ${prefix}/bin/trailswarm --version OUTPUT_VARIABLE tool_version)
+if(NOT probe_version STREQUAL tool_version OR NOT probe_version MATCHES "^trailswarm [0-9]")
+  message(FATAL_ERROR "trailswarm::version(): ${probe_version}, the tool: ${tool_version}")
+endif()
 
 # The examples, against the installed package only.
 run(${CMAKE_COMMAND} -S ${EXAMPLE_DIR} -B ${WORK_DIR}/example -G ${GENERATOR}

@@ -204,6 +204,7 @@ SuccessTally evaluate(const py::iterable& sequence, const py::object& config, in
 
 PYBIND11_MODULE(trailswarm, m) {
   m.doc() = "Real-time natural-trail detection (adaptive swarm-based detector).";
+  m.attr("__version__") = std::string(trailswarm::version());  // as `trailswarm --version`
   py::register_exception<ConfigError>(m, "ConfigError", PyExc_ValueError);
   py::register_exception<InputError>(m, "InputError", PyExc_ValueError);
 

@@ -32,6 +32,7 @@ foreach(name IN LISTS TRAILSWARM_TESTS)
   target_compile_definitions(${name} PRIVATE
     TRAILSWARM_DATA_DIR="${TRAILSWARM_DATA_DIR}"
     TRAILSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TRAILSWARM_RELEASE="${PROJECT_VERSION}"
     TRAILSWARM_CLI="$<TARGET_FILE:trailswarm_cli>")
   add_dependencies(${name} trailswarm_cli)  # the CLI tests run the built tool
   # Labelled by executable, so a run can pick executables (ctest -L; scripts/test-arm64.sh does).

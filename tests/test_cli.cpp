@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <trailswarm/config.hpp>
+#include <trailswarm/version.hpp>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +16,7 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -316,6 +318,22 @@ TEST_F(CliTest, EveryCommandsHelpListsEveryOptionItsParserAccepts) {
   EXPECT_EQ(cli("run --out nowhere --help").exit_code, 0);
 }
 
+// The library's version is the release of CMakeLists.txt's project(VERSION), with a commit as
+// build metadata or nothing after it, and the command line reports exactly that.
+TEST_F(CliTest, VersionIsTheReleaseOfCMakeListsAndTheCommandLinePrintsIt) {
+  const std::string version(trailswarm::version());
+  const std::string release = TRAILSWARM_RELEASE;
+  ASSERT_EQ(version.rfind(release, 0), 0u) << version;
+  EXPECT_TRUE(std::regex_match(version.substr(release.size()), std::regex("(\\+g[0-9a-f]{12})?")))
+      << version;
+  for (const std::string& ask : {"--version", "version"}) {
+    const CliResult r = cli(ask);
+    EXPECT_EQ(r.exit_code, 0) << ask;
+    EXPECT_EQ(r.output, "trailswarm " + version + "\n") << ask;
+  }
+  EXPECT_NE(cli("--help").output.find("\n  version "), std::string::npos);
+}
+
 // A wrong command line exits with 2 and says what is wrong; a failure at run time exits with 1.
 TEST_F(CliTest, UsageErrorsExitWithTwoAndRuntimeErrorsWithOne) {
   const struct {
@@ -335,6 +353,7 @@ TEST_F(CliTest, UsageErrorsExitWithTwoAndRuntimeErrorsWithOne) {
       {"config --markdown --seed 2", "takes no --config or --seed"},
       {"eval --dataset ycor:/x --frames 5", "[10, 100000] for the sway protocol"},
       {"", "no command given"},
+      {"version 2", "version takes no arguments"},
   };
   for (const auto& c : usage_errors) {
     const CliResult r = cli(c.args);

@@ -141,7 +141,12 @@ std::string overview(const std::vector<Command>& commands) {
     out += name + fill(usage_options(*app), kIndent, kIndent) + "\n" + std::string(kIndent, ' ') +
            wrap(command.summary, kIndent, kIndent) + "\n";
   }
-  return out;
+  return out + "  version   " +
+         wrap(
+             "Prints the version (also trailswarm --version): the release, and the git commit "
+             "when built from a checkout.",
+             kIndent, kIndent) +
+         "\n";
 }
 
 std::string help(const Command& command) {

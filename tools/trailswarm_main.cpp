@@ -4,6 +4,8 @@
 #include <iostream>
 #include <string>
 
+#include <trailswarm/version.hpp>
+
 #include "kernels/simd.hpp"
 #include "tools/cli.hpp"
 
@@ -14,10 +16,15 @@ int main(int argc, char** argv) {
     if (name == "--help" || name == "-h" || (name == "help" && argc == 2)) {
       std::cout << overview(commands()) << "\nexamples:\n"
                 << "  trailswarm demo --out out/demo\n"
-                   "  trailswarm run --input ../shared/data/orfd_sequence --out out/orfd "
-                   "--no-video\n"
+                   "  trailswarm run --input $TRAILSWARM_DATA_DIR/orfd_sequence --out out/orfd "
+                   "--no-video   # docs/data.md\n"
                    "  trailswarm config --dump > my.yaml && trailswarm run --input walk.mp4 "
                    "--out out/walk --config my.yaml\n";
+      return 0;
+    }
+    if (name == "--version" || name == "version") {
+      if (argc > 2) throw UsageError(name + " takes no arguments");
+      std::cout << "trailswarm " << trailswarm::version() << "\n";
       return 0;
     }
     trailswarm::simd::apply_simd_environment();

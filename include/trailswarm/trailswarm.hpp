@@ -1,6 +1,6 @@
 // The public API of trailswarm in one include: the configuration, the detector and its results,
-// the pipelined stream with its latest-frame grabber, and the thread limit. These headers, under
-// <trailswarm/...>, are all that is installed; docs/api.md describes them.
+// the pipelined stream with its latest-frame grabber, the thread limit and the version. These
+// headers, under <trailswarm/...>, are all that is installed; docs/api.md describes them.
 #pragma once
 
 #include <trailswarm/config.hpp>
@@ -8,3 +8,4 @@
 #include <trailswarm/stream.hpp>
 #include <trailswarm/threads.hpp>
 #include <trailswarm/types.hpp>
+#include <trailswarm/version.hpp>

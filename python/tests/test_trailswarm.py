@@ -50,6 +50,14 @@ class ConfigTest(unittest.TestCase):
             trailswarm.Config(3)
 
 
+class VersionTest(unittest.TestCase):
+    def test_version_is_the_command_lines(self):
+        self.assertRegex(trailswarm.__version__, r"^\d+\.\d+\.\d+(\+g[0-9a-f]{12})?$")
+        out = subprocess.run([os.environ["TRAILSWARM_CLI"], "--version"], check=True,
+                             capture_output=True, text=True).stdout
+        self.assertEqual(out, f"trailswarm {trailswarm.__version__}\n")
+
+
 class DetectorTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
