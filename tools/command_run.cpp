@@ -78,8 +78,9 @@ std::string config_markdown() {
          "`Config::load(path)` (C++) or `trailswarm.Config(path_or_dict)` (Python).\n\n"
          "```yaml\nswarm:\n  rounds: 50\nfield:\n  input_gain: 4.0\n```\n\n"
          "Tags: **paper** fixed by Santana et al. (ECAL 2011); **proposed** not published, our\n"
-         "default (changes from the specification's proposals are explained in\n"
-         "docs/architecture.md); **engine** an implementation choice. Ranges are inclusive.\n";
+         "default (docs/model.md gives each one's reading and, where the default departs\n"
+         "from the first proposal, the evidence); **engine** an implementation choice. Ranges\n"
+         "are inclusive.\n";
   const Config defaults;
   std::string section = "?";
   for (const ParamInfo& p : parameter_table()) {

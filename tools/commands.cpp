@@ -34,25 +34,25 @@ const std::vector<Command>& commands() {
 )",
        declare_config},
       {"eval",
-       "Scores every method on the dataset's sequences (spec section 9) and prints the summary "
-       "table; --export writes the protocol's sequences instead (docs/results.md).",
+       "Scores every method on the dataset's sequences (docs/model.md, section 9) and prints the "
+       "summary table; --export writes the protocol's sequences instead (docs/results.md).",
        "Methods: adaptive and base (the detector's two models), classic (the field on S = (C^I + "
        "C^C)/2, no swarm), opencv-sr and opencv-fg (OpenCV's static saliency into the same field), "
        "constant (a fixed ellipse where the trail usually is), colour-seg (per-frame colour "
        "segmentation). A method that uses the configuration runs with detector seeds seed to "
        "seed + runs - 1.",
-       R"(  trailswarm eval --dataset ycor:../shared/data/ycor --select report,stride:8 --json out/sway.json
-  trailswarm eval --dataset ycor:../shared/data/ycor --protocol runs --methods adaptive,base --runs 3
-  trailswarm eval --dataset ycor:../shared/data/ycor --select tune --sweep field.input_gain=2,2.5,3
-  trailswarm eval --dataset ycor:../shared/data/ycor --protocol static --ego-mask auto --runs 1
-  trailswarm eval --dataset ycor:../shared/data/ycor --select first:10 --export seq:out/sway-seq
+       R"(  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select report,stride:8 --json out/sway.json
+  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --protocol runs --methods adaptive,base --runs 3
+  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select tune --sweep field.input_gain=2,2.5,3
+  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --protocol static --ego-mask auto --runs 1
+  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select first:10 --export seq:out/sway-seq
 )",
        declare_eval},
       {"bench",
        "Decodes the input into memory (not timed), processes N frames cycling through it and "
        "prints fps, latency percentiles, per-stage medians and the frame floor as JSON.",
        "", R"(  trailswarm bench --frames 2000 --mode sync --threads 1 --json out/sync1.json
-  trailswarm bench --input ../shared/data/orfd_sequence --frames 2000 --threads 2
+  trailswarm bench --input $TRAILSWARM_DATA_DIR/orfd_sequence --frames 2000 --threads 2
   trailswarm bench --frames 300 --trace out/trace.json
 )",
        declare_bench},
