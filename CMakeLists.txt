@@ -185,11 +185,20 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trailswarmConfig.cmake
   DESTINATION ${TRAILSWARM_CMAKE_DIR})
 # relocatable: the prefix is found from the .pc file's own place
 file(RELATIVE_PATH TRAILSWARM_PC_PREFIX /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+# OpenCV's headers where the package's users have them: a cross build finds them in its sysroot.
+set(TRAILSWARM_PC_OPENCV_INCLUDE_DIR ${OpenCV_INCLUDE_DIR})
+if(CMAKE_SYSROOT)
+  file(RELATIVE_PATH TRAILSWARM_PC_OPENCV_INCLUDE_DIR ${CMAKE_SYSROOT} ${OpenCV_INCLUDE_DIR})
+  string(PREPEND TRAILSWARM_PC_OPENCV_INCLUDE_DIR /)
+endif()
 configure_file(cmake/trailswarm.pc.in ${CMAKE_CURRENT_BINARY_DIR}/trailswarm.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/trailswarm.pc
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 
 add_subdirectory(python)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR} RENAME copyright)
+install(FILES CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+include(debian_package)
 
 if(TRAILSWARM_BUILD_TESTS)
   # Installs into a scratch prefix, then configures, builds and runs examples/ against it

@@ -20,6 +20,9 @@ set(TRAILSWARM_PYTHON_INSTALL_DIR
     ${CMAKE_INSTALL_LIBDIR}/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages
     CACHE STRING "Where `cmake --install` puts the Python module, relative to the prefix")
 install(TARGETS trailswarm_python LIBRARY DESTINATION ${TRAILSWARM_PYTHON_INSTALL_DIR})
+# What the module needs at run time, for the Debian package's dependencies.
+set(TRAILSWARM_PYTHON_VERSION ${Python3_VERSION_MAJOR} ${Python3_VERSION_MINOR} PARENT_SCOPE)
+set(TRAILSWARM_NUMPY_HEADER ${Python3_NumPy_INCLUDE_DIRS}/numpy/arrayobject.h PARENT_SCOPE)
 
 if(TRAILSWARM_BUILD_TESTS)
   add_test(NAME python_bindings

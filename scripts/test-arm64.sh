@@ -3,7 +3,8 @@
 # (docs/platforms.md). A second run installs and downloads nothing.
 #   host     Debian's aarch64 cross compiler, qemu-user and mmdebstrap (installed when missing)
 #   sysroot  the Debian 12 arm64 packages of scripts/lib/packages.sh, unpacked once by mmdebstrap
-#            into $TRAILSWARM_ARM64_SYSROOT (default ~/.cache/trailswarm/sysroot-arm64)
+#            into $TRAILSWARM_ARM64_SYSROOT (default ~/.cache/trailswarm/sysroot-arm64;
+#            scripts/lib/arm64.sh)
 #   build    build-arm64/: Release, cmake/aarch64-linux-gnu.cmake, the emulated tests only
 #   checks   per emulated CPU: ctest (the NEON CPU the emulated suite, the SVE CPUs the SIMD
 #            identity tests), then a real sequence's frames.jsonl and (NEON, SVE2) the demo's
@@ -11,35 +12,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
+source scripts/lib/arm64.sh
 need_packages g++-aarch64-linux-gnu qemu-user mmdebstrap
 bash scripts/build.sh # the native build the outputs are compared with
 jobs=$(nproc)
 stage() { echo "== test-arm64 ($((SECONDS / 60)) min $((SECONDS % 60)) s): $*"; }
 
-# The arm64 libraries live in a sysroot: installed beside the amd64 ones (multiarch), apt would
-# remove the native OpenCV, as libopencv-imgcodecs406 depends through libgdal32 on packages that
-# are not Multi-Arch: same (gdal-plugins, libarmadillo11, ...).
-sysroot=${TRAILSWARM_ARM64_SYSROOT:-$HOME/.cache/trailswarm/sysroot-arm64}
-sysroot_packages=(libc6-dev libstdc++-12-dev "${TRAILSWARM_LIBRARY_PACKAGES[@]}")
-if [ "$(cat "$sysroot/.packages" 2>/dev/null)" != "${sysroot_packages[*]}" ]; then
-  echo "test-arm64: unpacking Debian 12 arm64 packages into $sysroot: ${sysroot_packages[*]}" >&2
-  partial=$sysroot.partial
-  rm -rf "$partial"
-  mkdir -p "$(dirname "$sysroot")"
-  mmdebstrap --variant=extract --architectures=arm64 \
-    --include="$(IFS=,; echo "${sysroot_packages[*]}")" bookworm "$partial" \
-    >"$sysroot.log" 2>&1 || {
-    cat "$sysroot.log"
-    exit 1
-  }
-  # The extract variant runs no maintainer scripts: make the links update-alternatives would.
-  for library in blas/libblas.so.3 lapack/liblapack.so.3; do
-    ln -s "$library" "$partial/usr/lib/aarch64-linux-gnu/${library#*/}"
-  done
-  echo "${sysroot_packages[*]}" >"$partial/.packages"
-  rm -rf "$sysroot"
-  mv "$partial" "$sysroot"
-fi
+arm64_sysroot # scripts/lib/arm64.sh
+sysroot=$TRAILSWARM_ARM64_SYSROOT
 
 # The test executables run emulated: the kernels', the stages' and the detector's. Left out:
 # test_cli, test_bench, test_eval and test_robustness_inputs start the CLI as a child process,
