@@ -23,7 +23,15 @@
 # no process from the root outlives the stage (not even a kill -9 of this script). The root itself
 # is a tmpfs mounted in that namespace, so it is gone with it too.
 #
-# Usage: bash .ci/bare-root.sh   (root; BARE_ROOT_REV=<commit> to test another commit than HEAD)
+# With --deb F.deb, the stage installs that package instead (CI's package stage, .ci/package.sh):
+# `apt-get install ./F.deb` in a bare root, then the installed tool (`trailswarm --version`,
+# `trailswarm demo`), the Python module with /usr/bin/python3, and examples/ built against the
+# installed package with CMake and with pkg-config. apt may bring in only what the package
+# depends on; the examples' compiler, CMake, pkg-config and the OpenCV videoio headers they use
+# themselves are installed after the package's own checks.
+#
+# Usage: bash .ci/bare-root.sh [--deb F.deb]   (root; BARE_ROOT_REV=<commit> to test another
+#        commit than HEAD)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
@@ -32,6 +40,14 @@ source scripts/lib/packages.sh
 say() { echo "bare-root: $*" >&2; }
 [ "$(id -u)" -eq 0 ] || { say "needs root (mmdebstrap, mount, chroot)"; exit 1; }
 need_packages mmdebstrap
+deb=
+if [ "${1:-}" = --deb ]; then
+  [ -f "${2:-}" ] || { say "--deb needs a .deb file, got '${2:-}'"; exit 2; }
+  deb=$(cd "$(dirname "$2")" && pwd)/$(basename "$2")
+elif [ $# -gt 0 ]; then
+  say "unknown argument '$1' (usage: bash .ci/bare-root.sh [--deb F.deb])"
+  exit 2
+fi
 
 rev=${BARE_ROOT_REV:-HEAD}
 commit=$(git rev-parse --verify "$rev^{commit}")
@@ -77,11 +93,31 @@ trap 'say "interrupted"; exit 130' INT
 trap 'say "terminated"; exit 143' TERM
 
 git archive --format=tar -o "$work/src.tar" "$commit"
-# The commands: the README's quick-start block, as the commit under test has it.
-mapfile -t commands < <(git show "$commit:README.md" |
-  awk '/^## Quick start/ { q = 1 } q && /^```sh/ { b = 1; next } b && /^```/ { exit } b' |
-  sed -E 's/[[:space:]]+#.*$//; /^[[:space:]]*$/d')
-[ ${#commands[@]} -gt 0 ] || { say "no commands found in the README's Quick start block"; exit 1; }
+if [ -z "$deb" ]; then
+  # The commands: the README's quick-start block, as the commit under test has it.
+  mapfile -t commands < <(git show "$commit:README.md" |
+    awk '/^## Quick start/ { q = 1 } q && /^```sh/ { b = 1; next } b && /^```/ { exit } b' |
+    sed -E 's/[[:space:]]+#.*$//; /^[[:space:]]*$/d')
+  [ ${#commands[@]} -gt 0 ] || { say "no commands found in the README's Quick start block"; exit 1; }
+  what="the README's two commands"
+else
+  cp "$deb" "$work/"
+  name=$(basename "$deb")
+  apt_install='DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends'
+  # shellcheck disable=SC2016  # expanded in the root
+  commands=(
+    "apt-get update -qq && $apt_install ./$name"
+    'trailswarm --version && trailswarm demo --frames 40 --out /tmp/demo'
+    "/usr/bin/python3 -c \"import numpy, trailswarm; r = trailswarm.Detector().process(numpy.zeros((120, 160, 3), numpy.uint8)); print('python3: trailswarm', trailswarm.__version__, trailswarm.__file__, 'found', r.found)\""
+    "$apt_install g++ cmake make pkg-config libopencv-videoio-dev"
+    'cmake -S examples -B /tmp/examples -DCMAKE_BUILD_TYPE=Release && cmake --build /tmp/examples \
+      && /tmp/examples/trail_overlay /tmp/demo/overlay.mp4 /tmp/overlay.mp4 \
+      && /tmp/examples/trail_stream /tmp/demo/overlay.mp4'
+    'g++ -O2 examples/trail_overlay.cpp -o /tmp/trail_overlay_pc $(pkg-config --cflags --libs trailswarm) \
+      -lopencv_videoio && /tmp/trail_overlay_pc /tmp/demo/overlay.mp4 /tmp/overlay_pc.mp4'
+  )
+  what="the package $name"
+fi
 if [ "$rev" = HEAD ] && [ -n "$(git status --porcelain --untracked-files=no)" ]; then
   say "testing commit ${commit:0:12}; uncommitted changes in the checkout are not part of the test"
 fi
@@ -102,14 +138,15 @@ say "commit ${commit:0:12} in a bare Debian 12 root"
 # shellcheck disable=SC2016  # the script in quotes expands its own variables
 setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --fork --kill-child -- \
   bash -euo pipefail -c '
-    root=$1 tarball=$2 src=$3 archives=$4 data=$5
-    shift 5
+    root=$1 tarball=$2 src=$3 archives=$4 data=$5 deb=$6
+    shift 6
     fail() { echo "bare-root: FAILED in the bare Debian 12 root: $*" >&2; exit 1; }
     mount -t tmpfs -o size=8g,mode=0755 bare-root "$root"
     tar -xf "$tarball" -C "$root" --numeric-owner
     cp -L /etc/resolv.conf "$root/etc/resolv.conf"  # the network setting of this machine, not a package
     mkdir -p "$root/work/trailswarm" "$root/work/shared/data"
     tar -xf "$src" -C "$root/work/trailswarm"
+    [ -z "$deb" ] || cp "$deb" "$root/work/trailswarm/"
     mount -t proc proc "$root/proc"
     mount --rbind /sys "$root/sys"
     mount --rbind /dev "$root/dev"
@@ -128,31 +165,43 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
           "test assuming something the machine does not have, is the likely cause; see above."
       echo "== bare-root: $cmd passed ($((SECONDS - t)) s)" >&2
     done
-    # Two ways a missing package passes quietly: CMake skips the Python bindings without
-    # python3-numpy, python3-dev or pybind11-dev, and a test skips (GTEST_SKIP) what it cannot run.
-    # So their test must have passed in the last command (the test suite) and, with the real data
-    # mounted (the only skips outside sanitizer builds are real-data tests without the data), no
-    # test may skip.
-    log=$root/work/last.log
-    grep -qE "Test +#[0-9]+: python_bindings \.+ +Passed" "$log" ||
-      fail "the Python bindings were not built and tested (CMake skips them when python3-dev," \
-        "python3-numpy or pybind11-dev is missing)"
-    skipped=$(sed -n "/The following tests did not run:/,\$p" "$log" | grep -c "(Skipped)" || true)
-    if [ -n "$data" ] && [ "$skipped" -gt 0 ]; then
-      fail "$skipped tests skipped although the real data are mounted (listed above)"
+    if [ -z "$deb" ]; then
+      # Two ways a missing package passes quietly: CMake skips the Python bindings without
+      # python3-numpy, python3-dev or pybind11-dev, and a test skips (GTEST_SKIP) what it cannot run.
+      # So their test must have passed in the last command (the test suite) and, with the real data
+      # mounted (the only skips outside sanitizer builds are real-data tests without the data), no
+      # test may skip.
+      log=$root/work/last.log
+      grep -qE "Test +#[0-9]+: python_bindings \.+ +Passed" "$log" ||
+        fail "the Python bindings were not built and tested (CMake skips them when python3-dev," \
+          "python3-numpy or pybind11-dev is missing)"
+      skipped=$(sed -n "/The following tests did not run:/,\$p" "$log" | grep -c "(Skipped)" || true)
+      if [ -n "$data" ] && [ "$skipped" -gt 0 ]; then
+        fail "$skipped tests skipped although the real data are mounted (listed above)"
+      fi
+      echo "== bare-root: $(grep -E "tests passed, [0-9]+ tests failed out of" "$log" | tail -1)," \
+        "$skipped skipped" >&2
+      # The demo video must be a real MP4 (OpenCV videoio with FFmpeg from the packages; the demo
+      # fails if the writer cannot open, CliTest.DemoWritesCsvVideoAndReportsSuccess decodes it).
+      video=$root/work/trailswarm/out/demo/overlay.mp4
+      if [ "$(head -c 8 "$video" 2>/dev/null | tail -c 4)" != ftyp ] || [ "$(stat -c %s "$video")" -lt 100000 ]; then
+        fail "out/demo/overlay.mp4 is missing or not an MP4 file"
+      fi
+      echo "== bare-root: out/demo/overlay.mp4: MP4, $(stat -c %s "$video") bytes" >&2
+    else
+      # The installed tool and examples wrote real videos; the package brought the tool, the
+      # library, the headers, the CMake package, trailswarm.pc and the Python module.
+      for video in /tmp/demo/overlay.mp4 /tmp/overlay.mp4 /tmp/overlay_pc.mp4; do
+        [ "$(head -c 8 "$root$video" 2>/dev/null | tail -c 4)" = ftyp ] || fail "$video is not an MP4 file"
+      done
+      installed=$(chroot "$root" dpkg -L trailswarm | grep -cE "^/usr/(bin/trailswarm|lib/python3/dist-packages/trailswarm\.cpython-.*\.so|lib/x86_64-linux-gnu/(libtrailswarm\.a|cmake/trailswarm/trailswarmConfig\.cmake|pkgconfig/trailswarm\.pc)|include/trailswarm/trailswarm\.hpp)$" || true)
+      [ "$installed" -eq 6 ] || fail "dpkg -L trailswarm: $installed of the 6 expected files"
+      echo "== bare-root: installed with apt-get, ran the tool, the Python module and the examples" >&2
     fi
-    echo "== bare-root: $(grep -E "tests passed, [0-9]+ tests failed out of" "$log" | tail -1)," \
-      "$skipped skipped" >&2
-    # The demo video must be a real MP4 (OpenCV videoio with FFmpeg from the packages; the demo
-    # fails if the writer cannot open, CliTest.DemoWritesCsvVideoAndReportsSuccess decodes it).
-    video=$root/work/trailswarm/out/demo/overlay.mp4
-    if [ "$(head -c 8 "$video" 2>/dev/null | tail -c 4)" != ftyp ] || [ "$(stat -c %s "$video")" -lt 100000 ]; then
-      fail "out/demo/overlay.mp4 is missing or not an MP4 file"
-    fi
-    echo "== bare-root: out/demo/overlay.mp4: MP4, $(stat -c %s "$video") bytes" >&2
     # Drop .deb files that the archive no longer offers (older versions), so the cache stays small.
     chroot "$root" apt-get autoclean -qq
-  ' bare-root "$work/root" "$tarball" "$work/src.tar" "$archives" "$data" "${commands[@]}" &
+  ' bare-root "$work/root" "$tarball" "$work/src.tar" "$archives" "$data" \
+  "${deb:+$work/$(basename "$deb")}" "${commands[@]}" &
 child=$!
 status=0
 wait "$child" || status=$?
@@ -161,4 +210,4 @@ if [ "$status" -ne 0 ]; then
   say "failed after $((SECONDS / 60)) min $((SECONDS % 60)) s"
   exit "$status"
 fi
-say "the README's two commands passed in a bare Debian 12 root ($((SECONDS / 60)) min $((SECONDS % 60)) s)"
+say "$what passed in a bare Debian 12 root ($((SECONDS / 60)) min $((SECONDS % 60)) s)"
