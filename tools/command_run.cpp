@@ -98,7 +98,7 @@ std::string config_markdown() {
 ## Presets
 
 `examples/configs/` holds measured alternatives to the defaults, each with what it trades
-(docs/results.md, docs/architecture.md): `trail-evidence.yaml` (a field that lets go of views
+(docs/results.md, docs/model.md): `trail-evidence.yaml` (a field that lets go of views
 without a trail) and `long-walk.yaml` (longer walks steered by the trail's colours).
 
 ## The ego vehicle in view

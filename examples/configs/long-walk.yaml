@@ -4,7 +4,7 @@
 # field input. Chosen on the YCOR sway tuning split (docs/results.md): a larger blob (coverage)
 # and fewer false alarms than the defaults, lower success; on the embedded demo sequence, whose
 # trail edges are far more conspicuous than YCOR's, the field splits along the two edges and
-# success falls (docs/architecture.md).
+# success falls (docs/model.md, section 10).
 swarm:
   iterations: 40
   alpha_greedy: 1.5
