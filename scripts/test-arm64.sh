@@ -14,7 +14,7 @@ cd "$(dirname "$0")/.."
 source scripts/lib/packages.sh
 source scripts/lib/arm64.sh
 need_packages g++-aarch64-linux-gnu qemu-user mmdebstrap
-bash scripts/build.sh # the native build the outputs are compared with
+bash scripts/build.sh trailswarm_cli # the native tool whose outputs the arm64 ones must equal
 jobs=$(nproc)
 stage() { echo "== test-arm64 ($((SECONDS / 60)) min $((SECONDS % 60)) s): $*"; }
 
