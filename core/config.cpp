@@ -496,6 +496,10 @@ const std::vector<Row>& rows() {
                               kEngine, "presence: share of the log-odds carried to the next frame"));
     t.push_back(number<float>("trail.presence_threshold", TS_FIELD(trail.presence_threshold), 0.0f,
                               1.0f, kEngine, "the trail is present at this probability or above"));
+    t.push_back(number<int>("trail.confirm_frames", TS_FIELD(trail.confirm_frames), 1, 1000,
+                            kEngine,
+                            "the first appearance is learned once a trail has been present this "
+                            "many frames in a row"));
     t.push_back(number<int>("trail.forget_after", TS_FIELD(trail.forget_after), 1, 1000000,
                             kEngine,
                             "the learned appearance is forgotten after this many frames in a row "

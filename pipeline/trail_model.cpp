@@ -126,7 +126,7 @@ void TrailModel::forget() {
 
 void TrailModel::reset() {
   forget();
-  absent_frames_ = 0;
+  absent_frames_ = present_frames_ = 0;
   has_previous_ = false;
   previous_shape_ = TrailShape{};
   presence_log_odds_ = 0;
@@ -331,8 +331,8 @@ void TrailModel::make_region(const EgoMask& vehicle) {
   vehicle.clear(region_);
 }
 
-void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
-                              const TrailShape& predicted) {
+int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
+                             const TrailShape& predicted) {
   TrailEstimate& e = estimate_;
   double inside = 0, flank = 0, inside_texture = 0, flank_texture = 0, on_trail = 0, total = 0;
   // Row spans shared with the previous shape moved with the camera.
@@ -394,6 +394,7 @@ void TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
             mean(inside, inside_n),
             learned_ ? 1.0f : 0.0f,
             similarity};
+  return inside_n;
 }
 
 void TrailModel::layout_prior(const cv::Mat& cues, const EgoMask& vehicle) {
@@ -464,7 +465,7 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
   }
   refine_edges();
   make_region(vehicle);
-  measure_cues(cues, saliency, predicted);
+  const int interior = measure_cues(cues, saliency, predicted);
   const auto& c = e.cues;
   const TrailConfig& p = params_;
   const float z = p.presence_bias + p.presence_contrast * c[0] + p.presence_texture * c[1] +
@@ -472,14 +473,17 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
                   p.presence_bottom * c[4] + p.presence_agreement * c[5] +
                   p.presence_interior * c[6] + p.presence_learned * c[7] +
                   p.presence_similarity * c[8];
-  presence_log_odds_ = featureless ? -kMaxLogOdds
-                                   : std::clamp(params_.presence_memory * presence_log_odds_ + z,
-                                                -kMaxLogOdds, kMaxLogOdds);
+  // A frame without any structure, or whose best shape holds no pixel, shows no trail.
+  presence_log_odds_ = featureless || interior == 0
+                           ? -kMaxLogOdds
+                           : std::clamp(params_.presence_memory * presence_log_odds_ + z,
+                                        -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
   // A model learned from what is no longer in view (or was never a trail) is forgotten after a
   // while, so that the next trail is looked for afresh.
   absent_frames_ = e.present ? 0 : absent_frames_ + 1;
+  present_frames_ = e.present ? present_frames_ + 1 : 0;
   if (absent_frames_ >= params_.forget_after) forget();
   has_previous_ = true;
   previous_shape_ = e.shape;
@@ -497,6 +501,9 @@ void TrailModel::weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) c
 }
 
 void TrailModel::learn(const cv::Mat& cues, const EgoMask& vehicle) {
+  // A first appearance is learned only from a trail seen for a few frames in a row, not from a
+  // single frame that looked like one.
+  if (!learned_ && present_frames_ < params_.confirm_frames) return;
   surroundings(vehicle);
   // Nothing to learn from without both a trail and something beside it.
   if (count(cues, region_, frame_trail_) == 0 || count(cues, outside_, frame_background_) == 0)

@@ -110,8 +110,8 @@ class TrailModel {
   TrailShape search(const std::vector<TrailShape>& seeds);
   void refine_edges();
   void make_region(const EgoMask& vehicle);
-  // predicted: the previous frame's shape moved with the camera.
-  void measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);
+  // predicted: the previous frame's shape moved with the camera. Returns the interior's pixels.
+  int measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);
   // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
   static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
   static void normalise(Histograms& h);
@@ -129,7 +129,7 @@ class TrailModel {
   std::vector<TrailShape> candidates_;
   std::vector<std::pair<float, int>> ranked_;
   float presence_log_odds_ = 0;
-  int absent_frames_ = 0;  // frames in a row without a trail
+  int absent_frames_ = 0, present_frames_ = 0;  // frames in a row without / with a trail
   bool has_previous_ = false;
   TrailShape previous_shape_;
   TrailEstimate estimate_;

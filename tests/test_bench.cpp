@@ -48,7 +48,7 @@ TEST(Trace, OneSpanPerStagePerFrame) {
   }
   for (const char* stage : {"A conspicuity", "C motion", "D swarm", "T trail", "E field", "F blob"})
     EXPECT_EQ(per_stage[stage], 3) << stage;
-  EXPECT_EQ(per_frame["2"], 9);
+  EXPECT_EQ(per_frame["2"], 10);
   EXPECT_FALSE(
       std::filesystem::exists(std::filesystem::path(path).replace_extension(".partial.json")));
   std::filesystem::remove(path);

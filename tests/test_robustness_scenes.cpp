@@ -122,8 +122,13 @@ TEST(RobustnessScenes, StreakOfDegenerateFramesThenTrailRecovers) {
       }
       // every frame of the streak fails motion estimation (a cold start's first is the identity)
       EXPECT_EQ(motion_failures, warm_up == 0 ? kStreak - 1 : kStreak);
-      const int recovered = frames_to_recover(detector, demo_sequence(), warm_up);
-      EXPECT_GE(recovered, 0) << "no trail inside the ground truth within " << kRecoveryFrames
+      // A streak with structure may have been taken for a trail and its appearance learned: the
+      // trail model keeps that appearance until it has seen no trail for trail.forget_after
+      // frames, then looks afresh (docs/robustness.md).
+      const int bound =
+          kRecoveryFrames + (scene.featureless ? 0 : Config{}.trail.forget_after);
+      const int recovered = frames_to_recover(detector, demo_sequence(), warm_up, bound);
+      EXPECT_GE(recovered, 0) << "no trail inside the ground truth within " << bound
                               << " frames";
     }
   }

@@ -170,8 +170,9 @@ struct TrailConfig {
         presence_similarity = -0.64f;
   float presence_memory = 0.5f;
   float presence_threshold = 0.5f;
-  // The learned appearance is forgotten after this many frames in a row without a trail.
-  int forget_after = 15;
+  // The first appearance is learned once a trail has been present this many frames in a row; it
+  // is forgotten after forget_after frames in a row without one.
+  int confirm_frames = 3, forget_after = 40;
 };
 
 struct Config {
