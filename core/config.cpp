@@ -439,6 +439,10 @@ const std::vector<Row>& rows() {
                               kEngine, "weight of the cues' summed log-likelihood ratios in E"));
     t.push_back(number<float>("trail.pheromone_weight", TS_FIELD(trail.pheromone_weight), 0.0f,
                               100.0f, kEngine, "weight of S / max S in the evidence E"));
+    t.push_back(number<float>("trail.field_weight", TS_FIELD(trail.field_weight), 0.0f, 100.0f,
+                              kEngine, "weight of the previous field moved with the camera, F~, in E"));
+    t.push_back(number<int>("trail.evidence_blur", TS_FIELD(trail.evidence_blur), 0, 10, kEngine,
+                            "E is averaged over (2 r + 1)^2 pixels before shapes are scored"));
     t.push_back(number<float>("trail.bias", TS_FIELD(trail.bias), -10.0f, 10.0f, kEngine,
                               "constant added to E: the log prior ratio of a trail pixel"));
     t.push_back(number<float>("trail.learning_rate", TS_FIELD(trail.learning_rate), 0.0f, 1.0f,
@@ -447,6 +451,13 @@ const std::vector<Row>& rows() {
                             kEngine, "background pixels lie beyond this from the region, map px"));
     t.push_back(number<int>("trail.tracked", TS_FIELD(trail.tracked), 1, 64, kEngine,
                             "shapes kept and refined from frame to frame"));
+    t.push_back(boolean("trail.tracking", TS_FIELD(trail.tracking), kEngine,
+                        "the previous frame's shapes, moved with the camera, seed the search"));
+    t.push_back(enumeration<TrailColdStart>(
+        "trail.cold_start", TS_FIELD(trail.cold_start),
+        {{TrailColdStart::kLayout, "layout"}, {TrailColdStart::kPheromone, "pheromone"}}, kEngine,
+        "first appearance before one is learned: the bottom centre against what lies away from it "
+        "(layout), or the pixels the p-ants marked against the others (pheromone)"));
     t.push_back(number<int>("trail.refine_passes", TS_FIELD(trail.refine_passes), 0, 10, kEngine,
                             "pattern-search passes per kept shape, each halving the steps"));
     t.push_back(number<int>("trail.edge_radius", TS_FIELD(trail.edge_radius), 0, 100, kEngine,

@@ -225,8 +225,8 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
   bool present = true;
   if (config_.trail.enabled) {
     const StageScope stage("T trail", r.times.trail, trace_, frame_index_);
-    const TrailEstimate& trail =
-        trail_.update(frame.trail_cues, saliency_, ego_, r.homography, featureless());
+    const TrailEstimate& trail = trail_.update(
+        {frame.trail_cues, saliency_, warped_field_, ego_, r.homography, featureless()});
     present = trail.present;
     trail_outputs(trail, input, r);
   }

@@ -40,6 +40,24 @@ Columns columns(float l, float r, int w) {
   return {first, end};
 }
 
+// In place: the mean over the (2 r + 1)^2 square around each pixel, clipped to the map;
+// separable, rows then columns. scratch: any vector, reused.
+void box_filter(cv::Mat& map, int r, std::vector<float>& scratch) {
+  const int w = map.cols, h = map.rows;
+  scratch.resize(static_cast<std::size_t>(std::max(w, h)) + 1);
+  auto pass = [&](int n, auto at) {
+    float* prefix = scratch.data();
+    prefix[0] = 0;
+    for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + at(i);
+    for (int i = 0; i < n; ++i) {
+      const int lo = std::max(0, i - r), hi = std::min(n, i + r + 1);
+      at(i) = (prefix[hi] - prefix[lo]) / static_cast<float>(hi - lo);
+    }
+  };
+  for (int y = 0; y < h; ++y) pass(w, [&](int x) -> float& { return map.at<float>(y, x); });
+  for (int x = 0; x < w; ++x) pass(h, [&](int y) -> float& { return map.at<float>(y, x); });
+}
+
 float sigmoid(float z) {
   return 1 / (1 + std::exp(-z));
 }
@@ -101,6 +119,7 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   estimate_.left.reserve(h_);
   estimate_.right.reserve(h_);
   initial_.resize(2 * static_cast<std::size_t>(h_));
+  blur_row_.resize(static_cast<std::size_t>(std::max(w_, h_)) + 1);
   const int states = 2 * params_.edge_radius + 1;
   dp_value_.resize(static_cast<std::size_t>(h_) * states);
   dp_choice_.resize(static_cast<std::size_t>(h_) * states);
@@ -245,8 +264,7 @@ void TrailModel::normalise(Histograms& h) {
   }
 }
 
-void TrailModel::build_evidence(const cv::Mat& cues, const cv::Mat& saliency,
-                                const EgoMask& vehicle, const Histograms& trail,
+void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
                                 const Histograms& background) {
   for (int f = 0; f < 4; ++f)
     for (int b = 0; b < TrailCues::kBins[f]; ++b)
@@ -254,19 +272,23 @@ void TrailModel::build_evidence(const cv::Mat& cues, const cv::Mat& saliency,
                                               (background[f][b] + kHistogramFloor)),
                                      -kMaxCueRatio, kMaxCueRatio);
   double peak = 0;
-  cv::minMaxLoc(saliency, nullptr, &peak);
+  cv::minMaxLoc(in.saliency, nullptr, &peak);
   const float pheromone = peak > 0 ? params_.pheromone_weight / static_cast<float>(peak) : 0;
+  const float field = params_.field_weight;
   for (int y = 0; y < h_; ++y) {
-    const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
-    const float* s = saliency.ptr<float>(y);
-    const std::uint8_t* v = vehicle.empty() ? nullptr : vehicle.map().ptr<std::uint8_t>(y);
+    const std::uint8_t* c = in.cues.ptr<std::uint8_t>(y);
+    const float* s = in.saliency.ptr<float>(y);
+    const float* f = in.field.ptr<float>(y);
+    const std::uint8_t* v = in.vehicle.empty() ? nullptr : in.vehicle.map().ptr<std::uint8_t>(y);
     float* e = evidence_.ptr<float>(y);
     for (int x = 0; x < w_; ++x) {
       const std::uint8_t* p = c + 4 * x;
       const float ratio = lut_[p[0]] + lut_[256 + p[1]] + lut_[512 + p[2]] + lut_[768 + p[3]];
-      e[x] = v && v[x] ? 0.0f : params_.cue_weight * ratio + pheromone * s[x] + params_.bias;
+      e[x] = v && v[x] ? 0.0f
+                       : params_.cue_weight * ratio + pheromone * s[x] + field * f[x] + params_.bias;
     }
   }
+  if (params_.evidence_blur > 0) box_filter(evidence_, params_.evidence_blur, blur_row_);
   kernels::row_prefix_sums(view(evidence_), prefix_.data());
 }
 
@@ -397,7 +419,25 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   return inside_n;
 }
 
-void TrailModel::layout_prior(const cv::Mat& cues, const EgoMask& vehicle) {
+void TrailModel::cold_start(const Inputs& in) {
+  if (params_.cold_start == TrailColdStart::kPheromone) {
+    // Where the p-ants laid pheromone against where they laid none.
+    cv::Mat& inside = scratch_;
+    for (int y = 0; y < h_; ++y) {
+      const float* s = in.saliency.ptr<float>(y);
+      std::uint8_t* i = inside.ptr<std::uint8_t>(y);
+      std::uint8_t* o = outside_.ptr<std::uint8_t>(y);
+      for (int x = 0; x < w_; ++x) {
+        i[x] = s[x] > 0 ? 255 : 0;
+        o[x] = s[x] > 0 ? 0 : 255;
+      }
+    }
+    in.vehicle.clear(inside);
+    in.vehicle.clear(outside_);
+    count(in.cues, inside, frame_trail_);
+    count(in.cues, outside_, frame_background_);
+    return;
+  }
   // Where a trail most often is (the bottom centre) against what lies well away from it.
   cv::Mat& inside = scratch_;
   fill_bytes(inside, 0);
@@ -414,10 +454,10 @@ void TrailModel::layout_prior(const cv::Mat& cues, const EgoMask& vehicle) {
       out[x] = t > 1.2f || d > half + 0.15f * fw ? 255 : 0;
     }
   }
-  vehicle.clear(inside);
-  vehicle.clear(outside_);
-  count(cues, inside, frame_trail_);
-  count(cues, outside_, frame_background_);
+  in.vehicle.clear(inside);
+  in.vehicle.clear(outside_);
+  count(in.cues, inside, frame_trail_);
+  count(in.cues, outside_, frame_background_);
 }
 
 void TrailModel::surroundings(const EgoMask& vehicle) {
@@ -437,35 +477,33 @@ void TrailModel::surroundings(const EgoMask& vehicle) {
   vehicle.clear(outside_);
 }
 
-const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& saliency,
-                                        const EgoMask& vehicle, const cv::Matx33d& homography,
-                                        bool featureless) {
+const TrailEstimate& TrailModel::update(const Inputs& in) {
   TrailEstimate& e = estimate_;
   // The previous frame's shapes, moved with the camera, seed the search.
   warped_.clear();
-  for (const TrailShape& s : tracked_) warped_.push_back(warp(s, homography));
-  const TrailShape predicted = warp(previous_shape_, homography);
+  if (params_.tracking)
+    for (const TrailShape& s : tracked_) warped_.push_back(warp(s, in.homography));
+  const TrailShape predicted = warp(previous_shape_, in.homography);
   if (learned_) {
-    build_evidence(cues, saliency, vehicle, trail_, background_);
+    build_evidence(in, trail_, background_);
     e.shape = search(warped_);
   } else {
-    // No model yet: this frame's own appearance, first from where trails usually are, then
-    // once more from the shape that this finds.
-    layout_prior(cues, vehicle);
-    build_evidence(cues, saliency, vehicle, frame_trail_, frame_background_);
+    // No model yet: this frame's own appearance, first from the layout prior (where trails
+    // usually are) or the pheromone, then once more from the shape that this finds.
+    cold_start(in);
+    build_evidence(in, frame_trail_, frame_background_);
     e.shape = search(warped_);
-    estimate_.top_row = top_row(e.shape);
     refine_edges();
-    make_region(vehicle);
-    surroundings(vehicle);
-    count(cues, region_, frame_trail_);
-    count(cues, outside_, frame_background_);
-    build_evidence(cues, saliency, vehicle, frame_trail_, frame_background_);
+    make_region(in.vehicle);
+    surroundings(in.vehicle);
+    count(in.cues, region_, frame_trail_);
+    count(in.cues, outside_, frame_background_);
+    build_evidence(in, frame_trail_, frame_background_);
     e.shape = search(tracked_);  // (search copies its seeds before it replaces tracked_)
   }
   refine_edges();
-  make_region(vehicle);
-  const int interior = measure_cues(cues, saliency, predicted);
+  make_region(in.vehicle);
+  const int interior = measure_cues(in.cues, in.saliency, predicted);
   const auto& c = e.cues;
   const TrailConfig& p = params_;
   const float z = p.presence_bias + p.presence_contrast * c[0] + p.presence_texture * c[1] +
@@ -474,7 +512,7 @@ const TrailEstimate& TrailModel::update(const cv::Mat& cues, const cv::Mat& sali
                   p.presence_interior * c[6] + p.presence_learned * c[7] +
                   p.presence_similarity * c[8];
   // A frame without any structure, or whose best shape holds no pixel, shows no trail.
-  presence_log_odds_ = featureless || interior == 0
+  presence_log_odds_ = in.featureless || interior == 0
                            ? -kMaxLogOdds
                            : std::clamp(params_.presence_memory * presence_log_odds_ + z,
                                         -kMaxLogOdds, kMaxLogOdds);

@@ -82,11 +82,16 @@ class TrailModel {
   bool learned() const { return learned_; }
   const TrailEstimate& estimate() const { return estimate_; }
 
-  // One frame: cues from TrailCues; saliency S (CV_32F); the vehicle's pixels take no part;
-  // homography: previous -> current map coordinates; featureless: the frame has no structure
-  // at all (no trail can be present).
-  const TrailEstimate& update(const cv::Mat& cues, const cv::Mat& saliency, const EgoMask& vehicle,
-                              const cv::Matx33d& homography, bool featureless);
+  // What one frame gives the trail model.
+  struct Inputs {
+    const cv::Mat& cues;      // TrailCues, CV_8UC4
+    const cv::Mat& saliency;  // S, CV_32F
+    const cv::Mat& field;     // the previous field moved with the camera, F~, CV_32F
+    const EgoMask& vehicle;   // its pixels take no part
+    cv::Matx33d homography;   // previous -> current map coordinates
+    bool featureless;         // the frame has no structure at all: no trail can be present
+  };
+  const TrailEstimate& update(const Inputs& in);
   // The trail region of the last update (CV_8U, 255 inside; empty when no trail is present).
   const cv::Mat& region() const { return region_; }
   // E of the last update (CV_32F), for the mosaic.
@@ -105,8 +110,7 @@ class TrailModel {
   TrailShape refine(TrailShape s, float& best) const;
   TrailShape warp(const TrailShape& s, const cv::Matx33d& h) const;
   TrailShape clamp(TrailShape s) const;
-  void build_evidence(const cv::Mat& cues, const cv::Mat& saliency, const EgoMask& vehicle,
-                      const Histograms& trail, const Histograms& background);
+  void build_evidence(const Inputs& in, const Histograms& trail, const Histograms& background);
   TrailShape search(const std::vector<TrailShape>& seeds);
   void refine_edges();
   void make_region(const EgoMask& vehicle);
@@ -115,7 +119,8 @@ class TrailModel {
   // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
   static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
   static void normalise(Histograms& h);
-  void layout_prior(const cv::Mat& cues, const EgoMask& vehicle);
+  // This frame's first histograms without a learned appearance (trail.cold_start).
+  void cold_start(const Inputs& in);
   void surroundings(const EgoMask& vehicle);
 
   TrailConfig params_;
@@ -134,7 +139,7 @@ class TrailModel {
   TrailShape previous_shape_;
   TrailEstimate estimate_;
   cv::Mat evidence_, region_, outside_, scratch_;
-  std::vector<float> prefix_, lut_, initial_, dp_value_;
+  std::vector<float> prefix_, lut_, initial_, dp_value_, blur_row_;
   std::vector<int> dp_choice_;
 };
 

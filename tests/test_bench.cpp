@@ -65,7 +65,8 @@ TEST(BenchCommand, WritesTheDocumentedJson) {
     for (const char* key : {"latency_ms_p50", "latency_ms_p99", "floor_ms", "frame_over_floor"})
       EXPECT_GT(json[key].get<double>(), 0.0) << mode << ": " << key << "\n" << json;
     EXPECT_GT(json["fps"].get<double>(), 0.0);
-    EXPECT_EQ(json["stages_ms"].size(), 7u);
+    EXPECT_EQ(json["stages_ms"].size(), 8u);
+    EXPECT_GT(json["stages_ms"]["trail"].get<double>(), 0.0);
     EXPECT_GT(json["stages_ms"]["swarm"].get<double>(), 0.0);
     EXPECT_EQ(json["threads"], 2);
     EXPECT_EQ(json["frames"], 30);

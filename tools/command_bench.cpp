@@ -86,14 +86,19 @@ int bench(const BenchArguments& o) {
   Detector detector(config);
   Trace trace(static_cast<std::size_t>(frames) * 12 + 16);
   if (!o.trace.empty()) DetectorAccess::stages(detector).set_trace(&trace);
+  static constexpr std::pair<const char*, double StageTimes::*> kStages[] = {
+      {"conspicuity", &StageTimes::conspicuity}, {"appearance", &StageTimes::appearance},
+      {"motion", &StageTimes::motion},           {"swarm", &StageTimes::swarm},
+      {"trail", &StageTimes::trail},             {"field", &StageTimes::field},
+      {"output", &StageTimes::output},           {"learning", &StageTimes::learning}};
   std::vector<double> latency;
-  std::vector<std::vector<double>> stages(7);
+  std::vector<std::vector<double>> stages(std::size(kStages));
   latency.reserve(frames);
   for (auto& s : stages) s.reserve(frames);
   auto record = [&](const FrameResult& r, const cv::Mat&) {
     latency.push_back(r.times.total);
-    const double* t = &r.times.conspicuity;
-    for (int s = 0; s < 7; ++s) stages[s].push_back(t[s]);
+    for (std::size_t s = 0; s < std::size(kStages); ++s)
+      stages[s].push_back(r.times.*kStages[s].second);
   };
   int next = 0;
   const auto start = Clock::now();
@@ -111,10 +116,9 @@ int bench(const BenchArguments& o) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
   if (!o.trace.empty()) trace.write_json(o.trace);
 
-  static const char* kStages[] = {"conspicuity", "appearance", "motion",  "swarm",
-                                  "field",       "output",     "learning"};
   nlohmann::json stages_ms = nlohmann::json::object();
-  for (int s = 0; s < 7; ++s) stages_ms[kStages[s]] = median(stages[s]);
+  for (std::size_t s = 0; s < std::size(kStages); ++s)
+    stages_ms[kStages[s].first] = median(stages[s]);
   const nlohmann::json report = {
       {"fps", frames / seconds},
       {"latency_ms_p50", percentile(latency, 50)},

@@ -143,6 +143,11 @@ struct OutputConfig {
   float region_threshold = 0.05f;  // the trail region: F (or B) above this, connected to the blob
 };
 
+// Where the trail model takes its first appearance from before it has learned one: the layout
+// prior (the bottom centre, where trails usually are, against what lies well away from it), or
+// the pheromone (the pixels the p-ants marked against the others).
+enum class TrailColdStart { kLayout, kPheromone };
+
 // Stage T, the trail as one shape (docs/architecture.md, "The trail model").
 struct TrailConfig {
   bool enabled = true;
@@ -150,10 +155,14 @@ struct TrailConfig {
   // S / max S + bias.
   float cue_weight = 0.5f;
   float pheromone_weight = 1.0f;
+  float field_weight = 1.0f;  // E += field_weight * F~
+  int evidence_blur = 0;      // E is box-filtered over (2 r + 1)^2 pixels (0: not at all)
   float bias = -0.2f;
   float learning_rate = 0.1f;  // of the trail and background histograms, per frame
   int learning_margin = 2;     // background: beyond this many map pixels from the region
   int tracked = 4;             // shapes kept from frame to frame (and refined)
+  bool tracking = true;        // false: the previous shapes do not seed the search
+  TrailColdStart cold_start = TrailColdStart::kLayout;
   int refine_passes = 3;       // pattern-search passes, each halving the steps
   int edge_radius = 6;         // row-by-row edge refinement: largest offset, map pixels
   float edge_step_cost = 0.5f, edge_offset_cost = 0.05f;
