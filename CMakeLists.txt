@@ -115,6 +115,7 @@ add_library(trailswarm_tools
   tools/command_bench.cpp
   tools/command_eval.cpp
   tools/eval/sway.cpp
+  tools/eval/side.cpp
   tools/eval/dataset.cpp
   tools/eval/evaluate.cpp
   tools/eval/report.cpp

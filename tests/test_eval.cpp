@@ -19,6 +19,7 @@
 #include "tools/eval/dataset.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/eval/report.hpp"
+#include "tools/eval/side.hpp"
 #include "tools/eval/sway.hpp"
 
 namespace trailswarm::eval {
@@ -137,6 +138,102 @@ TEST(Select, SplitsStridesAndErrors) {
   for (const char* bad :
        {"tune:3", "every:0", "every:3:3", "stride:x", "first:", "bogus", "name:nope"})
     EXPECT_THROW(select(keyed(12), bad), std::invalid_argument) << bad;
+}
+
+// The labels' side: the phrase's first side word, whole words only; "slightly" left or right of
+// centre is centre.
+TEST(Side, ThePhraseJudgedByEyeGivesTheSide) {
+  EXPECT_EQ(side_seen_by_eye("trail at right edge of frame"), Side::kRight);
+  EXPECT_EQ(side_seen_by_eye("trail centred and heading straight away"), Side::kCentre);
+  EXPECT_EQ(side_seen_by_eye("trail at left of frame"), Side::kLeft);
+  EXPECT_EQ(side_seen_by_eye("trail slightly right of centre running straight ahead"),
+            Side::kCentre);
+  EXPECT_EQ(side_seen_by_eye("trail left of centre running straight ahead"), Side::kLeft);
+  EXPECT_EQ(side_seen_by_eye("Trail: RIGHT of the middle, bending left"), Side::kRight);
+  EXPECT_EQ(side_seen_by_eye("in the center"), Side::kCentre);
+  for (const char* phrase : {"", "no trail", "leftover branches", "a bright path"})
+    EXPECT_THROW(side_seen_by_eye(phrase), std::invalid_argument) << phrase;
+}
+
+// The side of a centreline is its near part's (the lower third of the rows): left of 3/8 of the
+// width, right of 5/8, centre between; a moving view's points are placed in the still.
+TEST(Side, TheNearPartOfTheCentrelineGivesTheSide) {
+  const cv::Size frame(640, 480);
+  // Entering at x = 560 and leaning left as it goes up; rows 479, 469, ..., 329 are near.
+  std::vector<cv::Point2f> centre;
+  for (int y = 479; y >= 200; y -= 10) centre.emplace_back(560.0f - (479 - y), y);
+  EXPECT_NEAR(near_position(centre, frame), 485.0 / 640, 1e-6);
+  EXPECT_EQ(side_at(near_position(centre, frame)), Side::kRight);
+  const cv::Matx33d shifted(1.0 / 640, 0, -0.2, 0, 1.0 / 480, 0, 0, 0, 1);  // 0.2 to the left
+  EXPECT_NEAR(near_position(centre, frame, &shifted), 485.0 / 640 - 0.2, 1e-6);
+  EXPECT_EQ(side_at(near_position(centre, frame, &shifted)), Side::kCentre);
+  EXPECT_TRUE(std::isnan(near_position({{600, 100}, {600, 300}}, frame)));  // none near
+  EXPECT_TRUE(std::isnan(near_position({}, frame)));
+  EXPECT_EQ(side_at(0.374f), Side::kLeft);
+  EXPECT_EQ(side_at(0.375f), Side::kCentre);
+  EXPECT_EQ(side_at(0.625f), Side::kCentre);
+  EXPECT_EQ(side_at(0.626f), Side::kRight);
+  EXPECT_FALSE(side_at(NAN));
+
+  cv::Mat region = cv::Mat::zeros(frame, CV_8U);
+  region(cv::Rect(100, 300, 100, 180)).setTo(255);
+  const std::vector<cv::Point2f> rows = region_centreline(region);
+  ASSERT_EQ(rows.size(), 180u);
+  EXPECT_EQ(rows.front(), cv::Point2f(149.5f, 479));
+  EXPECT_EQ(rows.back(), cv::Point2f(149.5f, 300));
+  EXPECT_EQ(side_at(near_position(rows, frame)), Side::kLeft);
+}
+
+// DERIVED_labels.csv (as in ../shared/data/redtail), and the files it refuses, naming the line.
+TEST(Side, TheLabelsFileIsReadOrRefusedWithTheLine) {
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_side_labels");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string redtail =
+      "file,rotation_label_from_name,translation_label_from_name,trailnet_expected_rot_left,"
+      "trail_position_seen_by_eye\r\n"
+      "rot_l.jpg,left,,0.932,trail at right edge of frame\r\n"
+      "rot_c.jpg,center,,0.040,trail centred and heading straight away\r\n"
+      "rot_r.jpg,right,,0.000,trail at left of frame\r\n"
+      "tran_l.jpg,,left,0.011,trail slightly right of centre running straight ahead\r\n"
+      "tran_r.jpg,,right,0.000,trail left of centre running straight ahead\r\n";
+  testing_cli::write_text(dir / "labels.csv", redtail);
+  const std::vector<SideLabel> labels = read_side_labels(dir / "labels.csv");
+  ASSERT_EQ(labels.size(), 5u);
+  const Side expected[] = {Side::kRight, Side::kCentre, Side::kLeft, Side::kCentre, Side::kLeft};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(labels[i].side, expected[i]) << labels[i].file;
+  EXPECT_EQ(labels[3].file, "tran_l.jpg");
+
+  const std::string rotated = "file,rotation_label_from_name,trail_position_seen_by_eye\n";
+  const std::string moved = "file,translation_label_from_name,trail_position_seen_by_eye\n";
+  const std::pair<std::string, std::string> bad[] = {
+      {"file,where\na.jpg,left\n", "needs the columns file and trail_position_seen_by_eye"},
+      {rotated + "a.jpg,,somewhere\n", "labels.csv line 2: no side (left, right or centre)"},
+      {rotated + "a.jpg,left,trail at left of frame\n",
+       "line 2: the rotation (left) puts the trail on the right, not 'trail at left of frame'"},
+      {rotated + "a.jpg,center,trail at left of frame\n",
+       "the rotation (center) puts the trail in the centre"},
+      {moved + "a.jpg,right,trail right of centre\n",
+       "the translation (right) puts the trail on the left or in the centre"},
+      {rotated + "a.jpg,up,trail centred\n", "a name label is left, center or right, not 'up'"},
+      {rotated + "a.jpg,left\n", "line 2: 2 cells for 3 columns"},
+      {rotated + "a.jpg,,centre\nb.jpg,,centre\na.jpg,,left\n",
+       "line 4: 'a.jpg' is labelled twice"},
+      {rotated + ",,centre\n", "line 2: no file name"},
+      {rotated, "no labelled image"},
+      {"", "cannot read the labels"},
+  };
+  for (const auto& [text, message] : bad) {
+    testing_cli::write_text(dir / "labels.csv", text);
+    try {
+      read_side_labels(dir / "labels.csv");
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const DatasetError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(read_side_labels(dir / "missing.csv"), DatasetError);
+  fs::remove_all(dir);
 }
 
 TEST(Methods, ParsesTheListAndRejectsUnknownNames) {
