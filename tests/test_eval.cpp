@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <trailswarm/detector.hpp>
 #include <trailswarm/threads.hpp>
 
 #include "tests/scratch_path.hpp"
@@ -46,6 +47,13 @@ SyntheticStill synthetic_still() {
 cv::Point2d project(const cv::Matx33d& h, cv::Point2d p) {
   const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1);
   return {q[0] / q[2], q[1] / q[2]};
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 TEST(Sway, EveryFrameIsAPureRotationAndTheViewStaysInsideTheStill) {
@@ -490,6 +498,76 @@ TEST(Report, SuccessPerConfidenceDecile) {
   EXPECT_EQ(table.find("constant"), std::string::npos) << table;
 }
 
+// The redtail: check per still and method: each run's last side, and over the frames after the
+// first 10 the share on the still's side and with a trail reported.
+TEST(Report, SideCheckPerStillAndMethod) {
+  Results r;
+  r.sequences = {"rot_l", "rot_c"};
+  r.variants = {"adaptive", "constant"};
+  r.sides = {Side::kRight, Side::kCentre};
+  r.runs = 2;
+  r.units.resize(8);  // [(s * 2 + v) * 2 + run]
+  for (int t = 0; t < 15; ++t) {
+    FrameOutcome o;
+    o.view_frame = t;
+    o.found = true;
+    o.near_x = 0.8f;  // rot_l, adaptive: right; run 1 in the centre without a trail from frame 12
+    r.units[0].push_back(o);
+    o.near_x = t < 12 ? 0.8f : 0.5f;
+    o.found = t < 12;
+    r.units[1].push_back(o);
+    o.near_x = NAN;  // rot_c, adaptive: no trail
+    o.found = false;
+    r.units[4].push_back(o);
+    r.units[5].push_back(o);
+    o.near_x = 0.5f;  // constant: the centre
+    o.found = true;
+    for (const int u : {2, 3, 6, 7}) r.units[u].push_back(o);
+  }
+  const auto sides = summarise_sides(r);
+  ASSERT_EQ(sides.size(), 2u);
+  const SideOutcome& rot_l = sides[0].stills[0];
+  EXPECT_EQ(rot_l.sequence, "rot_l");
+  EXPECT_EQ(rot_l.expected, Side::kRight);
+  EXPECT_EQ(rot_l.last, (std::vector<std::optional<Side>>{Side::kRight, Side::kCentre}));
+  EXPECT_NEAR(rot_l.last_near_x, 0.65, 1e-6);
+  EXPECT_EQ(rot_l.settled, 10);
+  EXPECT_DOUBLE_EQ(rot_l.on_side_percent, 70.0);
+  EXPECT_DOUBLE_EQ(rot_l.reported_percent, 70.0);
+  EXPECT_EQ(sides[0].stills[1].last,
+            (std::vector<std::optional<Side>>{std::nullopt, std::nullopt}));
+  EXPECT_EQ(sides[0].stills_on_side, 0);
+  EXPECT_EQ(sides[1].stills_on_side, 1);
+  EXPECT_DOUBLE_EQ(sides[1].on_side_percent, 50.0);
+  EXPECT_DOUBLE_EQ(sides[0].reported_percent, 35.0);
+
+  const std::string table = side_table(sides);
+  for (const char* row :
+       {"| rot_l | right | adaptive | centre ×1, right ×1 | 0.65 | 70.0 | 70.0 |",
+        "| rot_c | centre | adaptive | none ×2 | — | 0.0 | 0.0 |",
+        "| rot_c | centre | constant | centre ×2 | 0.50 | 100.0 | 100.0 |",
+        "| adaptive | 0 of 2 | 35.0 | 35.0 |", "| constant | 1 of 2 | 50.0 | 100.0 |"})
+    EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
+
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_eval_sides");
+  fs::remove_all(dir);
+  const ReportInfo info{"trailswarm eval ...", "redtail:x", "static", "all", 1};
+  write_side_json(dir / "r.json", info, r, sides);
+  write_side_markdown(dir / "r.md", info, r, sides);
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  const nlohmann::json& adaptive = json["methods"]["adaptive"];
+  EXPECT_EQ(adaptive["stills_on_side"].get<int>(), 0);
+  EXPECT_EQ(adaptive["stills"][0]["name"], "rot_l");
+  EXPECT_EQ(adaptive["stills"][0]["side"], "right");
+  EXPECT_EQ(adaptive["stills"][0]["last_frame_sides"],
+            nlohmann::json::parse(R"(["right","centre"])"));
+  EXPECT_TRUE(adaptive["stills"][1]["last_frame_sides"][0].is_null());
+  EXPECT_TRUE(adaptive["stills"][1]["last_frame_near_x"].is_null());
+  EXPECT_DOUBLE_EQ(adaptive["stills"][0]["on_side_percent"].get<double>(), 70.0);
+  EXPECT_NE(read_text(dir / "r.md").find(table), std::string::npos);
+  fs::remove_all(dir);
+}
+
 // False alarms count only after a view's first 10 frames; recovery is the frames from a cut back
 // to a trail view until the first success.
 TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {
@@ -522,13 +600,6 @@ TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {
   EXPECT_EQ(s.returns, 2);
   EXPECT_DOUBLE_EQ(s.recovery_median, 12.0);  // 4 and 20
   EXPECT_DOUBLE_EQ(s.recovered_percent, 50.0);
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST(Report, WritersProduceTheRequiredKeysAndRows) {
@@ -582,7 +653,7 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
             "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
             "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
             "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
-            "cue_interior,cue_learned,cue_similarity");
+            "cue_interior,cue_learned,cue_similarity,near_x");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 11 * 4 + 10 * 4);
@@ -759,7 +830,7 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
   };
   const Case cases[] = {
       {"eval --dataset ycor:/no/such/dir", "dataset folder '/no/such/dir' does not exist", 1},
-      {"eval --dataset kitti:/tmp", "expected ycor:<dir> or seq:<dir>", 2},
+      {"eval --dataset kitti:/tmp", "expected ycor:<dir>, seq:<dir> or redtail:<dir>", 2},
       {"eval" + seq + " --methods adaptive,sift", "unknown method 'sift'", 2},
       {"eval" + seq + " --select every:0", "selector term 'every:0'", 2},
       {"eval" + seq + " --select name:nothing", "selects nothing", 2},
@@ -831,6 +902,76 @@ TEST(EvalCli, EgoMaskFileTakesTheVehicleOutOfTheScore) {
   EXPECT_EQ(automatic.exit_code, 2) << automatic.output;
   EXPECT_NE(automatic.output.find("--ego-mask auto needs YCOR's void labels"), std::string::npos)
       << automatic.output;
+  fs::remove_all(dir);
+}
+
+// A redtail: folder: two 320x240 stills, a bright trail in the middle of one and at the left of
+// the other, and their labels.
+fs::path write_redtail_dataset(const std::string& name) {
+  const fs::path dir = testing_scratch::scratch_path(name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& [file, x] : {std::pair{"a.png", 160}, {"b.png", 50}}) {
+    cv::Mat image(240, 320, CV_8UC3);
+    cv::RNG rng(3);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 120);
+    const std::vector<cv::Point> trail = {{x - 40, 239}, {x + 40, 239}, {x + 5, 100}, {x - 5, 100}};
+    cv::fillConvexPoly(image, trail, cv::Scalar(150, 180, 200));
+    EXPECT_TRUE(cv::imwrite((dir / file).string(), image));
+  }
+  testing_cli::write_text(dir / "DERIVED_labels.csv",
+                          "file,rotation_label_from_name,trail_position_seen_by_eye\n"
+                          "a.png,center,trail centred\n"
+                          "b.png,right,trail at left of frame\n");
+  return dir;
+}
+
+// eval --dataset redtail:DIR: the side table, 30 frames by default; what it cannot do it refuses.
+TEST(EvalCli, RedtailSideCheck) {
+  const fs::path dir = write_redtail_dataset("trailswarm_test_eval_redtail");
+  const std::string eval = "eval --dataset redtail:" + dir.string() + " --runs 1 --quiet";
+  const CliResult r = cli(eval + " --methods constant --json " + (dir / "r.json").string() +
+                          " --markdown " + (dir / "r.md").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| b | left | constant | centre ×1 | 0.50 | 0.0 | 100.0 |"),
+            std::string::npos)
+      << r.output;
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  EXPECT_EQ(json["protocol"], "static");
+  const nlohmann::json& constant = json["methods"]["constant"];
+  EXPECT_EQ(constant["stills_on_side"].get<int>(), 1);
+  EXPECT_EQ(constant["stills"][0]["side"], "centre");
+  EXPECT_EQ(constant["stills"][1]["side"], "left");
+  EXPECT_EQ(constant["stills"][0]["settled_frames"].get<int>(), 20);  // 30 frames, 10 settling
+  EXPECT_NE(read_text(dir / "r.md").find("| constant | 1 of 2 | 50.0 | 100.0 |"),
+            std::string::npos);
+
+  const CliResult swayed = cli(eval + " --methods constant --protocol sway --frames 12");
+  ASSERT_EQ(swayed.exit_code, 0) << swayed.output;
+  EXPECT_NE(swayed.output.find("| b | left | constant |"), std::string::npos) << swayed.output;
+
+  fs::create_directories(dir / "empty");
+  const std::pair<std::string, std::string> bad[] = {
+      {" --protocol no-trail", "protocol no-trail needs trail masks"},
+      {" --plot p.png", "--plot needs trail masks"},
+      {" --gallery g", "--gallery needs trail masks"},
+      {" --export seq:x", "--export needs trail masks"},
+      {" --protocol sway --frames 5", "--frames expects an integer in [10, 100000]"},
+  };
+  for (const auto& [options, message] : bad) {
+    const CliResult e = cli(eval + options);
+    EXPECT_EQ(e.exit_code, 2) << options << "\n" << e.output;
+    EXPECT_NE(e.output.find(message), std::string::npos) << options << "\n" << e.output;
+  }
+  const CliResult no_labels = cli("eval --dataset redtail:" + (dir / "empty").string());
+  EXPECT_EQ(no_labels.exit_code, 1) << no_labels.output;
+  EXPECT_NE(no_labels.output.find("cannot read the labels"), std::string::npos) << no_labels.output;
+  fs::remove(dir / "b.png");
+  const CliResult no_image = cli(eval);
+  EXPECT_EQ(no_image.exit_code, 1) << no_image.output;
+  EXPECT_NE(no_image.output.find("b.png', labelled in DERIVED_labels.csv, does not exist"),
+            std::string::npos)
+      << no_image.output;
   fs::remove_all(dir);
 }
 
@@ -929,6 +1070,53 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   EXPECT_LT(no_trail[1].false_alarm_percent, no_trail[0].false_alarm_percent - 20);
   EXPECT_GT(no_trail[0].false_alarm_percent, 90);
   EXPECT_LT(no_trail[2].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
+}
+
+// The redtail: check on the five real stills: the labels give right, centre, left, centre and
+// left (rot_l, rot_c, rot_r, tran_l, tran_r); the constant ellipse is always in the centre; the
+// detector's figures are those of its own results (the trail model's centreline and found) on the
+// still seen 30 times from a cold start.
+TEST(EvalRealData, RedtailSideCheckOnTheFiveStills) {
+  TRAILSWARM_REQUIRE_DATA("redtail");
+  const fs::path dir = testing_data::data_dir() / "redtail";
+  ProtocolOptions options;
+  options.protocol = Protocol::kStatic;
+  options.sway.frames = 30;
+  const auto specs = open_dataset("redtail:" + dir.string(), options);
+  const std::vector<Variant> variants = {{"adaptive", Method::kAdaptive, Config{}},
+                                         {"constant", Method::kConstant, Config{}}};
+  const auto sides = summarise_sides(evaluate(specs, variants, 1, false));
+  std::cout << side_table(sides);
+  ASSERT_EQ(sides[0].stills.size(), 5u);
+  const std::pair<const char*, Side> expected[] = {{"rot_l", Side::kRight},
+                                                   {"rot_c", Side::kCentre},
+                                                   {"rot_r", Side::kLeft},
+                                                   {"tran_l", Side::kCentre},
+                                                   {"tran_r", Side::kLeft}};
+  for (int i = 0; i < 5; ++i) {
+    const SideOutcome& adaptive = sides[0].stills[i];
+    ASSERT_EQ(adaptive.sequence, expected[i].first);
+    EXPECT_EQ(adaptive.expected, expected[i].second) << adaptive.sequence;
+    EXPECT_EQ(sides[1].stills[i].last, (std::vector<std::optional<Side>>{Side::kCentre}));
+    const cv::Mat still = cv::imread((dir / (adaptive.sequence + ".jpg")).string());
+    Config config;
+    config.model = Model::kAdaptive;
+    config.saliency = SaliencySource::kSwarm;
+    Detector detector(config);
+    int reported = 0;
+    float near_x = NAN;
+    for (int t = 0; t < 30; ++t) {
+      const FrameResult& r = detector.process(still);
+      reported += t >= kSettleFrames && r.found;
+      near_x = near_position(r.trail.centre, still.size());
+    }
+    EXPECT_EQ(adaptive.settled, 20);
+    EXPECT_DOUBLE_EQ(adaptive.reported_percent, 100.0 * reported / 20) << adaptive.sequence;
+    ASSERT_EQ(adaptive.last.size(), 1u);
+    EXPECT_EQ(adaptive.last[0], side_at(near_x)) << adaptive.sequence;
+    if (!std::isnan(near_x)) EXPECT_FLOAT_EQ(adaptive.last_near_x, near_x) << adaptive.sequence;
+  }
+  EXPECT_EQ(sides[1].stills_on_side, 2);
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

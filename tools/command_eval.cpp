@@ -104,19 +104,38 @@ struct EvalArguments {
   ConfigOptions config;
 };
 
+// The redtail: check: the trail's side on stills without masks.
+void report_sides(const EvalArguments& o, const ReportInfo& info, const Results& results) {
+  const std::vector<SideSummary> sides = summarise_sides(results);
+  std::cout << side_table(sides);
+  if (!o.json.empty()) write_side_json(o.json, info, results, sides);
+  if (!o.markdown.empty()) write_side_markdown(o.markdown, info, results, sides);
+  if (!o.frames_csv.empty()) write_frames_csv(o.frames_csv, results);
+}
+
 int eval(const EvalArguments& o, const CLI::App& app, const std::string& command) {
   const std::string& dataset = o.dataset;
+  const std::string kind = dataset.substr(0, dataset.find(':'));
+  const bool sides = kind == "redtail";  // stills with a side, no masks
   const Config config = o.config.load();
   ProtocolOptions protocol;
   protocol.protocol = usage_checked([&] {
-    return parse_protocol(!o.protocol.empty()             ? o.protocol
-                          : dataset.rfind("seq:", 0) == 0 ? "runs"
-                                                          : "sway");
+    return parse_protocol(!o.protocol.empty() ? o.protocol
+                          : kind == "seq"     ? "runs"
+                          : sides             ? "static"
+                                              : "sway");
   });
-  if (protocol.protocol == Protocol::kSway && o.frames < 10)
+  const int frames = app.count("--frames") ? o.frames : sides ? 30 : 60;
+  if (protocol.protocol == Protocol::kSway && frames < 10)
     throw UsageError("--frames expects an integer in [10, 100000] for the sway protocol, got '" +
-                     std::to_string(o.frames) + "'");
-  protocol.sway.frames = o.frames;
+                     std::to_string(frames) + "'");
+  for (const auto& [option, given] : {std::pair{"--plot", !o.plot.empty()},
+                                      {"--tradeoff", !o.tradeoff.empty()},
+                                      {"--gallery", !o.gallery.empty()},
+                                      {"--export", app.count("--export") > 0}})
+    if (sides && given)
+      throw UsageError(std::string(option) + " needs trail masks; redtail: stills have none");
+  protocol.sway.frames = frames;
   if (!o.size.empty()) protocol.sway.size = parse_size(o.size);
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
   protocol.ego_mask = o.ego_mask;
@@ -138,9 +157,13 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
   std::fprintf(stderr, "eval: %zu sequences x %zu methods x %d runs (%s protocol)\n", specs.size(),
                variants.size(), runs, info.protocol.c_str());
   const Results results = evaluate(specs, variants, runs, !o.quiet);
+  std::fprintf(stderr, "eval: %.1f s wall time\n", results.seconds);
+  if (sides) {
+    report_sides(o, info, results);
+    return 0;
+  }
   const std::vector<VariantSummary> summaries = summarise(results);
   std::cout << summary_table(summaries) << "\n" << evidence_table(summaries);
-  std::fprintf(stderr, "eval: %.1f s wall time\n", results.seconds);
   if (!o.json.empty()) write_json(o.json, info, results, summaries);
   if (!o.markdown.empty()) write_markdown(o.markdown, info, results, summaries);
   if (!o.frames_csv.empty()) write_frames_csv(o.frames_csv, results);
@@ -158,14 +181,17 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
 Action declare_eval(CLI::App& app) {
   auto o = std::make_shared<EvalArguments>();
   app.add_option("--dataset", o->dataset,
-                 "ycor:DIR (the YCOR stills with their labels) or seq:DIR (a folder of labelled "
-                 "sequences, as --export writes them)")
+                 "ycor:DIR (the YCOR stills with their labels), seq:DIR (a folder of labelled "
+                 "sequences, as --export writes them) or redtail:DIR (stills and "
+                 "DERIVED_labels.csv: the side check, the trail's side left/centre/right against "
+                 "the labels' trail_position_seen_by_eye)")
       ->type_name("D")
       ->required();
   app.add_option("--protocol", o->protocol,
                  "how the data become sequences: sway (each still seen by a swaying virtual "
                  "camera), static (each still repeated), runs (consecutive stills, or seq: "
-                 "sequences as they are), no-trail, cut (default: runs for seq:, sway for ycor:)")
+                 "sequences as they are), no-trail, cut (default: runs for seq:, sway for ycor:, "
+                 "static for redtail:, which also takes sway)")
       ->type_name("P");
   app.add_option("--select", o->select,
                  "which sequences, terms applied in turn: all, tune, report, every:K[:R], "
@@ -181,8 +207,7 @@ Action declare_eval(CLI::App& app) {
       ->capture_default_str();
   add_integer(app, "--frames", o->frames, 1, 100000,
               "frames per sequence of the sway, static, no-trail and cut protocols (sway: 10 or "
-              "more)")
-      ->capture_default_str();
+              "more; default 60, 30 for redtail:)");
   app.add_option("--size", o->size, "the sway camera's view, pixels")->type_name("WxH");
   add_config_options(app, o->config);
   add_threads_option(app, o->threads);

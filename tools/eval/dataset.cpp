@@ -157,22 +157,18 @@ void append_sway(const Still& still, const SwayOptions& sway, std::uint64_t key,
   SwayOptions options = sway;
   options.frames = first + count;
   const SwayCamera camera = sway_camera(still.image.size(), options, key);
+  const cv::Matx33d to_unit(1.0 / still.image.cols, 0, 0, 0, 1.0 / still.image.rows, 0, 0, 0, 1);
   for (int t = first; t < first + count; ++t) {
     sequence.frames.emplace_back();
-    sequence.trails.emplace_back();
-    sway_frame(camera, t, still.image, still.trail, sway.size, sequence.frames.back(),
-               sequence.trails.back());
+    cv::Mat trail;
+    sway_frame(camera, t, still.image, still.trail, sway.size, sequence.frames.back(), trail);
+    if (!still.trail.empty()) sequence.trails.push_back(trail);
     sequence.view_frame.push_back(t - first);
+    sequence.to_still.push_back(to_unit * camera.homography(t).inv());
   }
 }
 
 std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& options) {
-  if (!options.ego_mask.empty() && options.protocol != Protocol::kStatic &&
-      options.protocol != Protocol::kRuns)
-    throw std::invalid_argument(
-        std::string("--ego-mask serves the static and runs protocols; the ") +
-        protocol_name(options.protocol) +
-        " protocol's virtual camera moves the vehicle in the frame");
   const std::map<int, fs::path> stills = ycor_stills(dir);
   EgoMasks masks;
   if (options.ego_mask == "auto") {
@@ -270,6 +266,35 @@ std::vector<SequenceSpec> open_seq(const fs::path& dir, const ProtocolOptions& o
   return specs;
 }
 
+// The stills of DERIVED_labels.csv (side.hpp), each seen from a cold start: the still repeated
+// (static) or seen by the swaying camera (sway).
+std::vector<SequenceSpec> open_redtail(const fs::path& dir, const ProtocolOptions& options) {
+  if (options.protocol != Protocol::kStatic && options.protocol != Protocol::kSway)
+    throw std::invalid_argument(std::string("protocol ") + protocol_name(options.protocol) +
+                                " needs trail masks; redtail: stills are seen by the static or "
+                                "the sway protocol");
+  std::vector<SequenceSpec> specs;
+  const std::vector<SideLabel> labels = read_side_labels(dir / "DERIVED_labels.csv");
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const fs::path file = dir / labels[i].file;
+    if (!fs::is_regular_file(file))
+      throw DatasetError("'" + file.string() + "', labelled in DERIVED_labels.csv, does not exist");
+    specs.push_back({file.stem().string(), static_cast<int>(i),
+                     [file, options, key = static_cast<std::uint64_t>(i), side = labels[i].side] {
+                       Still still;
+                       still.image = read_image(file, cv::IMREAD_COLOR);
+                       Sequence sequence;
+                       if (options.protocol == Protocol::kStatic)
+                         sequence.frames.assign(options.sway.frames, still.image);
+                       else
+                         append_sway(still, options.sway, key, 0, options.sway.frames, sequence);
+                       sequence.side = side;
+                       return sequence;
+                     }});
+  }
+  return specs;
+}
+
 int parse_count(const std::string& text, const std::string& term, int lo) {
   int value = 0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
@@ -308,15 +333,23 @@ const char* protocol_name(Protocol protocol) {
 std::vector<SequenceSpec> open_dataset(const std::string& dataset, const ProtocolOptions& options) {
   const auto colon = dataset.find(':');
   const std::string kind = dataset.substr(0, colon);
-  if (colon == std::string::npos || (kind != "ycor" && kind != "seq"))
-    throw std::invalid_argument("dataset '" + dataset + "': expected ycor:<dir> or seq:<dir>");
+  if (colon == std::string::npos || (kind != "ycor" && kind != "seq" && kind != "redtail"))
+    throw std::invalid_argument("dataset '" + dataset +
+                                "': expected ycor:<dir>, seq:<dir> or redtail:<dir>");
   const fs::path dir = dataset.substr(colon + 1);
   if (!fs::is_directory(dir))
     throw DatasetError("dataset folder '" + dir.string() + "' does not exist");
   if (options.ego_mask == "auto" && kind != "ycor")
     throw std::invalid_argument("--ego-mask auto needs YCOR's void labels (ycor:<dir>)");
-  std::vector<SequenceSpec> specs =
-      kind == "ycor" ? open_ycor(dir, options) : open_seq(dir, options);
+  if (!options.ego_mask.empty() && options.protocol != Protocol::kStatic &&
+      options.protocol != Protocol::kRuns)
+    throw std::invalid_argument(
+        std::string("--ego-mask serves the static and runs protocols; the ") +
+        protocol_name(options.protocol) +
+        " protocol's virtual camera moves the vehicle in the frame");
+  std::vector<SequenceSpec> specs = kind == "ycor"  ? open_ycor(dir, options)
+                                    : kind == "seq" ? open_seq(dir, options)
+                                                    : open_redtail(dir, options);
   if (options.ego_mask.empty() || options.ego_mask == "auto") return specs;
   try {  // one file for every sequence: refused now, not in the middle of the run
     Config config;

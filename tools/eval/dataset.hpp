@@ -6,17 +6,21 @@
 //               runs.csv (in <dir> or its parent) groups consecutive iids into runs.
 //   seq:<dir>   one subfolder per sequence with frames/ and masks/ (same file names, or the
 //               frame's name with .png); masks 8-bit, non-zero = trail; name order.
+//   redtail:<dir>  stills without masks and DERIVED_labels.csv, which gives the side of the frame
+//               each still's trail is on (side.hpp): one sequence per still, in the labels' order.
 #pragma once
 
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include "tools/eval/side.hpp"
 #include "tools/eval/sway.hpp"
 
 namespace trailswarm::eval {
@@ -29,13 +33,17 @@ class DatasetError : public std::runtime_error {
 
 struct Sequence {
   std::vector<cv::Mat> frames;  // CV_8UC3 BGR
-  std::vector<cv::Mat> trails;  // CV_8UC1, 255 = trail, frame size
+  std::vector<cv::Mat> trails;  // CV_8UC1, 255 = trail, frame size; empty: no masks (redtail:)
   // Per frame, frames since its view began: t, or since the last cut (protocol cut). Empty: t.
   std::vector<int> view_frame;
   // The ego vehicle (eval --ego-mask): CV_8UC1 at frame size, 255 on the vehicle, and the file
   // the detector reads it from (frame.ego_mask). Empty: none. The scoring ignores its pixels.
   cv::Mat ego_mask;
   std::string ego_mask_file;
+  // Per frame of a view that moves over a still (sway, cut, no-trail): frame pixels -> the
+  // still's coordinates scaled to [0, 1]. Empty: every frame is its still.
+  std::vector<cv::Matx33d> to_still;
+  std::optional<Side> side;  // redtail: the side its labels give the trail (side.hpp)
 };
 
 // A sequence not yet loaded: load() reads (and for sway, generates) its frames.
@@ -84,7 +92,8 @@ struct EgoMasks {
 EgoMasks build_ycor_ego_masks(const std::filesystem::path& ycor_dir,
                               const std::filesystem::path& dir);
 
-// "ycor:<dir>" or "seq:<dir>". Throws DatasetError when the data are missing and
+// "ycor:<dir>", "seq:<dir>" or "redtail:<dir>" (protocols static, its default, and sway; the
+// sway's output size is options.sway.size). Throws DatasetError when the data are missing and
 // std::invalid_argument for an unknown kind or a protocol the dataset cannot serve.
 std::vector<SequenceSpec> open_dataset(const std::string& dataset, const ProtocolOptions& options);
 

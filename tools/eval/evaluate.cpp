@@ -181,25 +181,28 @@ struct OpencvSaliency {
 }  // namespace
 
 FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
-  const FrameScore s = score_frame(frame.blob, frame.found, trail);
   const int blob_area = frame.found ? cv::countNonZero(frame.blob) : 0;
   FrameOutcome o;
-  o.counted = s.counted;
   o.found = blob_area > 0;
+  if (frame.heading) o.heading = static_cast<float>(*frame.heading);
+  o.confidence = frame.confidence;
+  o.trail_cues = frame.trail_cues;
+  if (o.found) {
+    o.area = static_cast<float>(blob_area);
+    o.cx = static_cast<float>(frame.centroid.x);
+    o.cy = static_cast<float>(frame.centroid.y);
+  }
+  if (trail.empty()) return o;
+  const FrameScore s = score_frame(frame.blob, frame.found, trail);
+  o.counted = s.counted;
   o.success = s.success;
   o.inside_fraction = static_cast<float>(s.inside_fraction);
   const double trail_area = cv::countNonZero(trail);
   if (const auto t = trail_heading_deg(trail)) o.trail_heading = *t;
-  if (frame.heading) o.heading = static_cast<float>(*frame.heading);
   if (!std::isnan(o.trail_heading))
     o.heading_error = frame.heading ? std::min(90.0f, std::fabs(o.heading - o.trail_heading)) : 90;
-  o.confidence = frame.confidence;
-  o.trail_cues = frame.trail_cues;
   if (frame.maps) score_evidence(*frame.maps, trail, o);
   if (!o.found) return o;
-  o.area = static_cast<float>(blob_area);
-  o.cx = static_cast<float>(frame.centroid.x);
-  o.cy = static_cast<float>(frame.centroid.y);
   o.centroid_error = centroid_error(frame.centroid, trail);
   cv::Mat on_trail;
   if (trail_area > 0) {
@@ -273,28 +276,37 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
   const cv::Mat& vehicle = sequence.ego_mask;
   cv::Mat trail_seen;
   auto record = [&](std::size_t t, const MethodFrame& frame) {
+    const cv::Mat no_mask;
+    const cv::Mat& trail = sequence.trails.empty() ? no_mask : sequence.trails[t];
     if (vehicle.empty()) {
-      outcomes.push_back(score(frame, sequence.trails[t]));
+      outcomes.push_back(score(frame, trail));
     } else {  // the vehicle's pixels take no part in the score
       MethodFrame seen = frame;
       if (!frame.blob.empty()) seen.blob = frame.blob & ~vehicle;
       if (!frame.region.empty()) seen.region = frame.region & ~vehicle;
-      trail_seen = sequence.trails[t] & ~vehicle;
-      outcomes.push_back(score(seen, trail_seen));
+      if (!trail.empty()) trail_seen = trail & ~vehicle;
+      outcomes.push_back(score(seen, trail.empty() ? no_mask : trail_seen));
     }
-    outcomes.back().view_frame =
-        sequence.view_frame.empty() ? static_cast<int>(t) : sequence.view_frame[t];
+    FrameOutcome& o = outcomes.back();
+    o.view_frame = sequence.view_frame.empty() ? static_cast<int>(t) : sequence.view_frame[t];
+    o.near_x = near_position(frame.centreline, sequence.frames[t].size(),
+                             sequence.to_still.empty() ? nullptr : &sequence.to_still[t]);
     if (observer) observer(static_cast<int>(t), frame);
+  };
+  // The baselines' centreline is their region's.
+  auto record_baseline = [&](std::size_t t, MethodFrame frame) {
+    frame.centreline = region_centreline(frame.region);
+    record(t, frame);
   };
   if (variant.method == Method::kConstant) {
     for (std::size_t t = 0; t < sequence.frames.size(); ++t)
-      record(t, constant_frame(sequence.frames[t].size(), vehicle));
+      record_baseline(t, constant_frame(sequence.frames[t].size(), vehicle));
     return outcomes;
   }
   if (variant.method == Method::kColourSeg) {
     ColourSegmentation segmentation;
     for (std::size_t t = 0; t < sequence.frames.size(); ++t)
-      record(t, segmentation.segment(sequence.frames[t], vehicle));
+      record_baseline(t, segmentation.segment(sequence.frames[t], vehicle));
     return outcomes;
   }
   Config config = method_config(variant, run);
@@ -318,6 +330,7 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
     frame.heading = r.heading_deg;
     frame.confidence = r.confidence;
     if (config.trail.enabled) frame.trail_cues = DetectorAccess::stages(detector).trail().cues;
+    frame.centreline = config.trail.enabled ? r.trail.centre : region_centreline(r.region_input);
     frame.maps = &maps;
     record(t, frame);
   }
@@ -336,6 +349,7 @@ Results evaluate(const std::vector<SequenceSpec>& specs, const std::vector<Varia
   results.runs = runs;
   const int per_sequence = static_cast<int>(variants.size()) * runs;
   results.units.resize(specs.size() * per_sequence);
+  results.sides.resize(specs.size());
   // Units to compute: every run of a seeded method, run 0 of the others (copied to every run).
   std::vector<int> jobs;
   for (int u = 0; u < per_sequence; ++u)
@@ -345,6 +359,7 @@ Results evaluate(const std::vector<SequenceSpec>& specs, const std::vector<Varia
   double last_report = 0;
   tbb::parallel_for(0, static_cast<int>(specs.size()), [&](int s) {
     const Sequence sequence = specs[s].load();
+    results.sides[s] = sequence.side;
     auto* units = &results.units[s * per_sequence];
     // Isolated: a thread waiting here takes no other sequence, so at most one is loaded per thread.
     tbb::this_task_arena::isolate([&] {

@@ -80,7 +80,10 @@ struct FrameOutcome {
   float confidence = NAN;  // the detector's confidence (NaN for the baselines)
   // The trail model's presence cues (TrailEstimate::cues; NaN for the baselines or without it).
   std::array<float, 9> trail_cues{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
-  int view_frame = 0;      // frames since the view began (Sequence::view_frame)
+  int view_frame = 0;  // frames since the view began (Sequence::view_frame)
+  // Where the method's trail is: its centreline's mean x over the lower third of the rows, as a
+  // fraction of the still's width (side.hpp; NaN without a centreline there).
+  float near_x = NAN;
   // Per map of kEvidenceMaps: its mass on the trail over its total (NaN for an empty map or a
   // method without maps); and the trail's share of the map area.
   std::array<float, kEvidenceMaps.size()> evidence;
@@ -97,9 +100,13 @@ struct MethodFrame {
   float confidence = NAN;
   std::array<float, 9> trail_cues{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
   const DebugMaps* maps = nullptr;  // the detector's maps (nullptr for the plain baselines)
+  // The trail's centreline, frame pixels, bottom first: the trail model's (the detector; its
+  // region's with the trail model off) or the region's rows' mean columns (the baselines).
+  std::vector<cv::Point2f> centreline;
 };
 
-// Scores one frame against its trail mask (CV_8U, frame size).
+// Scores one frame against its trail mask (CV_8U, frame size). Without a mask (empty: redtail:)
+// only what the method gave is recorded: found, area, centroid, heading, confidence and cues.
 FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail);
 
 // Per frame, for the gallery: the frame index and what the method gave.
@@ -109,8 +116,9 @@ std::vector<FrameOutcome> run_variant(const Sequence& sequence, const Variant& v
                                       const FrameObserver& observer = {});
 
 struct Results {
-  std::vector<std::string> sequences;  // names, in selection order
-  std::vector<std::string> variants;   // labels
+  std::vector<std::string> sequences;      // names, in selection order
+  std::vector<std::string> variants;       // labels
+  std::vector<std::optional<Side>> sides;  // per sequence, Sequence::side
   int runs = 1;
   std::vector<std::vector<FrameOutcome>> units;  // [(s * variants + v) * runs + r]
   double seconds = 0;                            // wall time

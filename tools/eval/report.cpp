@@ -71,6 +71,47 @@ std::vector<ConfidenceBin> confidence_deciles(std::vector<std::pair<float, bool>
   return bins;
 }
 
+// What every report says about how it was made.
+nlohmann::json report_json(const ReportInfo& info, const Results& results) {
+  return {{"command", info.command},
+          {"dataset", info.dataset},
+          {"protocol", info.protocol},
+          {"selector", info.selector},
+          {"seed", info.seed},
+          {"runs", results.runs},
+          {"sequences", results.sequences.size()},
+          {"wall_seconds", results.seconds}};
+}
+
+std::string markdown_heading(const ReportInfo& info, const Results& results) {
+  return "# trailswarm eval: " + info.protocol + " protocol on " + info.dataset + "\n\n`" +
+         info.command + "`\n\nSelector `" + info.selector +
+         "`: " + std::to_string(results.sequences.size()) + " sequences; " +
+         std::to_string(results.runs) + " run(s) per method, detector seeds " +
+         std::to_string(info.seed) + " to " + std::to_string(info.seed + results.runs - 1) +
+         "; wall time " + format("%.0f", results.seconds) + " s.\n\n";
+}
+
+void write_json_file(const std::filesystem::path& file, const nlohmann::json& report) {
+  std::ofstream out = open_output(file);
+  // Invalid UTF-8 in a name is replaced rather than thrown on.
+  out << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  check_written(out, file);
+}
+
+// "right ×5", "right ×3, none ×2": how many runs ended on each side.
+std::string side_counts(const std::vector<std::optional<Side>>& sides) {
+  std::string text;
+  for (const std::optional<Side> side : {std::optional(Side::kLeft), std::optional(Side::kCentre),
+                                         std::optional(Side::kRight), std::optional<Side>()}) {
+    const auto n = std::count(sides.begin(), sides.end(), side);
+    if (n)
+      text += (text.empty() ? "" : ", ") + std::string(side ? side_name(*side) : "none") + " ×" +
+              std::to_string(n);
+  }
+  return text;
+}
+
 }  // namespace
 
 std::vector<VariantSummary> summarise(const Results& results) {
@@ -290,31 +331,15 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                         {"confidence_deciles", deciles},
                         {"per_sequence", per_sequence}};
   }
-  const nlohmann::json report = {{"command", info.command},
-                                 {"dataset", info.dataset},
-                                 {"protocol", info.protocol},
-                                 {"selector", info.selector},
-                                 {"seed", info.seed},
-                                 {"runs", results.runs},
-                                 {"sequences", results.sequences.size()},
-                                 {"wall_seconds", results.seconds},
-                                 {"methods", methods}};
-  std::ofstream out = open_output(file);
-  // Invalid UTF-8 in a name is replaced rather than thrown on.
-  out << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  check_written(out, file);
+  nlohmann::json report = report_json(info, results);
+  report["methods"] = methods;
+  write_json_file(file, report);
 }
 
 void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
                     const Results& results, const std::vector<VariantSummary>& summaries) {
   std::ofstream out = open_output(file);
-  out << "# trailswarm eval: " << info.protocol << " protocol on " << info.dataset << "\n\n"
-      << "`" << info.command << "`\n\n"
-      << "Selector `" << info.selector << "`: " << results.sequences.size() << " sequences; "
-      << results.runs << " run(s) per method, detector seeds " << info.seed << " to "
-      << info.seed + results.runs - 1 << "; wall time " << format("%.0f", results.seconds)
-      << " s.\n\n"
-      << summary_table(summaries)
+  out << markdown_heading(info, results) << summary_table(summaries)
       << "\n## Evidence: each map's mass on the trail over its total\n\n"
       << evidence_table(summaries)
       << "\n## Success per confidence decile (counted frames; in brackets the decile's "
@@ -344,12 +369,128 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
   check_written(out, file);
 }
 
+std::vector<SideSummary> summarise_sides(const Results& results) {
+  std::vector<SideSummary> summaries;
+  for (std::size_t v = 0; v < results.variants.size(); ++v) {
+    SideSummary summary;
+    summary.label = results.variants[v];
+    long long settled = 0, on_side = 0, reported = 0;
+    for (std::size_t s = 0; s < results.sequences.size(); ++s) {
+      if (s >= results.sides.size() || !results.sides[s]) continue;
+      SideOutcome still;
+      still.sequence = results.sequences[s];
+      still.expected = *results.sides[s];
+      double near_x = 0;
+      int near_runs = 0, still_on_side = 0, still_reported = 0;
+      for (int r = 0; r < results.runs; ++r) {
+        const std::vector<FrameOutcome>& unit = results.unit(s, v, r);
+        if (unit.empty()) continue;
+        still.last.push_back(side_at(unit.back().near_x));
+        if (!std::isnan(unit.back().near_x)) {
+          near_x += unit.back().near_x;
+          ++near_runs;
+        }
+        for (const FrameOutcome& o : unit) {
+          if (o.view_frame < kSettleFrames) continue;
+          ++still.settled;
+          still_on_side += side_at(o.near_x) == still.expected;
+          still_reported += o.found;
+        }
+      }
+      if (near_runs) still.last_near_x = near_x / near_runs;
+      if (still.settled) {
+        still.on_side_percent = 100.0 * still_on_side / still.settled;
+        still.reported_percent = 100.0 * still_reported / still.settled;
+      }
+      summary.stills_on_side +=
+          !still.last.empty() && std::all_of(still.last.begin(), still.last.end(),
+                                             [&](auto side) { return side == still.expected; });
+      settled += still.settled;
+      on_side += still_on_side;
+      reported += still_reported;
+      summary.stills.push_back(std::move(still));
+    }
+    if (settled) {
+      summary.on_side_percent = 100.0 * on_side / settled;
+      summary.reported_percent = 100.0 * reported / settled;
+    }
+    summaries.push_back(std::move(summary));
+  }
+  return summaries;
+}
+
+std::string side_table(const std::vector<SideSummary>& sides) {
+  std::ostringstream out;
+  out << "| still | side (labels) | method | last frame's side (runs) | near x, last frame | "
+         "frames on the side % | trail reported % |\n"
+         "|---|---|---|---|---:|---:|---:|\n";
+  const std::size_t stills = sides.empty() ? 0 : sides.front().stills.size();
+  for (std::size_t i = 0; i < stills; ++i)
+    for (const SideSummary& summary : sides) {
+      const SideOutcome& s = summary.stills[i];
+      const bool settled = s.settled > 0;
+      out << "| " << s.sequence << " | " << side_name(s.expected) << " | " << summary.label << " | "
+          << side_counts(s.last) << " | "
+          << (std::isnan(s.last_near_x) ? "—" : format("%.2f", s.last_near_x)) << " | "
+          << (settled ? format("%.1f", s.on_side_percent) : "—") << " | "
+          << (settled ? format("%.1f", s.reported_percent) : "—") << " |\n";
+    }
+  out << "\n| method | stills on their side (every run's last frame) | frames on the side % | "
+         "trail reported % |\n|---|---:|---:|---:|\n";
+  for (const SideSummary& summary : sides)
+    out << "| " << summary.label << " | " << summary.stills_on_side << " of " << stills << " | "
+        << format("%.1f", summary.on_side_percent) << " | "
+        << format("%.1f", summary.reported_percent) << " |\n";
+  return out.str();
+}
+
+void write_side_json(const std::filesystem::path& file, const ReportInfo& info,
+                     const Results& results, const std::vector<SideSummary>& sides) {
+  auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  nlohmann::json methods = nlohmann::json::object();
+  for (const SideSummary& summary : sides) {
+    nlohmann::json stills = nlohmann::json::array();
+    for (const SideOutcome& s : summary.stills) {
+      nlohmann::json last = nlohmann::json::array();
+      for (const std::optional<Side> side : s.last)
+        last.push_back(side ? nlohmann::json(side_name(*side)) : nlohmann::json());
+      stills.push_back({{"name", s.sequence},
+                        {"side", side_name(s.expected)},
+                        {"last_frame_sides", last},
+                        {"last_frame_near_x", number(s.last_near_x)},
+                        {"settled_frames", s.settled},
+                        {"on_side_percent", s.on_side_percent},
+                        {"trail_reported_percent", s.reported_percent}});
+    }
+    methods[summary.label] = {{"stills_on_side", summary.stills_on_side},
+                              {"on_side_percent", summary.on_side_percent},
+                              {"trail_reported_percent", summary.reported_percent},
+                              {"stills", stills}};
+  }
+  nlohmann::json report = report_json(info, results);
+  report["settle_frames"] = kSettleFrames;
+  report["methods"] = methods;
+  write_json_file(file, report);
+}
+
+void write_side_markdown(const std::filesystem::path& file, const ReportInfo& info,
+                         const Results& results, const std::vector<SideSummary>& sides) {
+  std::ofstream out = open_output(file);
+  out << markdown_heading(info, results)
+      << "The trail's side (left, centre or right: its centreline's mean x over the lower third of "
+         "the rows, centre within the middle quarter of the width) against the side the labels "
+         "give; frames on the side and trail reported: over the frames after the first "
+      << kSettleFrames << " of every run, from a cold start.\n\n"
+      << side_table(sides);
+  check_written(out, file);
+}
+
 void write_frames_csv(const std::filesystem::path& file, const Results& results) {
   std::ofstream out = open_output(file);
   out << "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
          "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
          "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
-         "cue_interior,cue_learned,cue_similarity\n";
+         "cue_interior,cue_learned,cue_similarity,near_x\n";
   char row[400];
   for (std::size_t s = 0; s < results.sequences.size(); ++s)
     for (std::size_t v = 0; v < results.variants.size(); ++v)
@@ -359,13 +500,13 @@ void write_frames_csv(const std::filesystem::path& file, const Results& results)
           const FrameOutcome& o = unit[t];
           std::snprintf(row, sizeof row,
                         ",%zu,%s,%d,%d,%d,%d,%.4f,%.0f,%.1f,%.1f,%.4f,%.4f,%.4f,%.5f,%.3f,%.3f,"
-                        "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.4f\n",
+                        "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.4f,%.4f\n",
                         t, results.variants[v].c_str(), r, o.counted, o.success, o.found,
                         o.inside_fraction, o.area, o.cx, o.cy, o.centroid_error, o.iou, o.precision,
                         o.coverage, o.heading, o.trail_heading, o.heading_error, o.confidence,
                         o.trail_cues[0], o.trail_cues[1], o.trail_cues[2], o.trail_cues[3],
                         o.trail_cues[4], o.trail_cues[5], o.trail_cues[6], o.trail_cues[7],
-                        o.trail_cues[8]);
+                        o.trail_cues[8], o.near_x);
           out << results.sequences[s] << row;
         }
       }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -67,6 +68,25 @@ struct VariantSummary {
 
 std::vector<VariantSummary> summarise(const Results& results);
 
+// The redtail: check, per still (a sequence with a side) and method, over the runs: the side of
+// the trail on each run's last frame, and over the frames after the first kSettleFrames, the
+// share on the still's side and the share with a trail reported (a blob).
+struct SideOutcome {
+  std::string sequence;
+  Side expected = Side::kCentre;
+  std::vector<std::optional<Side>> last;  // per run; none: no centreline in the lower third
+  double last_near_x = NAN;               // mean over the runs that have one (side.hpp)
+  int settled = 0;                        // frames of every run
+  double on_side_percent = 0, reported_percent = 0;
+};
+struct SideSummary {
+  std::string label;
+  std::vector<SideOutcome> stills;
+  int stills_on_side = 0;  // stills whose every run ends on the still's side
+  double on_side_percent = 0, reported_percent = 0;  // over every still's settled frames
+};
+std::vector<SideSummary> summarise_sides(const Results& results);
+
 // What the report says about how it was made.
 struct ReportInfo {
   std::string command, dataset, protocol, selector;
@@ -79,6 +99,11 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
 void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
                     const Results& results, const std::vector<VariantSummary>& summaries);
 void write_frames_csv(const std::filesystem::path& file, const Results& results);
+// The redtail: check's report: its tables (Markdown) or every figure (JSON).
+void write_side_json(const std::filesystem::path& file, const ReportInfo& info,
+                     const Results& results, const std::vector<SideSummary>& sides);
+void write_side_markdown(const std::filesystem::path& file, const ReportInfo& info,
+                         const Results& results, const std::vector<SideSummary>& sides);
 void write_plot(const std::filesystem::path& file, const Results& results,
                 const std::vector<VariantSummary>& summaries);
 // Success against blob coverage, one labelled point per variant (with --sweep
@@ -92,5 +117,9 @@ std::string summary_table(const std::vector<VariantSummary>& summaries);
 std::string evidence_table(const std::vector<VariantSummary>& summaries);
 // Success per confidence decile, one row per variant that has a confidence.
 std::string confidence_table(const std::vector<VariantSummary>& summaries);
+// Per sequence with empty frames, each variant's false alarms: percent (frames, every run).
+std::string false_alarm_table(const Results& results, const std::vector<VariantSummary>& summaries);
+// The redtail: check: one row per still and method, then one per method.
+std::string side_table(const std::vector<SideSummary>& sides);
 
 }  // namespace trailswarm::eval

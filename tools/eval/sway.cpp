@@ -114,7 +114,10 @@ void sway_frame(const SwayCamera& camera, int t, const cv::Mat& image, const cv:
                 cv::Size size, cv::Mat& frame_out, cv::Mat& trail_out) {
   const cv::Mat h(camera.homography(t));
   cv::warpPerspective(image, frame_out, h, size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  cv::warpPerspective(trail, trail_out, h, size, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  if (trail.empty())
+    trail_out.release();
+  else
+    cv::warpPerspective(trail, trail_out, h, size, cv::INTER_NEAREST, cv::BORDER_REPLICATE);
 }
 
 }  // namespace trailswarm::eval

@@ -38,7 +38,8 @@ struct SwayCamera {
 // every still's path different and reproducible. Throws std::invalid_argument for empty sizes.
 SwayCamera sway_camera(cv::Size source, const SwayOptions& options, std::uint64_t key);
 
-// Frame t of the sequence: the still and its trail mask (CV_8UC1) seen by the camera.
+// Frame t of the sequence: the still and its trail mask (CV_8UC1; empty: none, and trail_out is
+// left empty) seen by the camera.
 void sway_frame(const SwayCamera& camera, int t, const cv::Mat& image, const cv::Mat& trail,
                 cv::Size size, cv::Mat& frame_out, cv::Mat& trail_out);
 
