@@ -831,6 +831,10 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
   const Case cases[] = {
       {"eval --dataset ycor:/no/such/dir", "dataset folder '/no/such/dir' does not exist", 1},
       {"eval --dataset kitti:/tmp", "expected ycor:<dir>, seq:<dir> or redtail:<dir>", 2},
+      {"eval" + seq + " --protocol runs,runs", "protocol 'runs' listed twice", 2},
+      {"eval" + seq + " --protocol runs,", "an empty protocol name in 'runs,'", 2},
+      {"eval" + seq + " --protocol runs,static --export seq:/tmp/x",
+       "--export writes one protocol's sequences", 2},
       {"eval" + seq + " --methods adaptive,sift", "unknown method 'sift'", 2},
       {"eval" + seq + " --select every:0", "selector term 'every:0'", 2},
       {"eval" + seq + " --select name:nothing", "selects nothing", 2},
@@ -926,6 +930,45 @@ fs::path write_redtail_dataset(const std::string& name) {
   return dir;
 }
 
+// Several protocols in one report: each one's selection, names prefixed with the protocol.
+TEST(Dataset, SeveralProtocolsInOneReport) {
+  EXPECT_EQ(parse_protocols("sway,no-trail"),
+            (std::vector<Protocol>{Protocol::kSway, Protocol::kNoTrail}));
+  for (const char* bad : {"sway,sway", "sway,", ",sway", "sway,,cut", "wobble", ""})
+    EXPECT_THROW(parse_protocols(bad), std::invalid_argument) << bad;
+  const fs::path dir = write_redtail_dataset("trailswarm_test_eval_protocols");
+  const std::string redtail = "redtail:" + dir.string();
+  ProtocolOptions options;
+  options.sway.frames = 12;
+  auto names = [](const std::vector<SequenceSpec>& specs) {
+    std::vector<std::string> n;
+    for (const SequenceSpec& spec : specs) n.push_back(spec.name);
+    return n;
+  };
+  EXPECT_EQ(names(open_protocols(redtail, options, {Protocol::kStatic}, "all")),
+            (std::vector<std::string>{"a", "b"}));
+  const auto both =
+      open_protocols(redtail, options, {Protocol::kStatic, Protocol::kSway}, "name:b");
+  EXPECT_EQ(names(both), (std::vector<std::string>{"static/b", "sway/b"}));
+  const Sequence still = both[0].load(), swayed = both[1].load();
+  EXPECT_EQ(still.frames.size(), 12u);
+  EXPECT_TRUE(still.to_still.empty());
+  EXPECT_TRUE(swayed.trails.empty());
+  ASSERT_EQ(swayed.to_still.size(), 12u);
+  EXPECT_EQ(swayed.side, Side::kLeft);
+  // Frame 0 of the sway looks at the still's centre.
+  const cv::Vec3d centre = swayed.to_still[0] * cv::Vec3d(319.5, 239.5, 1);
+  EXPECT_NEAR(centre[0] / centre[2], 0.5, 0.01);
+  try {
+    open_protocols(redtail, options, {Protocol::kStatic, Protocol::kSway}, "name:c");
+    ADD_FAILURE() << "selected something";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("selects nothing (protocol static)"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
 // eval --dataset redtail:DIR: the side table, 30 frames by default; what it cannot do it refuses.
 TEST(EvalCli, RedtailSideCheck) {
   const fs::path dir = write_redtail_dataset("trailswarm_test_eval_redtail");
@@ -946,9 +989,9 @@ TEST(EvalCli, RedtailSideCheck) {
   EXPECT_NE(read_text(dir / "r.md").find("| constant | 1 of 2 | 50.0 | 100.0 |"),
             std::string::npos);
 
-  const CliResult swayed = cli(eval + " --methods constant --protocol sway --frames 12");
+  const CliResult swayed = cli(eval + " --methods constant --protocol static,sway --frames 12");
   ASSERT_EQ(swayed.exit_code, 0) << swayed.output;
-  EXPECT_NE(swayed.output.find("| b | left | constant |"), std::string::npos) << swayed.output;
+  EXPECT_NE(swayed.output.find("| sway/b | left | constant |"), std::string::npos) << swayed.output;
 
   fs::create_directories(dir / "empty");
   const std::pair<std::string, std::string> bad[] = {

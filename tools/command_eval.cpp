@@ -118,15 +118,14 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
   const std::string kind = dataset.substr(0, dataset.find(':'));
   const bool sides = kind == "redtail";  // stills with a side, no masks
   const Config config = o.config.load();
-  ProtocolOptions protocol;
-  protocol.protocol = usage_checked([&] {
-    return parse_protocol(!o.protocol.empty() ? o.protocol
-                          : kind == "seq"     ? "runs"
-                          : sides             ? "static"
-                                              : "sway");
-  });
+  const std::string protocol_list = !o.protocol.empty() ? o.protocol
+                                    : kind == "seq"     ? "runs"
+                                    : sides             ? "static"
+                                                        : "sway";
+  const std::vector<Protocol> protocols =
+      usage_checked([&] { return parse_protocols(protocol_list); });
   const int frames = app.count("--frames") ? o.frames : sides ? 30 : 60;
-  if (protocol.protocol == Protocol::kSway && frames < 10)
+  if (std::count(protocols.begin(), protocols.end(), Protocol::kSway) && frames < 10)
     throw UsageError("--frames expects an integer in [10, 100000] for the sway protocol, got '" +
                      std::to_string(frames) + "'");
   for (const auto& [option, given] : {std::pair{"--plot", !o.plot.empty()},
@@ -135,6 +134,9 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
                                       {"--export", app.count("--export") > 0}})
     if (sides && given)
       throw UsageError(std::string(option) + " needs trail masks; redtail: stills have none");
+  if (protocols.size() > 1 && app.count("--export"))
+    throw UsageError("--export writes one protocol's sequences, got '" + protocol_list + "'");
+  ProtocolOptions protocol;
   protocol.sway.frames = frames;
   if (!o.size.empty()) protocol.sway.size = parse_size(o.size);
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
@@ -145,7 +147,7 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
   const ThreadLimit threads(o.threads);
 
   const std::vector<SequenceSpec> specs =
-      usage_checked([&] { return select(open_dataset(dataset, protocol), selector); });
+      usage_checked([&] { return open_protocols(dataset, protocol, protocols, selector); });
   if (app.count("--export")) {
     export_sequences(o.export_to, specs, o.force);
     return 0;
@@ -153,7 +155,10 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
   const std::vector<Variant> variants = make_variants(
       methods, config, o.sweep.empty() ? std::nullopt : std::optional<std::string>(o.sweep));
 
-  const ReportInfo info{command, dataset, protocol_name(protocol.protocol), selector, config.seed};
+  std::string protocol_names;
+  for (const Protocol p : protocols)
+    protocol_names += (protocol_names.empty() ? "" : ",") + std::string(protocol_name(p));
+  const ReportInfo info{command, dataset, protocol_names, selector, config.seed};
   std::fprintf(stderr, "eval: %zu sequences x %zu methods x %d runs (%s protocol)\n", specs.size(),
                variants.size(), runs, info.protocol.c_str());
   const Results results = evaluate(specs, variants, runs, !o.quiet);
@@ -190,9 +195,11 @@ Action declare_eval(CLI::App& app) {
   app.add_option("--protocol", o->protocol,
                  "how the data become sequences: sway (each still seen by a swaying virtual "
                  "camera), static (each still repeated), runs (consecutive stills, or seq: "
-                 "sequences as they are), no-trail, cut (default: runs for seq:, sway for ycor:, "
-                 "static for redtail:, which also takes sway)")
-      ->type_name("P");
+                 "sequences as they are), no-trail, cut; a comma list scores several in one "
+                 "report, names prefixed protocol/ (e.g. sway,no-trail: presence against views "
+                 "without a trail) (default: runs for seq:, sway for ycor:, static for redtail:, "
+                 "which also takes sway)")
+      ->type_name("P[,P...]");
   app.add_option("--select", o->select,
                  "which sequences, terms applied in turn: all, tune, report, every:K[:R], "
                  "stride:K, first:N, name:NAME")

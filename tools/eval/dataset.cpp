@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include <unistd.h>
@@ -314,6 +315,20 @@ Protocol parse_protocol(const std::string& name) {
                               "' (sway, static, runs, no-trail or cut)");
 }
 
+std::vector<Protocol> parse_protocols(const std::string& list) {
+  std::vector<Protocol> protocols;
+  std::stringstream names(list);
+  for (std::string name; std::getline(names, name, ',');) {
+    const Protocol protocol = parse_protocol(name);
+    if (std::find(protocols.begin(), protocols.end(), protocol) != protocols.end())
+      throw std::invalid_argument("protocol '" + name + "' listed twice");
+    protocols.push_back(protocol);
+  }
+  if (protocols.empty() || list.back() == ',')
+    throw std::invalid_argument("an empty protocol name in '" + list + "'");
+  return protocols;
+}
+
 const char* protocol_name(Protocol protocol) {
   switch (protocol) {
     case Protocol::kSway:
@@ -419,6 +434,34 @@ EgoMasks build_ycor_ego_masks(const fs::path& ycor_dir, const fs::path& dir) {
                  masks.files[m].c_str());
   }
   return masks;
+}
+
+std::vector<SequenceSpec> open_protocols(const std::string& dataset, ProtocolOptions options,
+                                         const std::vector<Protocol>& protocols,
+                                         const std::string& selector) {
+  std::vector<std::vector<SequenceSpec>> chosen;  // per protocol
+  std::set<std::string> without_trail;            // the stills no-trail chose
+  for (const Protocol protocol : protocols) {
+    options.protocol = protocol;
+    try {
+      chosen.push_back(select(open_dataset(dataset, options), selector));
+    } catch (const std::invalid_argument& e) {
+      if (protocols.size() == 1) throw;
+      throw std::invalid_argument(std::string(e.what()) + " (protocol " + protocol_name(protocol) +
+                                  ")");
+    }
+    if (protocol == Protocol::kNoTrail)
+      for (const SequenceSpec& spec : chosen.back()) without_trail.insert(spec.name);
+  }
+  std::vector<SequenceSpec> specs;
+  for (std::size_t p = 0; p < protocols.size(); ++p)
+    for (SequenceSpec& spec : chosen[p]) {
+      if (protocols[p] == Protocol::kSway && without_trail.count(spec.name)) continue;
+      if (protocols.size() > 1)
+        spec.name = std::string(protocol_name(protocols[p])) + "/" + spec.name;
+      specs.push_back(std::move(spec));
+    }
+  return specs;
 }
 
 std::vector<SequenceSpec> select(std::vector<SequenceSpec> specs, const std::string& selector) {

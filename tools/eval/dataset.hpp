@@ -62,6 +62,9 @@ struct SequenceSpec {
 enum class Protocol { kSway, kStatic, kRuns, kNoTrail, kCut };
 Protocol parse_protocol(const std::string& name);  // throws std::invalid_argument
 const char* protocol_name(Protocol protocol);
+// A comma-separated list of protocols; throws std::invalid_argument for an unknown one or one
+// listed twice.
+std::vector<Protocol> parse_protocols(const std::string& list);
 
 struct ProtocolOptions {
   Protocol protocol = Protocol::kSway;
@@ -96,6 +99,15 @@ EgoMasks build_ycor_ego_masks(const std::filesystem::path& ycor_dir,
 // sway's output size is options.sway.size). Throws DatasetError when the data are missing and
 // std::invalid_argument for an unknown kind or a protocol the dataset cannot serve.
 std::vector<SequenceSpec> open_dataset(const std::string& dataset, const ProtocolOptions& options);
+
+// Several protocols in one report (e.g. trail views beside views without a trail): each
+// protocol's sequences (options.protocol is set to each in turn) chosen by the selector, in the
+// list's order; with more than one protocol each name is prefixed "protocol/". A still that
+// no-trail chose is left out of sway, whose sequence of it is the same: each view is scored once.
+// Throws as open_dataset and select do, a selection that is empty naming its protocol.
+std::vector<SequenceSpec> open_protocols(const std::string& dataset, ProtocolOptions options,
+                                         const std::vector<Protocol>& protocols,
+                                         const std::string& selector);
 
 // Keeps the sequences a selector chooses, in order. Terms separated by commas apply in turn:
 //   all | tune (key % 5 == 0) | report (key % 5 != 0) | every:K[:R] (key % K == R)

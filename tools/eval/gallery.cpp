@@ -88,8 +88,10 @@ std::vector<std::filesystem::path> write_gallery(const std::filesystem::path& di
     const int shown = std::min<int>(frames, static_cast<int>(failures.size()));
     for (int k = 0; k < shown; ++k) {
       const int t = failures[k * failures.size() / shown];
+      std::string still = spec.name;  // "protocol/still" in a report of several protocols
+      std::replace(still.begin(), still.end(), '/', '_');
       char name[160];
-      std::snprintf(name, sizeof name, "%02zu_%s_f%03d.png", rank + 1, spec.name.c_str(), t);
+      std::snprintf(name, sizeof name, "%02zu_%s_f%03d.png", rank + 1, still.c_str(), t);
       const std::filesystem::path file = dir / name;
       if (!cv::imwrite(file.string(), panels(sequence.frames[t], sequence.trails[t], given[t])))
         throw std::runtime_error("cannot write '" + file.string() + "'");
