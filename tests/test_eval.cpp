@@ -498,6 +498,92 @@ TEST(Report, SuccessPerConfidenceDecile) {
   EXPECT_EQ(table.find("constant"), std::string::npos) << table;
 }
 
+// Presence from a cold start on the frames after the first 10 of their view: trail reported on
+// the trail frames, false alarms on the empty ones (also per sequence), and the empty frames the
+// confidence keeps at the thresholds that keep 90% and 95% of the trail frames.
+TEST(Report, PresenceSideBySideAndFalseAlarmsPerSequence) {
+  Results r;
+  r.sequences = {"sway/a", "no-trail/b", "no-trail/c"};
+  r.variants = {"adaptive", "constant"};
+  r.units.resize(6);  // [s * 2 + v]
+  for (int t = 0; t < 30; ++t) {
+    FrameOutcome o;
+    o.view_frame = t;
+    o.counted = true;  // a: settled confidences 0.05, 0.10, ..., 1.00; a trail from frame 12
+    o.confidence = t < 10 ? 0.0f : static_cast<float>(t - 9) / 20;
+    o.found = t >= 12;
+    r.units[0].push_back(o);
+    o.counted = false;  // b: confidence 0.5, blobs on the last 5 frames
+    o.confidence = 0.5f;
+    o.found = t >= 25;
+    r.units[2].push_back(o);
+    o.confidence = 0.1f;  // c: no blob
+    o.found = false;
+    r.units[4].push_back(o);
+  }
+  for (int s = 0; s < 3; ++s) {  // constant: a blob on every frame, no confidence
+    r.units[s * 2 + 1] = r.units[s * 2];
+    for (FrameOutcome& o : r.units[s * 2 + 1]) {
+      o.found = true;
+      o.confidence = NAN;
+    }
+  }
+  const auto summaries = summarise(r);
+  const VariantSummary& adaptive = summaries[0];
+  EXPECT_EQ(adaptive.settled_trail, 20);
+  EXPECT_EQ(adaptive.settled_empty, 40);
+  EXPECT_DOUBLE_EQ(adaptive.reported_percent, 90.0);
+  EXPECT_DOUBLE_EQ(adaptive.false_alarm_percent, 12.5);
+  ASSERT_EQ(adaptive.presence.size(), 2u);
+  // 90%: the 18th highest confidence, 0.15, keeps b's frames and not c's; 95%: 0.10 keeps both.
+  EXPECT_FLOAT_EQ(adaptive.presence[0].threshold, 0.15f);
+  EXPECT_DOUBLE_EQ(adaptive.presence[0].trail_kept_percent, 90.0);
+  EXPECT_DOUBLE_EQ(adaptive.presence[0].empty_kept_percent, 50.0);
+  EXPECT_FLOAT_EQ(adaptive.presence[1].threshold, 0.1f);
+  EXPECT_DOUBLE_EQ(adaptive.presence[1].trail_kept_percent, 95.0);
+  EXPECT_DOUBLE_EQ(adaptive.presence[1].empty_kept_percent, 100.0);
+  EXPECT_EQ(adaptive.per_sequence[0].empty_frames, 0);
+  EXPECT_EQ(adaptive.per_sequence[1].empty_frames, 20);
+  EXPECT_EQ(adaptive.per_sequence[1].false_alarms, 5);
+  EXPECT_EQ(adaptive.per_sequence[2].false_alarms, 0);
+  EXPECT_TRUE(summaries[1].presence.empty());
+  EXPECT_DOUBLE_EQ(summaries[1].reported_percent, 100.0);
+
+  const std::string presence = presence_table(summaries);
+  EXPECT_NE(presence.find("| adaptive | 20 | 90.0 | 40 | 12.5 | ≥ 0.1500 (90.0%) | 50.0 | "
+                          "≥ 0.1000 (95.0%) | 100.0 |"),
+            std::string::npos)
+      << presence;
+  EXPECT_NE(presence.find("| constant | 20 | 100.0 | 40 | 100.0 | — | — | — | — |"),
+            std::string::npos)
+      << presence;
+  const std::string alarms = false_alarm_table(r, summaries);
+  EXPECT_NE(alarms.find("| no-trail/b | 20 | 25.0 (5) | 100.0 (20) |"), std::string::npos)
+      << alarms;
+  EXPECT_NE(alarms.find("| no-trail/c | 20 | 0.0 (0) | 100.0 (20) |"), std::string::npos) << alarms;
+  EXPECT_EQ(alarms.find("sway/a"), std::string::npos) << alarms;
+
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_eval_presence");
+  fs::remove_all(dir);
+  const ReportInfo info{"trailswarm eval ...", "ycor:x", "sway,no-trail", "tune", 1};
+  write_json(dir / "r.json", info, r, summaries);
+  write_markdown(dir / "r.md", info, r, summaries);
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  const nlohmann::json& method = json["methods"]["adaptive"];
+  EXPECT_DOUBLE_EQ(method["trail_reported_percent"].get<double>(), 90.0);
+  EXPECT_EQ(method["settled_empty_frames"].get<int>(), 40);
+  EXPECT_NEAR(method["presence"][0]["confidence_threshold"].get<double>(), 0.15, 1e-6);
+  EXPECT_DOUBLE_EQ(method["presence"][1]["empty_kept_percent"].get<double>(), 100.0);
+  EXPECT_EQ(method["per_sequence"][1]["false_alarm_frames"].get<int>(), 5);
+  EXPECT_EQ(method["per_sequence"][1]["empty_frames"].get<int>(), 20);
+  const std::string markdown = read_text(dir / "r.md");
+  EXPECT_NE(markdown.find("## Presence from a cold start"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find(presence), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find("## False alarms per sequence"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find(alarms), std::string::npos) << markdown;
+  fs::remove_all(dir);
+}
+
 // The redtail: check per still and method: each run's last side, and over the frames after the
 // first 10 the share on the still's side and with a trail reported.
 TEST(Report, SideCheckPerStillAndMethod) {
@@ -1160,6 +1246,32 @@ TEST(EvalRealData, RedtailSideCheckOnTheFiveStills) {
     if (!std::isnan(near_x)) EXPECT_FLOAT_EQ(adaptive.last_near_x, near_x) << adaptive.sequence;
   }
   EXPECT_EQ(sides[1].stills_on_side, 2);
+}
+
+// Presence beside views without a trail, in one report: swayed stills with a trail and the
+// no-trail stills, from a cold start; the confidence cuts need both.
+TEST(EvalRealData, PresenceOfTrailViewsBesideViewsWithoutATrail) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  ProtocolOptions options;
+  options.sway.frames = 20;
+  const auto specs = open_protocols("ycor:" + (testing_data::data_dir() / "ycor").string(), options,
+                                    {Protocol::kSway, Protocol::kNoTrail}, "every:100");
+  // iids 0, 100, 200, 300, 700, 1100, 1200, 1300 swayed; 500, which has no trail, only once
+  ASSERT_EQ(specs.size(), 9u);
+  EXPECT_EQ(specs.front().name, "sway/iid000000");
+  EXPECT_EQ(specs[4].name, "sway/iid000700");
+  EXPECT_EQ(specs.back().name, "no-trail/iid000500");
+  const auto summaries =
+      summarise(evaluate(specs, {{"adaptive", Method::kAdaptive, Config{}}}, 1, false));
+  std::cout << presence_table(summaries);
+  const VariantSummary& s = summaries.front();
+  EXPECT_GT(s.settled_trail, 50);
+  EXPECT_EQ(s.per_sequence.back().empty_frames, 10);  // and the swayed views' frames without trail
+  EXPECT_GE(s.settled_empty, 10);
+  ASSERT_EQ(s.presence.size(), 2u);
+  EXPECT_GE(s.presence[0].trail_kept_percent, 90.0);
+  EXPECT_GE(s.presence[1].trail_kept_percent, 95.0);
+  EXPECT_GE(s.presence[1].empty_kept_percent, s.presence[0].empty_kept_percent);
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

@@ -168,7 +168,9 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
     return 0;
   }
   const std::vector<VariantSummary> summaries = summarise(results);
-  std::cout << summary_table(summaries) << "\n" << evidence_table(summaries);
+  std::cout << summary_table(summaries) << "\n"
+            << presence_table(summaries) << "\n"
+            << evidence_table(summaries);
   if (!o.json.empty()) write_json(o.json, info, results, summaries);
   if (!o.markdown.empty()) write_markdown(o.markdown, info, results, summaries);
   if (!o.frames_csv.empty()) write_frames_csv(o.frames_csv, results);

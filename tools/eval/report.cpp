@@ -71,6 +71,26 @@ std::vector<ConfidenceBin> confidence_deciles(std::vector<std::pair<float, bool>
   return bins;
 }
 
+// Confidences of the trail and the empty frames -> the cuts of kPresenceKeeps.
+std::vector<PresenceCut> presence_cuts(std::vector<float> trail, const std::vector<float>& empty) {
+  std::vector<PresenceCut> cuts;
+  if (trail.empty() || empty.empty()) return cuts;
+  std::sort(trail.begin(), trail.end(), std::greater<>());
+  const auto share_at_least = [](const std::vector<float>& values, float threshold) {
+    return 100.0 *
+           std::count_if(values.begin(), values.end(), [&](float v) { return v >= threshold; }) /
+           values.size();
+  };
+  for (const int keep : kPresenceKeeps) {
+    // The smallest threshold's rank that keeps at least keep% of the trail frames.
+    const std::size_t rank = (keep * trail.size() + 99) / 100 - 1;
+    const float threshold = trail[rank];
+    cuts.push_back(
+        {keep, threshold, share_at_least(trail, threshold), share_at_least(empty, threshold)});
+  }
+  return cuts;
+}
+
 // What every report says about how it was made.
 nlohmann::json report_json(const ReportInfo& info, const Results& results) {
   return {{"command", info.command},
@@ -112,6 +132,10 @@ std::string side_counts(const std::vector<std::optional<Side>>& sides) {
   return text;
 }
 
+std::string percent_or_dash(long long part, long long whole) {
+  return whole ? format("%.1f", 100.0 * part / whole) : "—";
+}
+
 }  // namespace
 
 std::vector<VariantSummary> summarise(const Results& results) {
@@ -121,7 +145,9 @@ std::vector<VariantSummary> summarise(const Results& results) {
     summary.label = results.variants[v];
     std::vector<double> run_rates, run_ious, coverages, heading_errors, recoveries;
     std::vector<std::pair<float, bool>> confident;  // (confidence, success) of counted frames
+    std::vector<float> trail_confidences, empty_confidences;  // of the settled frames
     long long with_blob = 0, counted_all = 0, alarms = 0, settled = 0, with_error = 0;
+    long long settled_trail = 0, reported = 0;
     long long with_evidence = 0;
     double inside = 0, error = 0, precision = 0, trail_share = 0;
     std::array<double, kEvidenceMaps.size()> evidence{};
@@ -140,15 +166,22 @@ std::vector<VariantSummary> summarise(const Results& results) {
           recoveries.push_back(static_cast<double>(first - t));
         }
         for (const FrameOutcome& o : unit) {
+          const bool settles = o.view_frame >= kSettleFrames;
+          if (settles && !std::isnan(o.confidence))
+            (o.counted ? trail_confidences : empty_confidences).push_back(o.confidence);
           if (!o.counted) {
             ++uncounted;
-            if (o.view_frame >= kSettleFrames) {
+            if (settles) {
               ++settled;
               alarms += o.found;
             }
             continue;
           }
           ++counted;
+          if (settles) {
+            ++settled_trail;
+            reported += o.found;
+          }
           successes += o.success;
           iou += o.iou;
           if (!std::isnan(o.confidence)) confident.emplace_back(o.confidence, o.success);
@@ -191,6 +224,10 @@ std::vector<VariantSummary> summarise(const Results& results) {
                 return e <= 10;
               }) / heading_errors.size();
     summary.false_alarm_percent = settled ? 100.0 * alarms / settled : 0.0;
+    summary.settled_trail = static_cast<int>(settled_trail);
+    summary.settled_empty = static_cast<int>(settled);
+    summary.reported_percent = settled_trail ? 100.0 * reported / settled_trail : 0.0;
+    summary.presence = presence_cuts(std::move(trail_confidences), empty_confidences);
     summary.returns = static_cast<int>(recoveries.size());
     summary.recovery_median = median(recoveries);
     summary.recovered_percent =
@@ -217,6 +254,10 @@ std::vector<VariantSummary> summarise(const Results& results) {
           counted += o.counted;
           successes += o.success;
           if (o.counted) iou += o.iou;
+          if (!o.counted && o.view_frame >= kSettleFrames) {
+            ++sequence.empty_frames;
+            sequence.false_alarms += o.found;
+          }
         }
         sequence.frames = counted;
         counted_runs += counted;
@@ -285,6 +326,52 @@ std::string confidence_table(const std::vector<VariantSummary>& summaries) {
   return out.str();
 }
 
+std::string presence_table(const std::vector<VariantSummary>& summaries) {
+  std::ostringstream out;
+  out << "| method | trail frames | trail reported % | empty frames | false alarms % |";
+  for (const int keep : kPresenceKeeps)
+    out << " confidence keeping " << keep << "% of trail frames | empty frames kept % |";
+  out << "\n|---|---:|---:|---:|---:|";
+  for (std::size_t k = 0; k < std::size(kPresenceKeeps); ++k) out << "---:|---:|";
+  out << "\n";
+  for (const VariantSummary& s : summaries) {
+    out << "| " << s.label << " | " << s.settled_trail << " | "
+        << (s.settled_trail ? format("%.1f", s.reported_percent) : "—") << " | " << s.settled_empty
+        << " | " << (s.settled_empty ? format("%.1f", s.false_alarm_percent) : "—") << " |";
+    for (std::size_t k = 0; k < std::size(kPresenceKeeps); ++k) {
+      if (k < s.presence.size())
+        out << " ≥ " << format("%.4f", s.presence[k].threshold) << " ("
+            << format("%.1f", s.presence[k].trail_kept_percent) << "%) | "
+            << format("%.1f", s.presence[k].empty_kept_percent) << " |";
+      else
+        out << " — | — |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string false_alarm_table(const Results& results,
+                              const std::vector<VariantSummary>& summaries) {
+  std::ostringstream out;
+  out << "| sequence | empty frames |";
+  for (const VariantSummary& s : summaries) out << " " << s.label << " |";
+  out << "\n|---|---:|";
+  for (std::size_t v = 0; v < summaries.size(); ++v) out << "---:|";
+  out << "\n";
+  for (std::size_t i = 0; i < results.sequences.size(); ++i) {
+    const int empty = summaries.front().per_sequence[i].empty_frames;
+    if (!empty) continue;
+    out << "| " << results.sequences[i] << " | " << empty << " |";
+    for (const VariantSummary& s : summaries) {
+      const int alarms = s.per_sequence[i].false_alarms;
+      out << " " << percent_or_dash(alarms, empty) << " (" << alarms << ") |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
 void write_json(const std::filesystem::path& file, const ReportInfo& info, const Results& results,
                 const std::vector<VariantSummary>& summaries) {
   // NaN (no value) is written as null.
@@ -298,7 +385,9 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                               {"frames", q.frames},
                               {"success_mean", q.success ? number(q.success->mean) : nullptr},
                               {"success_std", q.success ? number(q.success->std) : nullptr},
-                              {"iou", q.iou}});
+                              {"iou", q.iou},
+                              {"empty_frames", q.empty_frames},
+                              {"false_alarm_frames", q.false_alarms}});
     }
     nlohmann::json evidence = nlohmann::json::object();
     for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
@@ -310,6 +399,12 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                          {"confidence_max", bin.hi},
                          {"frames", bin.frames},
                          {"success_percent", bin.success_percent}});
+    nlohmann::json presence = nlohmann::json::array();
+    for (const PresenceCut& cut : s.presence)
+      presence.push_back({{"keep_trail_percent", cut.keep_percent},
+                          {"confidence_threshold", cut.threshold},
+                          {"trail_kept_percent", cut.trail_kept_percent},
+                          {"empty_kept_percent", cut.empty_kept_percent}});
     methods[s.label] = {{"success_mean", s.success.mean},
                         {"success_std", s.success.std},
                         {"iou_mean", s.iou.mean},
@@ -321,6 +416,10 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                         {"frames", s.frames},
                         {"uncounted_frames", s.uncounted},
                         {"false_alarm_percent", s.false_alarm_percent},
+                        {"settled_trail_frames", s.settled_trail},
+                        {"settled_empty_frames", s.settled_empty},
+                        {"trail_reported_percent", s.reported_percent},
+                        {"presence", presence},
                         {"returns", s.returns},
                         {"recovery_median_frames", s.recovery_median},
                         {"recovered_within_15_percent", s.recovered_percent},
@@ -340,6 +439,9 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
                     const Results& results, const std::vector<VariantSummary>& summaries) {
   std::ofstream out = open_output(file);
   out << markdown_heading(info, results) << summary_table(summaries)
+      << "\n## Presence from a cold start (frames after the first " << kSettleFrames
+      << " of their view, every run; trail frames: at least 1% trail, empty frames: under 1%)\n\n"
+      << presence_table(summaries)
       << "\n## Evidence: each map's mass on the trail over its total\n\n"
       << evidence_table(summaries)
       << "\n## Success per confidence decile (counted frames; in brackets the decile's "
@@ -366,6 +468,10 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
   for (const VariantSummary& s : summaries)
     out << " **" << mean_std(s.success) << " / " << format("%.2f", s.iou.mean) << "** |";
   out << "\n";
+  if (summaries.front().settled_empty)
+    out << "\n## False alarms per sequence (% of its empty frames after the first " << kSettleFrames
+        << ", every run; in brackets the frames)\n\n"
+        << false_alarm_table(results, summaries);
   check_written(out, file);
 }
 

@@ -26,7 +26,19 @@ struct SequenceSummary {
   int frames = 0;               // counted frames
   std::optional<Stat> success;  // none when no frame is counted
   double iou = 0;               // mean over the counted frames of every run
+  // Frames of every run under 1% trail after the first kSettleFrames of their view, and of
+  // those the false alarms (with a blob).
+  int empty_frames = 0, false_alarms = 0;
 };
+
+// Presence from the confidence: the threshold that keeps a share of the trail frames (confidence
+// at or above it) and the share of the empty frames it keeps too.
+struct PresenceCut {
+  int keep_percent = 0;  // the share of the trail frames asked for
+  float threshold = 0;
+  double trail_kept_percent = 0, empty_kept_percent = 0;
+};
+constexpr int kPresenceKeeps[] = {90, 95};
 
 // The counted frames whose confidence lies in [lo, hi] (one decile of them) and their success.
 struct ConfidenceBin {
@@ -48,6 +60,13 @@ struct VariantSummary {
   int uncounted = 0;            // frames per run with under 1% trail
   // Of the uncounted frames after the first kSettleFrames of their view, those with a blob.
   double false_alarm_percent = 0;
+  // Presence from a cold start, over the frames after the first kSettleFrames of their view of
+  // every run (as for false alarms): the counted ones ("trail frames") and those under 1% trail
+  // ("empty frames"); of the trail frames, those with a trail reported (a blob); and the
+  // confidence thresholds of kPresenceKeeps (none without a confidence or either kind of frame).
+  int settled_trail = 0, settled_empty = 0;
+  double reported_percent = 0;
+  std::vector<PresenceCut> presence;
   // Views with a trail that follow a cut (protocol cut): how many, the median of the frames
   // until the first success (views without one count as their length), and the share of those
   // views with a success within kRecoveryFrames.
@@ -117,6 +136,9 @@ std::string summary_table(const std::vector<VariantSummary>& summaries);
 std::string evidence_table(const std::vector<VariantSummary>& summaries);
 // Success per confidence decile, one row per variant that has a confidence.
 std::string confidence_table(const std::vector<VariantSummary>& summaries);
+// Presence side by side: trail reported on trail frames, false alarms on empty frames, and the
+// empty frames the confidence keeps at kPresenceKeeps of the trail frames.
+std::string presence_table(const std::vector<VariantSummary>& summaries);
 // Per sequence with empty frames, each variant's false alarms: percent (frames, every run).
 std::string false_alarm_table(const Results& results, const std::vector<VariantSummary>& summaries);
 // The redtail: check: one row per still and method, then one per method.
