@@ -35,17 +35,26 @@ const std::vector<Command>& commands() {
        declare_config},
       {"eval",
        "Scores every method on the dataset's sequences (docs/model.md, section 9) and prints the "
-       "summary table; --export writes the protocol's sequences instead (docs/results.md).",
+       "summary and presence tables, or for redtail: the trail's side on each still; --export "
+       "writes the protocol's sequences instead (docs/results.md).",
        "Methods: adaptive and base (the detector's two models), classic (the field on S = (C^I + "
        "C^C)/2, no swarm), opencv-sr and opencv-fg (OpenCV's static saliency into the same field), "
        "constant (a fixed ellipse where the trail usually is), colour-seg (per-frame colour "
        "segmentation). A method that uses the configuration runs with detector seeds seed to "
-       "seed + runs - 1.",
+       "seed + runs - 1. Presence (trail reported, false alarms, the empty frames the confidence "
+       "keeps at 90% and 95% of the trail frames) counts the frames after the first 10 of their "
+       "view, from a cold start. The side check reads the trail's side from its near part, the "
+       "centreline's mean x over the lower third of the rows (centre: the middle quarter of the "
+       "width), and the labels' side from the first of left, right or centre in "
+       "trail_position_seen_by_eye (\"slightly left/right\": centre).",
        R"(  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select report,stride:8 --json out/sway.json
   trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --protocol runs --methods adaptive,base --runs 3
   trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select tune --sweep field.input_gain=2,2.5,3
   trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --protocol static --ego-mask auto --runs 1
   trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select first:10 --export seq:out/sway-seq
+  trailswarm eval --dataset ycor:$TRAILSWARM_DATA_DIR/ycor --select tune --protocol sway,no-trail --runs 1
+  trailswarm eval --dataset redtail:$TRAILSWARM_DATA_DIR/redtail --methods adaptive,constant,colour-seg
+  trailswarm eval --dataset redtail:$TRAILSWARM_DATA_DIR/redtail --protocol static,sway --frames 60
 )",
        declare_eval},
       {"bench",
