@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <trailswarm/detector.hpp>
 #include <trailswarm/threads.hpp>
 
 #include "tests/scratch_path.hpp"
@@ -19,6 +20,7 @@
 #include "tools/eval/dataset.hpp"
 #include "tools/eval/evaluate.hpp"
 #include "tools/eval/report.hpp"
+#include "tools/eval/side.hpp"
 #include "tools/eval/sway.hpp"
 
 namespace trailswarm::eval {
@@ -45,6 +47,13 @@ SyntheticStill synthetic_still() {
 cv::Point2d project(const cv::Matx33d& h, cv::Point2d p) {
   const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1);
   return {q[0] / q[2], q[1] / q[2]};
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 TEST(Sway, EveryFrameIsAPureRotationAndTheViewStaysInsideTheStill) {
@@ -137,6 +146,102 @@ TEST(Select, SplitsStridesAndErrors) {
   for (const char* bad :
        {"tune:3", "every:0", "every:3:3", "stride:x", "first:", "bogus", "name:nope"})
     EXPECT_THROW(select(keyed(12), bad), std::invalid_argument) << bad;
+}
+
+// The labels' side: the phrase's first side word, whole words only; "slightly" left or right of
+// centre is centre.
+TEST(Side, ThePhraseJudgedByEyeGivesTheSide) {
+  EXPECT_EQ(side_seen_by_eye("trail at right edge of frame"), Side::kRight);
+  EXPECT_EQ(side_seen_by_eye("trail centred and heading straight away"), Side::kCentre);
+  EXPECT_EQ(side_seen_by_eye("trail at left of frame"), Side::kLeft);
+  EXPECT_EQ(side_seen_by_eye("trail slightly right of centre running straight ahead"),
+            Side::kCentre);
+  EXPECT_EQ(side_seen_by_eye("trail left of centre running straight ahead"), Side::kLeft);
+  EXPECT_EQ(side_seen_by_eye("Trail: RIGHT of the middle, bending left"), Side::kRight);
+  EXPECT_EQ(side_seen_by_eye("in the center"), Side::kCentre);
+  for (const char* phrase : {"", "no trail", "leftover branches", "a bright path"})
+    EXPECT_THROW(side_seen_by_eye(phrase), std::invalid_argument) << phrase;
+}
+
+// The side of a centreline is its near part's (the lower third of the rows): left of 3/8 of the
+// width, right of 5/8, centre between; a moving view's points are placed in the still.
+TEST(Side, TheNearPartOfTheCentrelineGivesTheSide) {
+  const cv::Size frame(640, 480);
+  // Entering at x = 560 and leaning left as it goes up; rows 479, 469, ..., 329 are near.
+  std::vector<cv::Point2f> centre;
+  for (int y = 479; y >= 200; y -= 10) centre.emplace_back(560.0f - (479 - y), y);
+  EXPECT_NEAR(near_position(centre, frame), 485.0 / 640, 1e-6);
+  EXPECT_EQ(side_at(near_position(centre, frame)), Side::kRight);
+  const cv::Matx33d shifted(1.0 / 640, 0, -0.2, 0, 1.0 / 480, 0, 0, 0, 1);  // 0.2 to the left
+  EXPECT_NEAR(near_position(centre, frame, &shifted), 485.0 / 640 - 0.2, 1e-6);
+  EXPECT_EQ(side_at(near_position(centre, frame, &shifted)), Side::kCentre);
+  EXPECT_TRUE(std::isnan(near_position({{600, 100}, {600, 300}}, frame)));  // none near
+  EXPECT_TRUE(std::isnan(near_position({}, frame)));
+  EXPECT_EQ(side_at(0.374f), Side::kLeft);
+  EXPECT_EQ(side_at(0.375f), Side::kCentre);
+  EXPECT_EQ(side_at(0.625f), Side::kCentre);
+  EXPECT_EQ(side_at(0.626f), Side::kRight);
+  EXPECT_FALSE(side_at(NAN));
+
+  cv::Mat region = cv::Mat::zeros(frame, CV_8U);
+  region(cv::Rect(100, 300, 100, 180)).setTo(255);
+  const std::vector<cv::Point2f> rows = region_centreline(region);
+  ASSERT_EQ(rows.size(), 180u);
+  EXPECT_EQ(rows.front(), cv::Point2f(149.5f, 479));
+  EXPECT_EQ(rows.back(), cv::Point2f(149.5f, 300));
+  EXPECT_EQ(side_at(near_position(rows, frame)), Side::kLeft);
+}
+
+// DERIVED_labels.csv (as in ../shared/data/redtail), and the files it refuses, naming the line.
+TEST(Side, TheLabelsFileIsReadOrRefusedWithTheLine) {
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_side_labels");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string redtail =
+      "file,rotation_label_from_name,translation_label_from_name,trailnet_expected_rot_left,"
+      "trail_position_seen_by_eye\r\n"
+      "rot_l.jpg,left,,0.932,trail at right edge of frame\r\n"
+      "rot_c.jpg,center,,0.040,trail centred and heading straight away\r\n"
+      "rot_r.jpg,right,,0.000,trail at left of frame\r\n"
+      "tran_l.jpg,,left,0.011,trail slightly right of centre running straight ahead\r\n"
+      "tran_r.jpg,,right,0.000,trail left of centre running straight ahead\r\n";
+  testing_cli::write_text(dir / "labels.csv", redtail);
+  const std::vector<SideLabel> labels = read_side_labels(dir / "labels.csv");
+  ASSERT_EQ(labels.size(), 5u);
+  const Side expected[] = {Side::kRight, Side::kCentre, Side::kLeft, Side::kCentre, Side::kLeft};
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(labels[i].side, expected[i]) << labels[i].file;
+  EXPECT_EQ(labels[3].file, "tran_l.jpg");
+
+  const std::string rotated = "file,rotation_label_from_name,trail_position_seen_by_eye\n";
+  const std::string moved = "file,translation_label_from_name,trail_position_seen_by_eye\n";
+  const std::pair<std::string, std::string> bad[] = {
+      {"file,where\na.jpg,left\n", "needs the columns file and trail_position_seen_by_eye"},
+      {rotated + "a.jpg,,somewhere\n", "labels.csv line 2: no side (left, right or centre)"},
+      {rotated + "a.jpg,left,trail at left of frame\n",
+       "line 2: the rotation (left) puts the trail on the right, not 'trail at left of frame'"},
+      {rotated + "a.jpg,center,trail at left of frame\n",
+       "the rotation (center) puts the trail in the centre"},
+      {moved + "a.jpg,right,trail right of centre\n",
+       "the translation (right) puts the trail on the left or in the centre"},
+      {rotated + "a.jpg,up,trail centred\n", "a name label is left, center or right, not 'up'"},
+      {rotated + "a.jpg,left\n", "line 2: 2 cells for 3 columns"},
+      {rotated + "a.jpg,,centre\nb.jpg,,centre\na.jpg,,left\n",
+       "line 4: 'a.jpg' is labelled twice"},
+      {rotated + ",,centre\n", "line 2: no file name"},
+      {rotated, "no labelled image"},
+      {"", "cannot read the labels"},
+  };
+  for (const auto& [text, message] : bad) {
+    testing_cli::write_text(dir / "labels.csv", text);
+    try {
+      read_side_labels(dir / "labels.csv");
+      ADD_FAILURE() << "accepted:\n" << text;
+    } catch (const DatasetError& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_THROW(read_side_labels(dir / "missing.csv"), DatasetError);
+  fs::remove_all(dir);
 }
 
 TEST(Methods, ParsesTheListAndRejectsUnknownNames) {
@@ -393,6 +498,162 @@ TEST(Report, SuccessPerConfidenceDecile) {
   EXPECT_EQ(table.find("constant"), std::string::npos) << table;
 }
 
+// Presence from a cold start on the frames after the first 10 of their view: trail reported on
+// the trail frames, false alarms on the empty ones (also per sequence), and the empty frames the
+// confidence keeps at the thresholds that keep 90% and 95% of the trail frames.
+TEST(Report, PresenceSideBySideAndFalseAlarmsPerSequence) {
+  Results r;
+  r.sequences = {"sway/a", "no-trail/b", "no-trail/c"};
+  r.variants = {"adaptive", "constant"};
+  r.units.resize(6);  // [s * 2 + v]
+  for (int t = 0; t < 30; ++t) {
+    FrameOutcome o;
+    o.view_frame = t;
+    o.counted = true;  // a: settled confidences 0.05, 0.10, ..., 1.00; a trail from frame 12
+    o.confidence = t < 10 ? 0.0f : static_cast<float>(t - 9) / 20;
+    o.found = t >= 12;
+    r.units[0].push_back(o);
+    o.counted = false;  // b: confidence 0.5, blobs on the last 5 frames
+    o.confidence = 0.5f;
+    o.found = t >= 25;
+    r.units[2].push_back(o);
+    o.confidence = 0.1f;  // c: no blob
+    o.found = false;
+    r.units[4].push_back(o);
+  }
+  for (int s = 0; s < 3; ++s) {  // constant: a blob on every frame, no confidence
+    r.units[s * 2 + 1] = r.units[s * 2];
+    for (FrameOutcome& o : r.units[s * 2 + 1]) {
+      o.found = true;
+      o.confidence = NAN;
+    }
+  }
+  const auto summaries = summarise(r);
+  const VariantSummary& adaptive = summaries[0];
+  EXPECT_EQ(adaptive.settled_trail, 20);
+  EXPECT_EQ(adaptive.settled_empty, 40);
+  EXPECT_DOUBLE_EQ(adaptive.reported_percent, 90.0);
+  EXPECT_DOUBLE_EQ(adaptive.false_alarm_percent, 12.5);
+  ASSERT_EQ(adaptive.presence.size(), 2u);
+  // 90%: the 18th highest confidence, 0.15, keeps b's frames and not c's; 95%: 0.10 keeps both.
+  EXPECT_FLOAT_EQ(adaptive.presence[0].threshold, 0.15f);
+  EXPECT_DOUBLE_EQ(adaptive.presence[0].trail_kept_percent, 90.0);
+  EXPECT_DOUBLE_EQ(adaptive.presence[0].empty_kept_percent, 50.0);
+  EXPECT_FLOAT_EQ(adaptive.presence[1].threshold, 0.1f);
+  EXPECT_DOUBLE_EQ(adaptive.presence[1].trail_kept_percent, 95.0);
+  EXPECT_DOUBLE_EQ(adaptive.presence[1].empty_kept_percent, 100.0);
+  EXPECT_EQ(adaptive.per_sequence[0].empty_frames, 0);
+  EXPECT_EQ(adaptive.per_sequence[1].empty_frames, 20);
+  EXPECT_EQ(adaptive.per_sequence[1].false_alarms, 5);
+  EXPECT_EQ(adaptive.per_sequence[2].false_alarms, 0);
+  EXPECT_TRUE(summaries[1].presence.empty());
+  EXPECT_DOUBLE_EQ(summaries[1].reported_percent, 100.0);
+
+  const std::string presence = presence_table(summaries);
+  EXPECT_NE(presence.find("| adaptive | 20 | 90.0 | 40 | 12.5 | ≥ 0.1500 (90.0%) | 50.0 | "
+                          "≥ 0.1000 (95.0%) | 100.0 |"),
+            std::string::npos)
+      << presence;
+  EXPECT_NE(presence.find("| constant | 20 | 100.0 | 40 | 100.0 | — | — | — | — |"),
+            std::string::npos)
+      << presence;
+  const std::string alarms = false_alarm_table(r, summaries);
+  EXPECT_NE(alarms.find("| no-trail/b | 20 | 25.0 (5) | 100.0 (20) |"), std::string::npos)
+      << alarms;
+  EXPECT_NE(alarms.find("| no-trail/c | 20 | 0.0 (0) | 100.0 (20) |"), std::string::npos) << alarms;
+  EXPECT_EQ(alarms.find("sway/a"), std::string::npos) << alarms;
+
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_eval_presence");
+  fs::remove_all(dir);
+  const ReportInfo info{"trailswarm eval ...", "ycor:x", "sway,no-trail", "tune", 1};
+  write_json(dir / "r.json", info, r, summaries);
+  write_markdown(dir / "r.md", info, r, summaries);
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  const nlohmann::json& method = json["methods"]["adaptive"];
+  EXPECT_DOUBLE_EQ(method["trail_reported_percent"].get<double>(), 90.0);
+  EXPECT_EQ(method["settled_empty_frames"].get<int>(), 40);
+  EXPECT_NEAR(method["presence"][0]["confidence_threshold"].get<double>(), 0.15, 1e-6);
+  EXPECT_DOUBLE_EQ(method["presence"][1]["empty_kept_percent"].get<double>(), 100.0);
+  EXPECT_EQ(method["per_sequence"][1]["false_alarm_frames"].get<int>(), 5);
+  EXPECT_EQ(method["per_sequence"][1]["empty_frames"].get<int>(), 20);
+  const std::string markdown = read_text(dir / "r.md");
+  EXPECT_NE(markdown.find("## Presence from a cold start"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find(presence), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find("## False alarms per sequence"), std::string::npos) << markdown;
+  EXPECT_NE(markdown.find(alarms), std::string::npos) << markdown;
+  fs::remove_all(dir);
+}
+
+// The redtail: check per still and method: each run's last side, and over the frames after the
+// first 10 the share on the still's side and with a trail reported.
+TEST(Report, SideCheckPerStillAndMethod) {
+  Results r;
+  r.sequences = {"rot_l", "rot_c"};
+  r.variants = {"adaptive", "constant"};
+  r.sides = {Side::kRight, Side::kCentre};
+  r.runs = 2;
+  r.units.resize(8);  // [(s * 2 + v) * 2 + run]
+  for (int t = 0; t < 15; ++t) {
+    FrameOutcome o;
+    o.view_frame = t;
+    o.found = true;
+    o.near_x = 0.8f;  // rot_l, adaptive: right; run 1 in the centre without a trail from frame 12
+    r.units[0].push_back(o);
+    o.near_x = t < 12 ? 0.8f : 0.5f;
+    o.found = t < 12;
+    r.units[1].push_back(o);
+    o.near_x = NAN;  // rot_c, adaptive: no trail
+    o.found = false;
+    r.units[4].push_back(o);
+    r.units[5].push_back(o);
+    o.near_x = 0.5f;  // constant: the centre
+    o.found = true;
+    for (const int u : {2, 3, 6, 7}) r.units[u].push_back(o);
+  }
+  const auto sides = summarise_sides(r);
+  ASSERT_EQ(sides.size(), 2u);
+  const SideOutcome& rot_l = sides[0].stills[0];
+  EXPECT_EQ(rot_l.sequence, "rot_l");
+  EXPECT_EQ(rot_l.expected, Side::kRight);
+  EXPECT_EQ(rot_l.last, (std::vector<std::optional<Side>>{Side::kRight, Side::kCentre}));
+  EXPECT_NEAR(rot_l.last_near_x, 0.65, 1e-6);
+  EXPECT_EQ(rot_l.settled, 10);
+  EXPECT_DOUBLE_EQ(rot_l.on_side_percent, 70.0);
+  EXPECT_DOUBLE_EQ(rot_l.reported_percent, 70.0);
+  EXPECT_EQ(sides[0].stills[1].last,
+            (std::vector<std::optional<Side>>{std::nullopt, std::nullopt}));
+  EXPECT_EQ(sides[0].stills_on_side, 0);
+  EXPECT_EQ(sides[1].stills_on_side, 1);
+  EXPECT_DOUBLE_EQ(sides[1].on_side_percent, 50.0);
+  EXPECT_DOUBLE_EQ(sides[0].reported_percent, 35.0);
+
+  const std::string table = side_table(sides);
+  for (const char* row :
+       {"| rot_l | right | adaptive | centre ×1, right ×1 | 0.65 | 70.0 | 70.0 |",
+        "| rot_c | centre | adaptive | none ×2 | — | 0.0 | 0.0 |",
+        "| rot_c | centre | constant | centre ×2 | 0.50 | 100.0 | 100.0 |",
+        "| adaptive | 0 of 2 | 35.0 | 35.0 |", "| constant | 1 of 2 | 50.0 | 100.0 |"})
+    EXPECT_NE(table.find(row), std::string::npos) << row << "\n" << table;
+
+  const fs::path dir = testing_scratch::scratch_path("trailswarm_test_eval_sides");
+  fs::remove_all(dir);
+  const ReportInfo info{"trailswarm eval ...", "redtail:x", "static", "all", 1};
+  write_side_json(dir / "r.json", info, r, sides);
+  write_side_markdown(dir / "r.md", info, r, sides);
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  const nlohmann::json& adaptive = json["methods"]["adaptive"];
+  EXPECT_EQ(adaptive["stills_on_side"].get<int>(), 0);
+  EXPECT_EQ(adaptive["stills"][0]["name"], "rot_l");
+  EXPECT_EQ(adaptive["stills"][0]["side"], "right");
+  EXPECT_EQ(adaptive["stills"][0]["last_frame_sides"],
+            nlohmann::json::parse(R"(["right","centre"])"));
+  EXPECT_TRUE(adaptive["stills"][1]["last_frame_sides"][0].is_null());
+  EXPECT_TRUE(adaptive["stills"][1]["last_frame_near_x"].is_null());
+  EXPECT_DOUBLE_EQ(adaptive["stills"][0]["on_side_percent"].get<double>(), 70.0);
+  EXPECT_NE(read_text(dir / "r.md").find(table), std::string::npos);
+  fs::remove_all(dir);
+}
+
 // False alarms count only after a view's first 10 frames; recovery is the frames from a cut back
 // to a trail view until the first success.
 TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {
@@ -425,13 +686,6 @@ TEST(Report, FalseAlarmsAfterTheViewSettlesAndRecoveryAfterACut) {
   EXPECT_EQ(s.returns, 2);
   EXPECT_DOUBLE_EQ(s.recovery_median, 12.0);  // 4 and 20
   EXPECT_DOUBLE_EQ(s.recovered_percent, 50.0);
-}
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 TEST(Report, WritersProduceTheRequiredKeysAndRows) {
@@ -485,7 +739,7 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
             "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
             "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
             "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
-            "cue_interior,cue_learned,cue_similarity");
+            "cue_interior,cue_learned,cue_similarity,near_x");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 11 * 4 + 10 * 4);
@@ -662,7 +916,11 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
   };
   const Case cases[] = {
       {"eval --dataset ycor:/no/such/dir", "dataset folder '/no/such/dir' does not exist", 1},
-      {"eval --dataset kitti:/tmp", "expected ycor:<dir> or seq:<dir>", 2},
+      {"eval --dataset kitti:/tmp", "expected ycor:<dir>, seq:<dir> or redtail:<dir>", 2},
+      {"eval" + seq + " --protocol runs,runs", "protocol 'runs' listed twice", 2},
+      {"eval" + seq + " --protocol runs,", "an empty protocol name in 'runs,'", 2},
+      {"eval" + seq + " --protocol runs,static --export seq:/tmp/x",
+       "--export writes one protocol's sequences", 2},
       {"eval" + seq + " --methods adaptive,sift", "unknown method 'sift'", 2},
       {"eval" + seq + " --select every:0", "selector term 'every:0'", 2},
       {"eval" + seq + " --select name:nothing", "selects nothing", 2},
@@ -734,6 +992,115 @@ TEST(EvalCli, EgoMaskFileTakesTheVehicleOutOfTheScore) {
   EXPECT_EQ(automatic.exit_code, 2) << automatic.output;
   EXPECT_NE(automatic.output.find("--ego-mask auto needs YCOR's void labels"), std::string::npos)
       << automatic.output;
+  fs::remove_all(dir);
+}
+
+// A redtail: folder: two 320x240 stills, a bright trail in the middle of one and at the left of
+// the other, and their labels.
+fs::path write_redtail_dataset(const std::string& name) {
+  const fs::path dir = testing_scratch::scratch_path(name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const auto& [file, x] : {std::pair{"a.png", 160}, {"b.png", 50}}) {
+    cv::Mat image(240, 320, CV_8UC3);
+    cv::RNG rng(3);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 120);
+    const std::vector<cv::Point> trail = {{x - 40, 239}, {x + 40, 239}, {x + 5, 100}, {x - 5, 100}};
+    cv::fillConvexPoly(image, trail, cv::Scalar(150, 180, 200));
+    EXPECT_TRUE(cv::imwrite((dir / file).string(), image));
+  }
+  testing_cli::write_text(dir / "DERIVED_labels.csv",
+                          "file,rotation_label_from_name,trail_position_seen_by_eye\n"
+                          "a.png,center,trail centred\n"
+                          "b.png,right,trail at left of frame\n");
+  return dir;
+}
+
+// Several protocols in one report: each one's selection, names prefixed with the protocol.
+TEST(Dataset, SeveralProtocolsInOneReport) {
+  EXPECT_EQ(parse_protocols("sway,no-trail"),
+            (std::vector<Protocol>{Protocol::kSway, Protocol::kNoTrail}));
+  for (const char* bad : {"sway,sway", "sway,", ",sway", "sway,,cut", "wobble", ""})
+    EXPECT_THROW(parse_protocols(bad), std::invalid_argument) << bad;
+  const fs::path dir = write_redtail_dataset("trailswarm_test_eval_protocols");
+  const std::string redtail = "redtail:" + dir.string();
+  ProtocolOptions options;
+  options.sway.frames = 12;
+  auto names = [](const std::vector<SequenceSpec>& specs) {
+    std::vector<std::string> n;
+    for (const SequenceSpec& spec : specs) n.push_back(spec.name);
+    return n;
+  };
+  EXPECT_EQ(names(open_protocols(redtail, options, {Protocol::kStatic}, "all")),
+            (std::vector<std::string>{"a", "b"}));
+  const auto both =
+      open_protocols(redtail, options, {Protocol::kStatic, Protocol::kSway}, "name:b");
+  EXPECT_EQ(names(both), (std::vector<std::string>{"static/b", "sway/b"}));
+  const Sequence still = both[0].load(), swayed = both[1].load();
+  EXPECT_EQ(still.frames.size(), 12u);
+  EXPECT_TRUE(still.to_still.empty());
+  EXPECT_TRUE(swayed.trails.empty());
+  ASSERT_EQ(swayed.to_still.size(), 12u);
+  EXPECT_EQ(swayed.side, Side::kLeft);
+  // Frame 0 of the sway looks at the still's centre.
+  const cv::Vec3d centre = swayed.to_still[0] * cv::Vec3d(319.5, 239.5, 1);
+  EXPECT_NEAR(centre[0] / centre[2], 0.5, 0.01);
+  try {
+    open_protocols(redtail, options, {Protocol::kStatic, Protocol::kSway}, "name:c");
+    ADD_FAILURE() << "selected something";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("selects nothing (protocol static)"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+// eval --dataset redtail:DIR: the side table, 30 frames by default; what it cannot do it refuses.
+TEST(EvalCli, RedtailSideCheck) {
+  const fs::path dir = write_redtail_dataset("trailswarm_test_eval_redtail");
+  const std::string eval = "eval --dataset redtail:" + dir.string() + " --runs 1 --quiet";
+  const CliResult r = cli(eval + " --methods constant --json " + (dir / "r.json").string() +
+                          " --markdown " + (dir / "r.md").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("| b | left | constant | centre ×1 | 0.50 | 0.0 | 100.0 |"),
+            std::string::npos)
+      << r.output;
+  const nlohmann::json json = nlohmann::json::parse(read_text(dir / "r.json"));
+  EXPECT_EQ(json["protocol"], "static");
+  const nlohmann::json& constant = json["methods"]["constant"];
+  EXPECT_EQ(constant["stills_on_side"].get<int>(), 1);
+  EXPECT_EQ(constant["stills"][0]["side"], "centre");
+  EXPECT_EQ(constant["stills"][1]["side"], "left");
+  EXPECT_EQ(constant["stills"][0]["settled_frames"].get<int>(), 20);  // 30 frames, 10 settling
+  EXPECT_NE(read_text(dir / "r.md").find("| constant | 1 of 2 | 50.0 | 100.0 |"),
+            std::string::npos);
+
+  const CliResult swayed = cli(eval + " --methods constant --protocol static,sway --frames 12");
+  ASSERT_EQ(swayed.exit_code, 0) << swayed.output;
+  EXPECT_NE(swayed.output.find("| sway/b | left | constant |"), std::string::npos) << swayed.output;
+
+  fs::create_directories(dir / "empty");
+  const std::pair<std::string, std::string> bad[] = {
+      {" --protocol no-trail", "protocol no-trail needs trail masks"},
+      {" --plot p.png", "--plot needs trail masks"},
+      {" --gallery g", "--gallery needs trail masks"},
+      {" --export seq:x", "--export needs trail masks"},
+      {" --protocol sway --frames 5", "--frames expects an integer in [10, 100000]"},
+  };
+  for (const auto& [options, message] : bad) {
+    const CliResult e = cli(eval + options);
+    EXPECT_EQ(e.exit_code, 2) << options << "\n" << e.output;
+    EXPECT_NE(e.output.find(message), std::string::npos) << options << "\n" << e.output;
+  }
+  const CliResult no_labels = cli("eval --dataset redtail:" + (dir / "empty").string());
+  EXPECT_EQ(no_labels.exit_code, 1) << no_labels.output;
+  EXPECT_NE(no_labels.output.find("cannot read the labels"), std::string::npos) << no_labels.output;
+  fs::remove(dir / "b.png");
+  const CliResult no_image = cli(eval);
+  EXPECT_EQ(no_image.exit_code, 1) << no_image.output;
+  EXPECT_NE(no_image.output.find("b.png', labelled in DERIVED_labels.csv, does not exist"),
+            std::string::npos)
+      << no_image.output;
   fs::remove_all(dir);
 }
 
@@ -832,6 +1199,79 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   EXPECT_LT(no_trail[1].false_alarm_percent, no_trail[0].false_alarm_percent - 20);
   EXPECT_GT(no_trail[0].false_alarm_percent, 90);
   EXPECT_LT(no_trail[2].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
+}
+
+// The redtail: check on the five real stills: the labels give right, centre, left, centre and
+// left (rot_l, rot_c, rot_r, tran_l, tran_r); the constant ellipse is always in the centre; the
+// detector's figures are those of its own results (the trail model's centreline and found) on the
+// still seen 30 times from a cold start.
+TEST(EvalRealData, RedtailSideCheckOnTheFiveStills) {
+  TRAILSWARM_REQUIRE_DATA("redtail");
+  const fs::path dir = testing_data::data_dir() / "redtail";
+  ProtocolOptions options;
+  options.protocol = Protocol::kStatic;
+  options.sway.frames = 30;
+  const auto specs = open_dataset("redtail:" + dir.string(), options);
+  const std::vector<Variant> variants = {{"adaptive", Method::kAdaptive, Config{}},
+                                         {"constant", Method::kConstant, Config{}}};
+  const auto sides = summarise_sides(evaluate(specs, variants, 1, false));
+  std::cout << side_table(sides);
+  ASSERT_EQ(sides[0].stills.size(), 5u);
+  const std::pair<const char*, Side> expected[] = {{"rot_l", Side::kRight},
+                                                   {"rot_c", Side::kCentre},
+                                                   {"rot_r", Side::kLeft},
+                                                   {"tran_l", Side::kCentre},
+                                                   {"tran_r", Side::kLeft}};
+  for (int i = 0; i < 5; ++i) {
+    const SideOutcome& adaptive = sides[0].stills[i];
+    ASSERT_EQ(adaptive.sequence, expected[i].first);
+    EXPECT_EQ(adaptive.expected, expected[i].second) << adaptive.sequence;
+    EXPECT_EQ(sides[1].stills[i].last, (std::vector<std::optional<Side>>{Side::kCentre}));
+    const cv::Mat still = cv::imread((dir / (adaptive.sequence + ".jpg")).string());
+    Config config;
+    config.model = Model::kAdaptive;
+    config.saliency = SaliencySource::kSwarm;
+    Detector detector(config);
+    int reported = 0;
+    float near_x = NAN;
+    for (int t = 0; t < 30; ++t) {
+      const FrameResult& r = detector.process(still);
+      reported += t >= kSettleFrames && r.found;
+      near_x = near_position(r.trail.centre, still.size());
+    }
+    EXPECT_EQ(adaptive.settled, 20);
+    EXPECT_DOUBLE_EQ(adaptive.reported_percent, 100.0 * reported / 20) << adaptive.sequence;
+    ASSERT_EQ(adaptive.last.size(), 1u);
+    EXPECT_EQ(adaptive.last[0], side_at(near_x)) << adaptive.sequence;
+    if (!std::isnan(near_x)) EXPECT_FLOAT_EQ(adaptive.last_near_x, near_x) << adaptive.sequence;
+  }
+  EXPECT_EQ(sides[1].stills_on_side, 2);
+}
+
+// Presence beside views without a trail, in one report: swayed stills with a trail and the
+// no-trail stills, from a cold start; the confidence cuts need both.
+TEST(EvalRealData, PresenceOfTrailViewsBesideViewsWithoutATrail) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  ProtocolOptions options;
+  options.sway.frames = 20;
+  const auto specs = open_protocols("ycor:" + (testing_data::data_dir() / "ycor").string(), options,
+                                    {Protocol::kSway, Protocol::kNoTrail}, "every:100");
+  // iids 0, 100, 200, 300, 700, 1100, 1200, 1300 swayed; 500, which has no trail, only once
+  ASSERT_EQ(specs.size(), 9u);
+  EXPECT_EQ(specs.front().name, "sway/iid000000");
+  EXPECT_EQ(specs[4].name, "sway/iid000700");
+  EXPECT_EQ(specs.back().name, "no-trail/iid000500");
+  const auto summaries =
+      summarise(evaluate(specs, {{"adaptive", Method::kAdaptive, Config{}}}, 1, false));
+  std::cout << presence_table(summaries);
+  const VariantSummary& s = summaries.front();
+  EXPECT_GT(s.settled_trail, 50);
+  EXPECT_EQ(s.per_sequence.back().empty_frames, 10);  // and the swayed views' frames without trail
+  EXPECT_GE(s.settled_empty, 10);
+  ASSERT_EQ(s.presence.size(), 2u);
+  EXPECT_GE(s.presence[0].trail_kept_percent, 90.0);
+  EXPECT_GE(s.presence[1].trail_kept_percent, 95.0);
+  EXPECT_GE(s.presence[1].empty_kept_percent, s.presence[0].empty_kept_percent);
 }
 
 // The CI subset of the trail bench: ten report-split stills, sway protocol, one seed.

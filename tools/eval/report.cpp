@@ -71,6 +71,71 @@ std::vector<ConfidenceBin> confidence_deciles(std::vector<std::pair<float, bool>
   return bins;
 }
 
+// Confidences of the trail and the empty frames -> the cuts of kPresenceKeeps.
+std::vector<PresenceCut> presence_cuts(std::vector<float> trail, const std::vector<float>& empty) {
+  std::vector<PresenceCut> cuts;
+  if (trail.empty() || empty.empty()) return cuts;
+  std::sort(trail.begin(), trail.end(), std::greater<>());
+  const auto share_at_least = [](const std::vector<float>& values, float threshold) {
+    return 100.0 *
+           std::count_if(values.begin(), values.end(), [&](float v) { return v >= threshold; }) /
+           values.size();
+  };
+  for (const int keep : kPresenceKeeps) {
+    // The smallest threshold's rank that keeps at least keep% of the trail frames.
+    const std::size_t rank = (keep * trail.size() + 99) / 100 - 1;
+    const float threshold = trail[rank];
+    cuts.push_back(
+        {keep, threshold, share_at_least(trail, threshold), share_at_least(empty, threshold)});
+  }
+  return cuts;
+}
+
+// What every report says about how it was made.
+nlohmann::json report_json(const ReportInfo& info, const Results& results) {
+  return {{"command", info.command},
+          {"dataset", info.dataset},
+          {"protocol", info.protocol},
+          {"selector", info.selector},
+          {"seed", info.seed},
+          {"runs", results.runs},
+          {"sequences", results.sequences.size()},
+          {"wall_seconds", results.seconds}};
+}
+
+std::string markdown_heading(const ReportInfo& info, const Results& results) {
+  return "# trailswarm eval: " + info.protocol + " protocol on " + info.dataset + "\n\n`" +
+         info.command + "`\n\nSelector `" + info.selector +
+         "`: " + std::to_string(results.sequences.size()) + " sequences; " +
+         std::to_string(results.runs) + " run(s) per method, detector seeds " +
+         std::to_string(info.seed) + " to " + std::to_string(info.seed + results.runs - 1) +
+         "; wall time " + format("%.0f", results.seconds) + " s.\n\n";
+}
+
+void write_json_file(const std::filesystem::path& file, const nlohmann::json& report) {
+  std::ofstream out = open_output(file);
+  // Invalid UTF-8 in a name is replaced rather than thrown on.
+  out << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  check_written(out, file);
+}
+
+// "right ×5", "right ×3, none ×2": how many runs ended on each side.
+std::string side_counts(const std::vector<std::optional<Side>>& sides) {
+  std::string text;
+  for (const std::optional<Side> side : {std::optional(Side::kLeft), std::optional(Side::kCentre),
+                                         std::optional(Side::kRight), std::optional<Side>()}) {
+    const auto n = std::count(sides.begin(), sides.end(), side);
+    if (n)
+      text += (text.empty() ? "" : ", ") + std::string(side ? side_name(*side) : "none") + " ×" +
+              std::to_string(n);
+  }
+  return text;
+}
+
+std::string percent_or_dash(long long part, long long whole) {
+  return whole ? format("%.1f", 100.0 * part / whole) : "—";
+}
+
 }  // namespace
 
 std::vector<VariantSummary> summarise(const Results& results) {
@@ -80,7 +145,9 @@ std::vector<VariantSummary> summarise(const Results& results) {
     summary.label = results.variants[v];
     std::vector<double> run_rates, run_ious, coverages, heading_errors, recoveries;
     std::vector<std::pair<float, bool>> confident;  // (confidence, success) of counted frames
+    std::vector<float> trail_confidences, empty_confidences;  // of the settled frames
     long long with_blob = 0, counted_all = 0, alarms = 0, settled = 0, with_error = 0;
+    long long settled_trail = 0, reported = 0;
     long long with_evidence = 0;
     double inside = 0, error = 0, precision = 0, trail_share = 0;
     std::array<double, kEvidenceMaps.size()> evidence{};
@@ -99,15 +166,22 @@ std::vector<VariantSummary> summarise(const Results& results) {
           recoveries.push_back(static_cast<double>(first - t));
         }
         for (const FrameOutcome& o : unit) {
+          const bool settles = o.view_frame >= kSettleFrames;
+          if (settles && !std::isnan(o.confidence))
+            (o.counted ? trail_confidences : empty_confidences).push_back(o.confidence);
           if (!o.counted) {
             ++uncounted;
-            if (o.view_frame >= kSettleFrames) {
+            if (settles) {
               ++settled;
               alarms += o.found;
             }
             continue;
           }
           ++counted;
+          if (settles) {
+            ++settled_trail;
+            reported += o.found;
+          }
           successes += o.success;
           iou += o.iou;
           if (!std::isnan(o.confidence)) confident.emplace_back(o.confidence, o.success);
@@ -150,6 +224,10 @@ std::vector<VariantSummary> summarise(const Results& results) {
                 return e <= 10;
               }) / heading_errors.size();
     summary.false_alarm_percent = settled ? 100.0 * alarms / settled : 0.0;
+    summary.settled_trail = static_cast<int>(settled_trail);
+    summary.settled_empty = static_cast<int>(settled);
+    summary.reported_percent = settled_trail ? 100.0 * reported / settled_trail : 0.0;
+    summary.presence = presence_cuts(std::move(trail_confidences), empty_confidences);
     summary.returns = static_cast<int>(recoveries.size());
     summary.recovery_median = median(recoveries);
     summary.recovered_percent =
@@ -176,6 +254,10 @@ std::vector<VariantSummary> summarise(const Results& results) {
           counted += o.counted;
           successes += o.success;
           if (o.counted) iou += o.iou;
+          if (!o.counted && o.view_frame >= kSettleFrames) {
+            ++sequence.empty_frames;
+            sequence.false_alarms += o.found;
+          }
         }
         sequence.frames = counted;
         counted_runs += counted;
@@ -244,6 +326,52 @@ std::string confidence_table(const std::vector<VariantSummary>& summaries) {
   return out.str();
 }
 
+std::string presence_table(const std::vector<VariantSummary>& summaries) {
+  std::ostringstream out;
+  out << "| method | trail frames | trail reported % | empty frames | false alarms % |";
+  for (const int keep : kPresenceKeeps)
+    out << " confidence keeping " << keep << "% of trail frames | empty frames kept % |";
+  out << "\n|---|---:|---:|---:|---:|";
+  for (std::size_t k = 0; k < std::size(kPresenceKeeps); ++k) out << "---:|---:|";
+  out << "\n";
+  for (const VariantSummary& s : summaries) {
+    out << "| " << s.label << " | " << s.settled_trail << " | "
+        << (s.settled_trail ? format("%.1f", s.reported_percent) : "—") << " | " << s.settled_empty
+        << " | " << (s.settled_empty ? format("%.1f", s.false_alarm_percent) : "—") << " |";
+    for (std::size_t k = 0; k < std::size(kPresenceKeeps); ++k) {
+      if (k < s.presence.size())
+        out << " ≥ " << format("%.4f", s.presence[k].threshold) << " ("
+            << format("%.1f", s.presence[k].trail_kept_percent) << "%) | "
+            << format("%.1f", s.presence[k].empty_kept_percent) << " |";
+      else
+        out << " — | — |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string false_alarm_table(const Results& results,
+                              const std::vector<VariantSummary>& summaries) {
+  std::ostringstream out;
+  out << "| sequence | empty frames |";
+  for (const VariantSummary& s : summaries) out << " " << s.label << " |";
+  out << "\n|---|---:|";
+  for (std::size_t v = 0; v < summaries.size(); ++v) out << "---:|";
+  out << "\n";
+  for (std::size_t i = 0; i < results.sequences.size(); ++i) {
+    const int empty = summaries.front().per_sequence[i].empty_frames;
+    if (!empty) continue;
+    out << "| " << results.sequences[i] << " | " << empty << " |";
+    for (const VariantSummary& s : summaries) {
+      const int alarms = s.per_sequence[i].false_alarms;
+      out << " " << percent_or_dash(alarms, empty) << " (" << alarms << ") |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
 void write_json(const std::filesystem::path& file, const ReportInfo& info, const Results& results,
                 const std::vector<VariantSummary>& summaries) {
   // NaN (no value) is written as null.
@@ -257,7 +385,9 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                               {"frames", q.frames},
                               {"success_mean", q.success ? number(q.success->mean) : nullptr},
                               {"success_std", q.success ? number(q.success->std) : nullptr},
-                              {"iou", q.iou}});
+                              {"iou", q.iou},
+                              {"empty_frames", q.empty_frames},
+                              {"false_alarm_frames", q.false_alarms}});
     }
     nlohmann::json evidence = nlohmann::json::object();
     for (std::size_t m = 0; m < kEvidenceMaps.size(); ++m)
@@ -269,6 +399,12 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                          {"confidence_max", bin.hi},
                          {"frames", bin.frames},
                          {"success_percent", bin.success_percent}});
+    nlohmann::json presence = nlohmann::json::array();
+    for (const PresenceCut& cut : s.presence)
+      presence.push_back({{"keep_trail_percent", cut.keep_percent},
+                          {"confidence_threshold", cut.threshold},
+                          {"trail_kept_percent", cut.trail_kept_percent},
+                          {"empty_kept_percent", cut.empty_kept_percent}});
     methods[s.label] = {{"success_mean", s.success.mean},
                         {"success_std", s.success.std},
                         {"iou_mean", s.iou.mean},
@@ -280,6 +416,10 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                         {"frames", s.frames},
                         {"uncounted_frames", s.uncounted},
                         {"false_alarm_percent", s.false_alarm_percent},
+                        {"settled_trail_frames", s.settled_trail},
+                        {"settled_empty_frames", s.settled_empty},
+                        {"trail_reported_percent", s.reported_percent},
+                        {"presence", presence},
                         {"returns", s.returns},
                         {"recovery_median_frames", s.recovery_median},
                         {"recovered_within_15_percent", s.recovered_percent},
@@ -290,31 +430,18 @@ void write_json(const std::filesystem::path& file, const ReportInfo& info, const
                         {"confidence_deciles", deciles},
                         {"per_sequence", per_sequence}};
   }
-  const nlohmann::json report = {{"command", info.command},
-                                 {"dataset", info.dataset},
-                                 {"protocol", info.protocol},
-                                 {"selector", info.selector},
-                                 {"seed", info.seed},
-                                 {"runs", results.runs},
-                                 {"sequences", results.sequences.size()},
-                                 {"wall_seconds", results.seconds},
-                                 {"methods", methods}};
-  std::ofstream out = open_output(file);
-  // Invalid UTF-8 in a name is replaced rather than thrown on.
-  out << report.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-  check_written(out, file);
+  nlohmann::json report = report_json(info, results);
+  report["methods"] = methods;
+  write_json_file(file, report);
 }
 
 void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
                     const Results& results, const std::vector<VariantSummary>& summaries) {
   std::ofstream out = open_output(file);
-  out << "# trailswarm eval: " << info.protocol << " protocol on " << info.dataset << "\n\n"
-      << "`" << info.command << "`\n\n"
-      << "Selector `" << info.selector << "`: " << results.sequences.size() << " sequences; "
-      << results.runs << " run(s) per method, detector seeds " << info.seed << " to "
-      << info.seed + results.runs - 1 << "; wall time " << format("%.0f", results.seconds)
-      << " s.\n\n"
-      << summary_table(summaries)
+  out << markdown_heading(info, results) << summary_table(summaries)
+      << "\n## Presence from a cold start (frames after the first " << kSettleFrames
+      << " of their view, every run; trail frames: at least 1% trail, empty frames: under 1%)\n\n"
+      << presence_table(summaries)
       << "\n## Evidence: each map's mass on the trail over its total\n\n"
       << evidence_table(summaries)
       << "\n## Success per confidence decile (counted frames; in brackets the decile's "
@@ -341,6 +468,126 @@ void write_markdown(const std::filesystem::path& file, const ReportInfo& info,
   for (const VariantSummary& s : summaries)
     out << " **" << mean_std(s.success) << " / " << format("%.2f", s.iou.mean) << "** |";
   out << "\n";
+  if (summaries.front().settled_empty)
+    out << "\n## False alarms per sequence (% of its empty frames after the first " << kSettleFrames
+        << ", every run; in brackets the frames)\n\n"
+        << false_alarm_table(results, summaries);
+  check_written(out, file);
+}
+
+std::vector<SideSummary> summarise_sides(const Results& results) {
+  std::vector<SideSummary> summaries;
+  for (std::size_t v = 0; v < results.variants.size(); ++v) {
+    SideSummary summary;
+    summary.label = results.variants[v];
+    long long settled = 0, on_side = 0, reported = 0;
+    for (std::size_t s = 0; s < results.sequences.size(); ++s) {
+      if (s >= results.sides.size() || !results.sides[s]) continue;
+      SideOutcome still;
+      still.sequence = results.sequences[s];
+      still.expected = *results.sides[s];
+      double near_x = 0;
+      int near_runs = 0, still_on_side = 0, still_reported = 0;
+      for (int r = 0; r < results.runs; ++r) {
+        const std::vector<FrameOutcome>& unit = results.unit(s, v, r);
+        if (unit.empty()) continue;
+        still.last.push_back(side_at(unit.back().near_x));
+        if (!std::isnan(unit.back().near_x)) {
+          near_x += unit.back().near_x;
+          ++near_runs;
+        }
+        for (const FrameOutcome& o : unit) {
+          if (o.view_frame < kSettleFrames) continue;
+          ++still.settled;
+          still_on_side += side_at(o.near_x) == still.expected;
+          still_reported += o.found;
+        }
+      }
+      if (near_runs) still.last_near_x = near_x / near_runs;
+      if (still.settled) {
+        still.on_side_percent = 100.0 * still_on_side / still.settled;
+        still.reported_percent = 100.0 * still_reported / still.settled;
+      }
+      summary.stills_on_side +=
+          !still.last.empty() && std::all_of(still.last.begin(), still.last.end(),
+                                             [&](auto side) { return side == still.expected; });
+      settled += still.settled;
+      on_side += still_on_side;
+      reported += still_reported;
+      summary.stills.push_back(std::move(still));
+    }
+    if (settled) {
+      summary.on_side_percent = 100.0 * on_side / settled;
+      summary.reported_percent = 100.0 * reported / settled;
+    }
+    summaries.push_back(std::move(summary));
+  }
+  return summaries;
+}
+
+std::string side_table(const std::vector<SideSummary>& sides) {
+  std::ostringstream out;
+  out << "| still | side (labels) | method | last frame's side (runs) | near x, last frame | "
+         "frames on the side % | trail reported % |\n"
+         "|---|---|---|---|---:|---:|---:|\n";
+  const std::size_t stills = sides.empty() ? 0 : sides.front().stills.size();
+  for (std::size_t i = 0; i < stills; ++i)
+    for (const SideSummary& summary : sides) {
+      const SideOutcome& s = summary.stills[i];
+      const bool settled = s.settled > 0;
+      out << "| " << s.sequence << " | " << side_name(s.expected) << " | " << summary.label << " | "
+          << side_counts(s.last) << " | "
+          << (std::isnan(s.last_near_x) ? "—" : format("%.2f", s.last_near_x)) << " | "
+          << (settled ? format("%.1f", s.on_side_percent) : "—") << " | "
+          << (settled ? format("%.1f", s.reported_percent) : "—") << " |\n";
+    }
+  out << "\n| method | stills on their side (every run's last frame) | frames on the side % | "
+         "trail reported % |\n|---|---:|---:|---:|\n";
+  for (const SideSummary& summary : sides)
+    out << "| " << summary.label << " | " << summary.stills_on_side << " of " << stills << " | "
+        << format("%.1f", summary.on_side_percent) << " | "
+        << format("%.1f", summary.reported_percent) << " |\n";
+  return out.str();
+}
+
+void write_side_json(const std::filesystem::path& file, const ReportInfo& info,
+                     const Results& results, const std::vector<SideSummary>& sides) {
+  auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  nlohmann::json methods = nlohmann::json::object();
+  for (const SideSummary& summary : sides) {
+    nlohmann::json stills = nlohmann::json::array();
+    for (const SideOutcome& s : summary.stills) {
+      nlohmann::json last = nlohmann::json::array();
+      for (const std::optional<Side> side : s.last)
+        last.push_back(side ? nlohmann::json(side_name(*side)) : nlohmann::json());
+      stills.push_back({{"name", s.sequence},
+                        {"side", side_name(s.expected)},
+                        {"last_frame_sides", last},
+                        {"last_frame_near_x", number(s.last_near_x)},
+                        {"settled_frames", s.settled},
+                        {"on_side_percent", s.on_side_percent},
+                        {"trail_reported_percent", s.reported_percent}});
+    }
+    methods[summary.label] = {{"stills_on_side", summary.stills_on_side},
+                              {"on_side_percent", summary.on_side_percent},
+                              {"trail_reported_percent", summary.reported_percent},
+                              {"stills", stills}};
+  }
+  nlohmann::json report = report_json(info, results);
+  report["settle_frames"] = kSettleFrames;
+  report["methods"] = methods;
+  write_json_file(file, report);
+}
+
+void write_side_markdown(const std::filesystem::path& file, const ReportInfo& info,
+                         const Results& results, const std::vector<SideSummary>& sides) {
+  std::ofstream out = open_output(file);
+  out << markdown_heading(info, results)
+      << "The trail's side (left, centre or right: its centreline's mean x over the lower third of "
+         "the rows, centre within the middle quarter of the width) against the side the labels "
+         "give; frames on the side and trail reported: over the frames after the first "
+      << kSettleFrames << " of every run, from a cold start.\n\n"
+      << side_table(sides);
   check_written(out, file);
 }
 
@@ -349,7 +596,7 @@ void write_frames_csv(const std::filesystem::path& file, const Results& results)
   out << "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
          "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
          "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
-         "cue_interior,cue_learned,cue_similarity\n";
+         "cue_interior,cue_learned,cue_similarity,near_x\n";
   char row[400];
   for (std::size_t s = 0; s < results.sequences.size(); ++s)
     for (std::size_t v = 0; v < results.variants.size(); ++v)
@@ -359,13 +606,13 @@ void write_frames_csv(const std::filesystem::path& file, const Results& results)
           const FrameOutcome& o = unit[t];
           std::snprintf(row, sizeof row,
                         ",%zu,%s,%d,%d,%d,%d,%.4f,%.0f,%.1f,%.1f,%.4f,%.4f,%.4f,%.5f,%.3f,%.3f,"
-                        "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.4f\n",
+                        "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.4f,%.4f\n",
                         t, results.variants[v].c_str(), r, o.counted, o.success, o.found,
                         o.inside_fraction, o.area, o.cx, o.cy, o.centroid_error, o.iou, o.precision,
                         o.coverage, o.heading, o.trail_heading, o.heading_error, o.confidence,
                         o.trail_cues[0], o.trail_cues[1], o.trail_cues[2], o.trail_cues[3],
                         o.trail_cues[4], o.trail_cues[5], o.trail_cues[6], o.trail_cues[7],
-                        o.trail_cues[8]);
+                        o.trail_cues[8], o.near_x);
           out << results.sequences[s] << row;
         }
       }
