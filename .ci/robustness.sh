@@ -101,20 +101,33 @@ case $stage in
     }
     cmake --build build-fuzz --parallel "$jobs"
     # A fixed seed makes a red run reproducible here; exploratory runs use random seeds
-    # (FUZZ_SEED=0) and their findings go into the corpus (docs/robustness.md).
-    for target in config detector; do
+    # (FUZZ_SEED=0) and their findings go into the corpus (docs/robustness.md). The targets run
+    # at the same time, one per core (each libFuzzer process is single-threaded, and the
+    # detector target runs the engine on one thread): each still gets its FUZZ_SECONDS.
+    targets=(config detector) pids=()
+    trap 'kill "${pids[@]}" 2>/dev/null || true' EXIT  # none outlives the stage when it is stopped
+    for target in "${targets[@]}"; do
       # a scratch copy: new inputs found here are not written into the checkout
       rm -rf "build-fuzz/corpus-$target" && cp -r "fuzz/corpus/$target" "build-fuzz/corpus-$target"
       ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
         "build-fuzz/fuzz_$target" "build-fuzz/corpus-$target" -max_total_time="${FUZZ_SECONDS:-60}" \
         -seed="${FUZZ_SEED:-1}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -artifact_prefix="build-fuzz/$target-" \
-        2>"build-fuzz/$target.log" || {
-        tail -60 "build-fuzz/$target.log"
-        exit 1
-      }
-      grep -E '^stat::number_of_executed_units|^Done' "build-fuzz/$target.log" | tr '\n' ' '
-      echo "(fuzz_$target)"
+        2>"build-fuzz/$target.log" &
+      pids+=($!)
     done
+    failed=0
+    for i in "${!targets[@]}"; do
+      target=${targets[i]}
+      if wait "${pids[i]}"; then
+        grep -E '^stat::number_of_executed_units|^Done' "build-fuzz/$target.log" | tr '\n' ' '
+        echo "(fuzz_$target)"
+      else
+        echo "== fuzz_$target FAILED (build-fuzz/$target.log):"
+        tail -60 "build-fuzz/$target.log"
+        failed=1
+      fi
+    done
+    exit "$failed"
     ;;
   *)
     echo "usage: robustness.sh asan|tsan|fuzz" >&2
