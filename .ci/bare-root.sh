@@ -17,6 +17,16 @@
 # install-deps.sh decides what to ask for from the root's dpkg database, which starts bare every
 # run. So every package is still *installed* from scratch each run; it is just not re-downloaded.
 #
+# Compiler cache: when the caller builds through ccache (CMAKE_CXX_COMPILER_LAUNCHER=ccache, as
+# .ci/run sets it), the README's commands do too, with the caller's cache bind-mounted at the
+# root's /work/ccache: ccache is installed in the root before them (with libhiredis0.14, the only
+# package it brings that the bare root lacks; nothing of the project's uses either), so CI
+# compiles the Release build once, here, and its later Release builds of the same sources (the
+# native tool of scripts/test-arm64.sh, the amd64 package) take the objects from the cache. A hit
+# cannot hide a missing package: ccache hashes every header a cached object was compiled from
+# and, when one is absent or different in the root, runs the preprocessor and the compiler for
+# real; configuring, linking and the tests are never cached.
+#
 # Mounts (/proc, /sys, /dev, the data, the apt cache) are made inside a private mount and PID
 # namespace (unshare), so they exist only for the processes of this stage and vanish with them:
 # a failure, Ctrl-C or kill cannot leave a mounted /proc or data folder behind on the host, and
@@ -56,6 +66,11 @@ tarball=$cache/bookworm-apt.tar
 archives=$cache/apt-archives
 data=${TRAILSWARM_DATA_DIR:-$repo/../shared/data}
 mkdir -p "$cache" "$archives"
+compiler_cache=
+if [ -z "$deb" ] && [ "${CMAKE_CXX_COMPILER_LAUNCHER:-}" = ccache ]; then
+  compiler_cache=$(ccache --get-config cache_dir)
+  mkdir -p "$compiler_cache"
+fi
 
 # The bare root, made once a week (under a lock, so two CI runs on one machine do not both make it).
 (
@@ -138,8 +153,8 @@ say "commit ${commit:0:12} in a bare Debian 12 root"
 # shellcheck disable=SC2016  # the script in quotes expands its own variables
 setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --fork --kill-child -- \
   bash -euo pipefail -c '
-    root=$1 tarball=$2 src=$3 archives=$4 data=$5 deb=$6
-    shift 6
+    root=$1 tarball=$2 src=$3 archives=$4 data=$5 deb=$6 compiler_cache=$7
+    shift 7
     fail() { echo "bare-root: FAILED in the bare Debian 12 root: $*" >&2; exit 1; }
     mount -t tmpfs -o size=8g,mode=0755 bare-root "$root"
     tar -xf "$tarball" -C "$root" --numeric-owner
@@ -156,10 +171,20 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
       mount -o remount,bind,ro "$root/work/shared/data"
       [ ! -w "$root/work/shared/data" ] || fail "the data mount is writable"
     fi
+    environment=(HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin)
+    if [ -n "$compiler_cache" ]; then
+      mkdir "$root/work/ccache"
+      mount --bind "$compiler_cache" "$root/work/ccache"
+      echo "== bare-root: installing ccache (the compiler cache, $compiler_cache)" >&2
+      chroot "$root" /usr/bin/env -i "${environment[@]}" /bin/bash -c "apt-get update -qq &&
+        DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends ccache >/dev/null" ||
+        fail "could not install ccache"
+      environment+=(CMAKE_CXX_COMPILER_LAUNCHER=ccache CCACHE_DIR=/work/ccache CCACHE_BASEDIR=/work/trailswarm)
+    fi
     for cmd in "$@"; do
       echo "== bare-root: $cmd" >&2
       t=$SECONDS
-      chroot "$root" /usr/bin/env -i HOME=/root PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
+      chroot "$root" /usr/bin/env -i "${environment[@]}" \
         /bin/bash -c "cd /work/trailswarm && $cmd" 2>&1 | tee "$root/work/last.log" ||
         fail "\`$cmd\` (exit $?). A package missing from scripts/install-deps.sh, or a script or" \
           "test assuming something the machine does not have, is the likely cause; see above."
@@ -201,7 +226,7 @@ setpriv --pdeathsig KILL -- nice unshare --mount --propagation private --pid --f
     # Drop .deb files that the archive no longer offers (older versions), so the cache stays small.
     chroot "$root" apt-get autoclean -qq
   ' bare-root "$work/root" "$tarball" "$work/src.tar" "$archives" "$data" \
-  "${deb:+$work/$(basename "$deb")}" "${commands[@]}" &
+  "${deb:+$work/$(basename "$deb")}" "$compiler_cache" "${commands[@]}" &
 child=$!
 status=0
 wait "$child" || status=$?
