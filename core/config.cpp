@@ -441,8 +441,6 @@ const std::vector<Row>& rows() {
                               100.0f, kEngine, "weight of S / max S in the evidence E"));
     t.push_back(number<float>("trail.field_weight", TS_FIELD(trail.field_weight), 0.0f, 100.0f,
                               kEngine, "weight of the previous field moved with the camera, F~, in E"));
-    t.push_back(number<int>("trail.evidence_blur", TS_FIELD(trail.evidence_blur), 0, 10, kEngine,
-                            "E is averaged over (2 r + 1)^2 pixels before shapes are scored"));
     t.push_back(number<float>("trail.bias", TS_FIELD(trail.bias), -10.0f, 10.0f, kEngine,
                               "constant added to E: the log prior ratio of a trail pixel"));
     t.push_back(number<float>("trail.learning_rate", TS_FIELD(trail.learning_rate), 0.0f, 1.0f,

@@ -21,8 +21,8 @@ struct RowSpan {
   float centre, half_width;
 };
 RowSpan row_span(const TrailShape& s, int h, int y) {
-  const float t = (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) /
-                  (static_cast<float>(h) - s.apex_y);
+  const float t =
+      (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) / (static_cast<float>(h) - s.apex_y);
   return {lerp(s.bottom_x, s.apex_x, t) + 4 * s.bend * t * (1 - t),
           lerp(s.bottom_half_width, s.apex_half_width, t)};
 }
@@ -40,24 +40,6 @@ Columns columns(float l, float r, int w) {
   return {first, end};
 }
 
-// In place: the mean over the (2 r + 1)^2 square around each pixel, clipped to the map;
-// separable, rows then columns. scratch: any vector, reused.
-void box_filter(cv::Mat& map, int r, std::vector<float>& scratch) {
-  const int w = map.cols, h = map.rows;
-  scratch.resize(static_cast<std::size_t>(std::max(w, h)) + 1);
-  auto pass = [&](int n, auto at) {
-    float* prefix = scratch.data();
-    prefix[0] = 0;
-    for (int i = 0; i < n; ++i) prefix[i + 1] = prefix[i] + at(i);
-    for (int i = 0; i < n; ++i) {
-      const int lo = std::max(0, i - r), hi = std::min(n, i + r + 1);
-      at(i) = (prefix[hi] - prefix[lo]) / static_cast<float>(hi - lo);
-    }
-  };
-  for (int y = 0; y < h; ++y) pass(w, [&](int x) -> float& { return map.at<float>(y, x); });
-  for (int x = 0; x < w; ++x) pass(h, [&](int y) -> float& { return map.at<float>(y, x); });
-}
-
 float sigmoid(float z) {
   return 1 / (1 + std::exp(-z));
 }
@@ -65,8 +47,8 @@ float sigmoid(float z) {
 }  // namespace
 
 TrailCues::TrailCues(cv::Size processing, cv::Size map)
-    : to_map_(kernels::make_resampling(processing.width, processing.height, map.width, map.height,
-                                       1)),
+    : to_map_(
+          kernels::make_resampling(processing.width, processing.height, map.width, map.height, 1)),
       scratch_(to_map_.scratch_size()) {
   grey_.create(processing, CV_32F);
   square_.create(processing, CV_32F);
@@ -77,8 +59,8 @@ TrailCues::TrailCues(cv::Size processing, cv::Size map)
 void TrailCues::compute(const cv::Mat& processing, const cv::Mat& map_bgr, const cv::Mat& map_bins,
                         cv::Mat& cues) {
   for (int y = 0; y < processing.rows; ++y)
-    kernels::grey_and_square(processing.ptr<std::uint8_t>(y), processing.cols,
-                             grey_.ptr<float>(y), square_.ptr<float>(y));
+    kernels::grey_and_square(processing.ptr<std::uint8_t>(y), processing.cols, grey_.ptr<float>(y),
+                             square_.ptr<float>(y));
   kernels::resample(view(grey_), to_map_, scratch_.data(), span(grey_mean_));
   kernels::resample(view(square_), to_map_, scratch_.data(), span(square_mean_));
   const int w = map_bgr.cols, h = map_bgr.rows;
@@ -96,11 +78,10 @@ void TrailCues::compute(const cv::Mat& processing, const cv::Mat& map_bgr, const
       const float dx = 0.5f * (grey[std::min(w - 1, x + 1)] - grey[std::max(0, x - 1)]);
       const float dy = 0.5f * (below[x] - above[x]);
       out[4 * x] = bins[x];
-      out[4 * x + 1] = static_cast<std::uint8_t>(
-          std::max({bgr[3 * x], bgr[3 * x + 1], bgr[3 * x + 2]}) >> 5);
+      out[4 * x + 1] =
+          static_cast<std::uint8_t>(std::max({bgr[3 * x], bgr[3 * x + 1], bgr[3 * x + 2]}) >> 5);
       out[4 * x + 2] = static_cast<std::uint8_t>(kernels::log_level(std::sqrt(variance)));
-      out[4 * x + 3] =
-          static_cast<std::uint8_t>(kernels::log_level(std::fabs(dx) + std::fabs(dy)));
+      out[4 * x + 3] = static_cast<std::uint8_t>(kernels::log_level(std::fabs(dx) + std::fabs(dy)));
     }
   }
 }
@@ -119,7 +100,6 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   estimate_.left.reserve(h_);
   estimate_.right.reserve(h_);
   initial_.resize(2 * static_cast<std::size_t>(h_));
-  blur_row_.resize(static_cast<std::size_t>(std::max(w_, h_)) + 1);
   const int states = 2 * params_.edge_radius + 1;
   dp_value_.resize(static_cast<std::size_t>(h_) * states);
   dp_choice_.resize(static_cast<std::size_t>(h_) * states);
@@ -214,7 +194,8 @@ TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
   // Pixel centres are at x + 0.5 here and at x in the homography's map coordinates.
   auto map = [&](float x, float y) {
     const cv::Vec3d p = h * cv::Vec3d(x - 0.5, y - 0.5, 1);
-    return cv::Point2f(static_cast<float>(p[0] / p[2] + 0.5), static_cast<float>(p[1] / p[2] + 0.5));
+    return cv::Point2f(static_cast<float>(p[0] / p[2] + 0.5),
+                       static_cast<float>(p[1] / p[2] + 0.5));
   };
   const float fh = static_cast<float>(h_);
   const RowSpan mid = row_span(s, h_, static_cast<int>(0.5f * (fh + s.apex_y)));
@@ -268,9 +249,9 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
                                 const Histograms& background) {
   for (int f = 0; f < 4; ++f)
     for (int b = 0; b < TrailCues::kBins[f]; ++b)
-      lut_[f * 256 + b] = std::clamp(std::log((trail[f][b] + kHistogramFloor) /
-                                              (background[f][b] + kHistogramFloor)),
-                                     -kMaxCueRatio, kMaxCueRatio);
+      lut_[f * 256 + b] = std::clamp(
+          std::log((trail[f][b] + kHistogramFloor) / (background[f][b] + kHistogramFloor)),
+          -kMaxCueRatio, kMaxCueRatio);
   double peak = 0;
   cv::minMaxLoc(in.saliency, nullptr, &peak);
   const float pheromone = peak > 0 ? params_.pheromone_weight / static_cast<float>(peak) : 0;
@@ -284,11 +265,11 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
     for (int x = 0; x < w_; ++x) {
       const std::uint8_t* p = c + 4 * x;
       const float ratio = lut_[p[0]] + lut_[256 + p[1]] + lut_[512 + p[2]] + lut_[768 + p[3]];
-      e[x] = v && v[x] ? 0.0f
-                       : params_.cue_weight * ratio + pheromone * s[x] + field * f[x] + params_.bias;
+      e[x] = v && v[x]
+                 ? 0.0f
+                 : params_.cue_weight * ratio + pheromone * s[x] + field * f[x] + params_.bias;
     }
   }
-  if (params_.evidence_blur > 0) box_filter(evidence_, params_.evidence_blur, blur_row_);
   kernels::row_prefix_sums(view(evidence_), prefix_.data());
 }
 
@@ -405,7 +386,8 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   for (int b = 0; b < TrailCues::kColourBins && inside_n > 0; ++b) {
     const float share = colours[b] / static_cast<float>(inside_n);
     if (learned_) agreement += std::sqrt(share * trail_[0][b]);
-    if (flank_n > 0) similarity += std::sqrt(share * flank_colours[b] / static_cast<float>(flank_n));
+    if (flank_n > 0)
+      similarity += std::sqrt(share * flank_colours[b] / static_cast<float>(flank_n));
   }
   e.cues = {mean(inside, inside_n) - mean(flank, flank_n),
             mean(flank_texture, flank_n) - mean(inside_texture, inside_n),
@@ -467,8 +449,8 @@ void TrailModel::surroundings(const EgoMask& vehicle) {
   const TrailEstimate& e = estimate_;
   for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
     const int y = e.top_row + k;
-    const Columns c = columns(e.left[k] - static_cast<float>(m), e.right[k] + static_cast<float>(m),
-                              w_);
+    const Columns c =
+        columns(e.left[k] - static_cast<float>(m), e.right[k] + static_cast<float>(m), w_);
     for (int row = std::max(0, y - m); row <= std::min(h_ - 1, y + m); ++row) {
       std::uint8_t* out = outside_.ptr<std::uint8_t>(row);
       std::fill(out + c.first, out + c.end, 0);
@@ -512,10 +494,10 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
                   p.presence_interior * c[6] + p.presence_learned * c[7] +
                   p.presence_similarity * c[8];
   // A frame without any structure, or whose best shape holds no pixel, shows no trail.
-  presence_log_odds_ = in.featureless || interior == 0
-                           ? -kMaxLogOdds
-                           : std::clamp(params_.presence_memory * presence_log_odds_ + z,
-                                        -kMaxLogOdds, kMaxLogOdds);
+  presence_log_odds_ =
+      in.featureless || interior == 0
+          ? -kMaxLogOdds
+          : std::clamp(params_.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
   // A model learned from what is no longer in view (or was never a trail) is forgotten after a

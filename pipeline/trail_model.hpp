@@ -68,9 +68,9 @@ struct TrailEstimate {
 // the bottom row covered; the Bhattacharyya coefficient of the interior's colours and the
 // learned trail colours (0 before learning); the interior's mean evidence; 1 once learned; the
 // Bhattacharyya coefficient of the interior's and the flanks' colours (0 without flanks).
-constexpr std::array<const char*, 9> kPresenceCues = {
-    "contrast",  "texture",  "pheromone", "overlap",   "bottom",
-    "agreement", "interior", "learned",   "similarity"};
+constexpr std::array<const char*, 9> kPresenceCues = {"contrast", "texture", "pheromone",
+                                                      "overlap",  "bottom",  "agreement",
+                                                      "interior", "learned", "similarity"};
 
 class TrailModel {
  public:
@@ -126,7 +126,7 @@ class TrailModel {
   TrailConfig params_;
   int w_, h_;
   bool learned_ = false;
-  Histograms trail_, background_;             // learned (normalised per cue)
+  Histograms trail_, background_;              // learned (normalised per cue)
   Histograms frame_trail_, frame_background_;  // scratch: one frame's
   std::vector<TrailShape> tracked_;            // best shapes of the previous frame
   std::vector<TrailShape> warped_;             // the same, moved to this frame
@@ -139,7 +139,7 @@ class TrailModel {
   TrailShape previous_shape_;
   TrailEstimate estimate_;
   cv::Mat evidence_, region_, outside_, scratch_;
-  std::vector<float> prefix_, lut_, initial_, dp_value_, blur_row_;
+  std::vector<float> prefix_, lut_, initial_, dp_value_;
   std::vector<int> dp_choice_;
 };
 

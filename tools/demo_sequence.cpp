@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
@@ -12,19 +13,71 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
+// Taps and weights of a cubic convolution (a = -0.75, as OpenCV's INTER_CUBIC) that samples
+// n source values at each of m destination positions, pixel centres aligned, borders clamped.
+struct CubicTaps {
+  std::vector<int> index;     // 4 per destination position
+  std::vector<float> weight;  // 4 per destination position
+};
+CubicTaps cubic_taps(int n, int m) {
+  CubicTaps taps;
+  const double scale = static_cast<double>(n) / m;
+  for (int i = 0; i < m; ++i) {
+    const double source = (i + 0.5) * scale - 0.5;
+    const int first = static_cast<int>(std::floor(source)) - 1;
+    const double t = source - std::floor(source);
+    constexpr double a = -0.75;
+    const double w[4] = {((a * (t + 1) - 5 * a) * (t + 1) + 8 * a) * (t + 1) - 4 * a,
+                         ((a + 2) * t - (a + 3)) * t * t + 1,
+                         ((a + 2) * (1 - t) - (a + 3)) * (1 - t) * (1 - t) + 1, 0};
+    for (int k = 0; k < 4; ++k) {
+      taps.index.push_back(std::clamp(first + k, 0, n - 1));
+      taps.weight.push_back(static_cast<float>(k < 3 ? w[k] : 1 - w[0] - w[1] - w[2]));
+    }
+  }
+  return taps;
+}
+
+// Bicubic upsampling written out here rather than cv::resize: Debian's arm64 OpenCV rounds
+// differently (it fuses multiply-adds), and the demo must be the same frames on every machine,
+// so that its outputs can be compared across architectures (docs/platforms.md).
+cv::Mat upsample_cubic(const cv::Mat& grid, cv::Size size) {
+  const CubicTaps across = cubic_taps(grid.cols, size.width),
+                  down = cubic_taps(grid.rows, size.height);
+  cv::Mat rows(grid.rows, size.width, CV_32F), out(size, CV_32F);
+  for (int y = 0; y < grid.rows; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      float v = 0;
+      for (int k = 0; k < 4; ++k)
+        v += across.weight[4 * x + k] * grid.at<float>(y, across.index[4 * x + k]);
+      rows.at<float>(y, x) = v;
+    }
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      float v = 0;
+      for (int k = 0; k < 4; ++k)
+        v += down.weight[4 * y + k] * rows.at<float>(down.index[4 * y + k], x);
+      out.at<float>(y, x) = v;
+    }
+  return out;
+}
+
 // Multi-scale value noise in about [-1, 1]: random coarse grids upsampled with bicubic
 // interpolation, each octave twice as fine and half as strong. cells = grid size of octave 0.
 cv::Mat fractal_noise(cv::Size size, cv::Size2f cells, int octaves, cv::RNG& rng) {
-  cv::Mat sum = cv::Mat::zeros(size, CV_32F), layer;
+  cv::Mat sum = cv::Mat::zeros(size, CV_32F);
   float amplitude = 1.0f, total = 0.0f;
   for (int o = 0; o < octaves; ++o, amplitude *= 0.5f, cells *= 2.0f) {
     cv::Mat grid(std::max(2, cvRound(cells.height)), std::max(2, cvRound(cells.width)), CV_32F);
-    rng.fill(grid, cv::RNG::UNIFORM, -1.0f, 1.0f);
-    cv::resize(grid, layer, size, 0, 0, cv::INTER_CUBIC);
-    sum += amplitude * layer;
+    for (float& v : cv::Mat_<float>(grid)) v = rng.uniform(-1.0f, 1.0f);
+    const cv::Mat layer = upsample_cubic(grid, size);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < size.width; ++x) sum.at<float>(y, x) += amplitude * layer.at<float>(y, x);
     total += amplitude;
   }
-  return sum / total;
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) sum.at<float>(y, x) /= total;
+  return sum;
 }
 
 cv::Vec3f mix(const cv::Vec3f& a, const cv::Vec3f& b, float t) {
@@ -102,7 +155,13 @@ DemoSequence::DemoSequence(const DemoOptions& options) : options_(options) {
   const cv::Mat blades = fractal_noise(cs, {cw / 3.0f, ch / 24.0f}, 1, rng);
   const cv::Mat trail_tex = fractal_noise(cs, {24, 18}, 4, rng);
   cv::Mat grain(cs, CV_32F);
-  rng.fill(grain, cv::RNG::NORMAL, 0.0f, 0.05f);
+  // About normal (the sum of four uniforms), standard deviation 0.05; drawn here, as OpenCV's
+  // float fills round differently on arm64.
+  for (float& v : cv::Mat_<float>(grain)) {
+    float sum = 0;
+    for (int k = 0; k < 4; ++k) sum += rng.uniform(-1.0f, 1.0f);
+    v = sum * (0.05f * std::numbers::sqrt3_v<float> / 2);
+  }
   // 1-D noise for the irregular trail edges, the interruption band outline and the treeline.
   // Each edge = smooth wobble (relative to the width) + pixel-scale fray.
   const cv::Mat wobble_l = fractal_noise({ch, 1}, {10, 1}, 2, rng),

@@ -156,7 +156,6 @@ struct TrailConfig {
   float cue_weight = 0.5f;
   float pheromone_weight = 1.0f;
   float field_weight = 1.0f;  // E += field_weight * F~
-  int evidence_blur = 0;      // E is box-filtered over (2 r + 1)^2 pixels (0: not at all)
   float bias = -0.2f;
   float learning_rate = 0.1f;  // of the trail and background histograms, per frame
   int learning_margin = 2;     // background: beyond this many map pixels from the region
