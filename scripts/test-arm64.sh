@@ -59,9 +59,7 @@ cpus=(
 )
 
 # The outputs compared with x86-64's, timing aside: the demo's frames.csv, and frames.jsonl
-# (all values, the homography to 9 digits) of the real ORFD frames when the data are there. The
-# demo's own frames differ in a few pixels by one level between the architectures (OpenCV's
-# bicubic resize, docs/platforms.md), so its JSON homographies do too.
+# (all values, the homography to 9 digits) of the real ORFD frames when the data are there.
 data=${TRAILSWARM_DATA_DIR:-../shared/data}/orfd_sequence
 outputs() { # which (demo, real or both), out dir, trailswarm command...
   local which=$1 out=$2
