@@ -33,6 +33,20 @@ int MaxChannelSum(const std::uint8_t* bgr, int n) {
   return best;
 }
 
+void GreyAndSquare(const std::uint8_t* bgr, int n, float* grey, float* square) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
+    const hn::Rebind<std::uint8_t, decltype(d)> d8;
+    const hn::Rebind<std::int32_t, decltype(d)> di;
+    hn::VFromD<decltype(d8)> b, g, r;
+    hn::LoadInterleaved3(d8, bgr + 3 * i, b, g, r);
+    const auto sum =
+        hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
+    const auto v = hn::Div(hn::ConvertTo(d, sum), hn::Set(d, 3.0f));
+    hn::StoreU(v, d, grey + i);
+    hn::StoreU(hn::Mul(v, v), d, square + i);
+  });
+}
+
 void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,
                   float* by) {
   for_each_lane_block(0, n, [&](auto d, int i) {
@@ -185,6 +199,7 @@ HWY_AFTER_NAMESPACE();
 namespace trailswarm::kernels {
 
 HWY_EXPORT(MaxChannelSum);
+HWY_EXPORT(GreyAndSquare);
 HWY_EXPORT(IttiChannels);
 HWY_EXPORT(CentreSurround);
 HWY_EXPORT(MinMaxRow);
@@ -200,6 +215,10 @@ HWY_EXPORT(InteriorMaximaRow);
 
 int max_channel_sum(const std::uint8_t* bgr, int n) {
   return HWY_DYNAMIC_DISPATCH(MaxChannelSum)(bgr, n);
+}
+
+void grey_and_square(const std::uint8_t* bgr, int n, float* grey, float* square) {
+  HWY_DYNAMIC_DISPATCH(GreyAndSquare)(bgr, n, grey, square);
 }
 
 void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* intensity, float* rg,

@@ -8,6 +8,9 @@
 
 namespace trailswarm::kernels {
 
+// Grey level (b + g + r) / 3 and its square of n 8-bit BGR pixels (the trail model's texture).
+void grey_and_square(const std::uint8_t* bgr, int n, float* grey, float* square);
+
 // Largest r+g+b over n 8-bit BGR pixels (for Itti's colour floor, 0.1 * max I).
 int max_channel_sum(const std::uint8_t* bgr, int n);
 

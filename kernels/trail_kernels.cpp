@@ -6,14 +6,6 @@
 
 namespace trailswarm::kernels {
 
-void grey_and_square(const std::uint8_t* bgr, int n, float* grey, float* square) {
-  for (int i = 0; i < n; ++i) {
-    const float g = static_cast<float>(bgr[3 * i] + bgr[3 * i + 1] + bgr[3 * i + 2]) / 3.0f;
-    grey[i] = g;
-    square[i] = g * g;
-  }
-}
-
 void row_prefix_sums(MapView in, float* out) {
   const int w = in.width;
   for (int y = 0; y < in.height; ++y) {

@@ -9,15 +9,14 @@
 
 namespace trailswarm::kernels {
 
-// Grey level (b + g + r) / 3 and its square of n 8-bit BGR pixels.
-void grey_and_square(const std::uint8_t* bgr, int n, float* grey, float* square);
-
 // Log-scaled level 0..7 of a non-negative magnitude (a standard deviation or gradient, grey
 // levels): floor(4/3 log2(1 + v)), so the levels start at v = 0, 0.68, 1.8, 3.8, 7, 12, 22, 37.
+// The bounds increase, so the level is the number of bounds at or below v: counted without a
+// branch (a loop that stops at the first bound above v mispredicts on textured images).
 inline int log_level(float v) {
   constexpr float kBounds[7] = {0.68f, 1.83f, 3.76f, 7.0f, 12.45f, 21.63f, 37.05f};
   int level = 0;
-  while (level < 7 && v >= kBounds[level]) ++level;
+  for (const float bound : kBounds) level += v >= bound;
   return level;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/map_kernels.hpp"
 #include "kernels/trail_kernels.hpp"
 
 namespace trailswarm {

@@ -186,7 +186,9 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
     EXPECT_LE(trail.centre[k].x, trail.right[k].x);
     EXPECT_GE(trail.left[k].x, -0.5f);
     EXPECT_LE(trail.right[k].x, input.width - 0.5f);
-    if (k > 0) EXPECT_LT(trail.centre[k].y, trail.centre[k - 1].y);
+    if (k > 0) {
+      EXPECT_LT(trail.centre[k].y, trail.centre[k - 1].y);
+    }
     const int row = static_cast<int>(std::lround((trail.centre[k].y + 0.5) / 4 - 0.5));
     for (int x = 0; x < 160; ++x) {
       const double centre = (x + 0.5) * 4 - 0.5;
@@ -401,7 +403,9 @@ TEST(Confidence, NoEvidenceStarvesTheFieldAndClosesTheConfidenceGate) {
       EXPECT_TRUE(with_input.process(frame, saliency).learned) << at;
       EXPECT_EQ(sceptic.process(frame, saliency).learned, i == 0) << at;  // evidence 1: no model
       const FrameResult& r = starved.process(frame, saliency);
-      if (i >= 20) EXPECT_FALSE(r.found) << at;
+      if (i >= 20) {
+        EXPECT_FALSE(r.found) << at;
+      }
     }
     EXPECT_TRUE(with_input.process(frame, saliency).found);
   }

@@ -59,10 +59,14 @@ TEST(Simd, MapKernelsAreBitIdenticalAcrossTargets) {
     kernels::accumulate_scaled(view(b), 0.7f, span(acc));
     kernels::clamp01(view(b), span(clamp));
     kernels::average(view(a), view(b), span(avg));
+    cv::Mat grey(37, 53, CV_32F), square(37, 53, CV_32F);
+    for (int y = 0; y < 37; ++y)
+      kernels::grey_and_square(bgr.ptr<std::uint8_t>(y), 53, grey.ptr<float>(y),
+                               square.ptr<float>(y));
     cv::Mat sums(1, 1, CV_32F,
                  cv::Scalar(kernels::max_channel_sum(bgr.ptr<std::uint8_t>(), 37 * 53)));
     cv::Mat weight(1, 1, CV_32F, cv::Scalar(kernels::itti_weight(view(norm), 0.1f)));
-    return std::vector<cv::Mat>{i, rg, by, cs, norm, acc, clamp, avg, sums, weight};
+    return std::vector<cv::Mat>{i, rg, by, cs, norm, acc, clamp, avg, grey, square, sums, weight};
   });
 }
 
