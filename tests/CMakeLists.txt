@@ -14,6 +14,7 @@ set(TRAILSWARM_TESTS
   test_appearance
   test_blob
   test_detector
+  test_trail_model
   test_simd
   test_resample
   test_stream
