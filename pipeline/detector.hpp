@@ -78,6 +78,8 @@ class Detector::Stages {
   const AppearanceModel& appearance() const { return appearance_; }
   // The trail model's estimate of the last frame (its presence cues, for calibration).
   const TrailEstimate& trail() const { return trail_.estimate(); }
+  // The trail model itself (whether it has learned an appearance), for the tests.
+  const TrailModel& trail_model() const { return trail_; }
 
  private:
   // Both conspicuity maps of the last frame are zero: a frame without any structure.

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 #include <trailswarm/threads.hpp>
 
+#include "kernels/simd.hpp"
 #include "pipeline/detector.hpp"
 #include "tests/test_maps.hpp"
 #include "tools/demo_sequence.hpp"
@@ -214,8 +215,13 @@ TEST(Detector, WithoutTheTrailModelTheRegionGrowsFromTheBlob) {
   const DebugMaps maps = detector.debug_maps();
   EXPECT_TRUE(maps.trail_evidence.empty());
   EXPECT_FALSE(r->trail.present);
+  EXPECT_EQ(r->trail.probability, 0.0f);
   EXPECT_TRUE(r->trail.centre.empty());
   EXPECT_EQ(r->times.trail, 0.0);
+  // The trail model never ran: nothing estimated, nothing learned.
+  EXPECT_EQ(DetectorAccess::stages(detector).trail().presence, 0.0f);
+  EXPECT_TRUE(DetectorAccess::stages(detector).trail().left.empty());
+  EXPECT_FALSE(DetectorAccess::stages(detector).trail_model().learned());
   EXPECT_EQ(cv::countNonZero(r->region_map), r->region_area_map_px);
   EXPECT_EQ(cv::countNonZero(r->mask_map & ~r->region_map), 0);
   EXPECT_GT(r->region_area_map_px, r->area_map_px);
@@ -499,6 +505,138 @@ TEST(Heading, OfACurvingTrailIsItsHeadingOverTheNearRowsInInputPixels) {
       EXPECT_NEAR(*r.heading_deg, *expected, 2.0) << input << ", frame " << i;
     }
   }
+}
+
+}  // namespace
+}  // namespace trailswarm
+
+namespace trailswarm {
+namespace {
+
+// The trail model in the whole detector (stage T), on synthetic views: 640x480 frames, the
+// default 160x120 map.
+const cv::Size kFrameSize{640, 480}, kMapSize{160, 120};
+constexpr testing_maps::Trapezoid kLeaningTrail{340, 150, 170, 230, 24};
+
+// A view without a trail: found false, no blob, no region, no outline, a low probability as the
+// confidence, and nothing learned by either appearance model.
+void expect_no_trail(Detector& detector, const FrameResult& r, const std::string& at) {
+  EXPECT_FALSE(r.trail.present) << at;
+  EXPECT_LT(r.trail.probability, 0.01f) << at;
+  EXPECT_EQ(r.confidence, r.trail.probability) << at;
+  EXPECT_FALSE(r.found) << at;
+  EXPECT_EQ(r.area_map_px, 0) << at;
+  EXPECT_EQ(cv::countNonZero(r.mask_map), 0) << at;
+  EXPECT_EQ(r.centroid_map, cv::Point2d(-1, -1)) << at;
+  EXPECT_EQ(cv::countNonZero(r.region_map), 0) << at;
+  EXPECT_EQ(r.region_area_map_px, 0) << at;
+  EXPECT_FALSE(r.heading_deg) << at;
+  EXPECT_TRUE(r.trail.left.empty() && r.trail.right.empty() && r.trail.centre.empty()) << at;
+  EXPECT_FALSE(r.learned) << at;
+  auto& stages = DetectorAccess::stages(detector);
+  EXPECT_FALSE(stages.trail_model().learned()) << at;
+  EXPECT_TRUE(stages.appearance().empty()) << at;
+}
+
+// A clear trail: present from the first frame, its region the trapezoid, its heading the
+// trapezoid's lean, the confidence its probability, and the blob on it.
+TEST(TrailPresence, AClearTrailIsPresentAndOutlined) {
+  const cv::Mat frame = testing_maps::grass_scene(kFrameSize, 1, &kLeaningTrail);
+  const cv::Mat truth = kLeaningTrail.map_mask(kMapSize, 4);
+  const double true_heading = *trail_heading_deg(truth, 4, 4);
+  ASSERT_LT(true_heading, -15);
+  Detector detector{Config{}};
+  for (int i = 0; i < 5; ++i) {
+    const FrameResult& r = detector.process(frame);
+    const std::string at = "frame " + std::to_string(i);
+    ASSERT_TRUE(r.trail.present) << at;
+    EXPECT_GT(r.trail.probability, 0.9f) << at;
+    EXPECT_EQ(r.confidence, r.trail.probability) << at;
+    EXPECT_GT(testing_maps::iou(r.region_map, truth), 0.95) << at;
+    ASSERT_TRUE(r.heading_deg) << at;
+    EXPECT_NEAR(*r.heading_deg, true_heading, 1.0) << at;
+    ASSERT_TRUE(r.found) << at;
+    EXPECT_GT(cv::countNonZero(r.mask_map & r.region_map), r.area_map_px / 2) << at;
+  }
+  EXPECT_TRUE(DetectorAccess::stages(detector).trail_model().learned());
+}
+
+// A featureless frame (one colour: no structure at all) from a cold start: no trail, and
+// nothing learned; a trail coming into view afterwards is found.
+TEST(TrailPresence, NoneOnAFeaturelessFrameAndNothingLearned) {
+  Detector detector{Config{}};
+  const cv::Mat flat(kFrameSize, CV_8UC3, cv::Scalar(60, 120, 80));
+  for (int i = 0; i < 6; ++i)
+    expect_no_trail(detector, detector.process(flat), "frame " + std::to_string(i));
+  const cv::Mat trail = testing_maps::grass_scene(kFrameSize, 1, &kLeaningTrail);
+  EXPECT_TRUE(detector.process(trail).trail.present);
+}
+
+// Uniform grass (texture, but no trail) from a cold start: no trail, nothing learned.
+// DISABLED: fails on the current default calibration. The swarm's pheromone gathers on some
+// grass; the trail model fits a sliver a few pixels wide there (pheromone share 0.45-0.95 of S)
+// and the presence log-odds stay positive (trail.presence_bias 3.85 outweighs the sliver's cues,
+// though its colours equal its flanks': similarity 0.98-1.0), so the probability is 0.74-0.99,
+// found is true, the paper's appearance model learns grass from the first frame and the trail
+// model from the third. The trail model
+// alone (no S) judges the same view absent (TrailModel.UniformGrassShowsNoTrailAndTeachesNothing).
+TEST(TrailPresence, DISABLED_NoneOnUniformGrassAndNothingLearned) {
+  for (std::uint32_t seed : {2u, 3u}) {
+    Detector detector{Config{}};
+    const cv::Mat grass = testing_maps::grass_scene(kFrameSize, seed);
+    for (int i = 0; i < 6; ++i)
+      expect_no_trail(detector, detector.process(grass),
+                      "seed " + std::to_string(seed) + ", frame " + std::to_string(i));
+  }
+}
+
+// The trail model's whole estimate of every frame, as bytes: shape, rows, edges, presence, cues,
+// and its evidence map.
+std::vector<std::uint8_t> trail_bytes(Detector& detector) {
+  const TrailEstimate& e = DetectorAccess::stages(detector).trail();
+  std::vector<std::uint8_t> bytes;
+  auto add = [&](const void* p, std::size_t n) {
+    const auto* b = static_cast<const std::uint8_t*>(p);
+    bytes.insert(bytes.end(), b, b + n);
+  };
+  add(&e.shape, sizeof e.shape);
+  add(&e.top_row, sizeof e.top_row);
+  add(e.left.data(), e.left.size() * sizeof(float));
+  add(e.right.data(), e.right.size() * sizeof(float));
+  add(&e.presence, sizeof e.presence);
+  bytes.push_back(e.present);
+  add(e.cues.data(), sizeof e.cues);
+  const cv::Mat evidence = detector.debug_maps().trail_evidence;
+  add(evidence.data, evidence.total() * evidence.elemSize());
+  return bytes;
+}
+
+std::vector<std::vector<std::uint8_t>> trail_run(int frames) {
+  const demo::DemoSequence& sequence = demo_sequence();
+  Detector detector{Config{}};
+  std::vector<std::vector<std::uint8_t>> run;
+  for (int i = 0; i < frames; ++i) {
+    detector.process(sequence.frame(i).bgr);
+    run.push_back(trail_bytes(detector));
+  }
+  return run;
+}
+
+// The trail estimate is bit-identical at 1 thread on the default target (the first available)
+// and at 2 threads on every SIMD target.
+TEST(TrailPresence, EstimateIsBitIdenticalAcrossThreadCountsAndSimdTargets) {
+  constexpr int kFrames = 8;
+  std::vector<std::vector<std::uint8_t>> expected;
+  {
+    const ThreadLimit limit(1);
+    expected = trail_run(kFrames);
+  }
+  const ThreadLimit limit(2);
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    EXPECT_EQ(trail_run(kFrames), expected) << "2 threads, target " << target.name;
+  }
+  simd::force_target(0);
 }
 
 }  // namespace

@@ -79,4 +79,62 @@ inline CurvingTrail curving_trail() {
   return c;
 }
 
+// A straight trail entering at the bottom edge of a frame: a trapezoid from its bottom edge
+// (centre bottom_x, half-width bottom_half at y = the frame's height) to its top row top_y
+// (centre top_x, half-width top_half), in frame pixels.
+struct Trapezoid {
+  double bottom_x, bottom_half, top_y, top_x, top_half;
+
+  Trapezoid shifted(double dx) const {
+    return {bottom_x + dx, bottom_half, top_y, top_x + dx, top_half};
+  }
+  bool contains(double x, double y, double height) const {
+    if (y < top_y || y > height) return false;
+    const double t = (height - y) / (height - top_y);  // 0 at the bottom edge, 1 at the top row
+    const double centre = bottom_x + (top_x - bottom_x) * t;
+    const double half = bottom_half + (top_half - bottom_half) * t;
+    return std::abs(x - centre) < half;
+  }
+  // CV_8U at map size, 255 where a map pixel's centre, scale frame pixels per map pixel, is inside.
+  cv::Mat map_mask(cv::Size map, double scale) const {
+    cv::Mat mask(map, CV_8U);
+    for (int y = 0; y < map.height; ++y)
+      for (int x = 0; x < map.width; ++x)
+        mask.at<std::uint8_t>(y, x) =
+            contains((x + 0.5) * scale, (y + 0.5) * scale, map.height * scale) ? 255 : 0;
+    return mask;
+  }
+};
+
+// Coarse-textured grass (green, each pixel its own brightness), and on it, when trail is given,
+// a smooth tan trail: a clear trail in colour and texture. shift_x moves the whole view (grass and
+// trail) right by that many pixels, as a camera turning left would: the trail is then
+// trail->shifted(shift_x), |shift_x| <= 64. Deterministic.
+inline cv::Mat grass_scene(cv::Size size, std::uint32_t seed, const Trapezoid* trail = nullptr,
+                           int shift_x = 0) {
+  constexpr int kPad = 64;
+  CV_Assert(std::abs(shift_x) <= kPad);
+  cv::Mat canvas(size.height, size.width + 2 * kPad, CV_8UC3);
+  cv::RNG rng(seed);
+  rng.fill(canvas, cv::RNG::UNIFORM, cv::Scalar(20, 90, 30), cv::Scalar(70, 170, 90));
+  if (trail) {
+    const Trapezoid t = trail->shifted(kPad);
+    for (int y = 0; y < size.height; ++y)
+      for (int x = 0; x < canvas.cols; ++x)
+        if (t.contains(x + 0.5, y + 0.5, size.height)) {
+          const int grain = rng.uniform(-4, 5);
+          canvas.at<cv::Vec3b>(y, x) = cv::Vec3b(cv::saturate_cast<std::uint8_t>(110 + grain),
+                                                 cv::saturate_cast<std::uint8_t>(150 + grain),
+                                                 cv::saturate_cast<std::uint8_t>(190 + grain));
+        }
+  }
+  return canvas(cv::Rect(kPad - shift_x, 0, size.width, size.height)).clone();
+}
+
+// Intersection over union of two CV_8U masks (0 when both are empty).
+inline double iou(const cv::Mat& a, const cv::Mat& b) {
+  const int joint = cv::countNonZero(a | b);
+  return joint > 0 ? static_cast<double>(cv::countNonZero(a & b)) / joint : 0.0;
+}
+
 }  // namespace trailswarm::testing_maps

@@ -1,16 +1,22 @@
 // Stage T, the trail model (pipeline/trail_model.hpp): its kernels bit for bit against plain
-// references.
+// references, and the model's behaviour on synthetic views with and without a trail.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "kernels/trail_kernels.hpp"
+#include "pipeline/appearance.hpp"
+#include "pipeline/blob.hpp"
+#include "pipeline/trail_model.hpp"
 #include "tests/test_maps.hpp"
 
 namespace trailswarm {
@@ -272,6 +278,246 @@ TEST(TrailKernels, GreyAndSquareAreTheChannelMeanAndItsSquare) {
   }
   EXPECT_EQ(grey[n], -1);  // nothing past the n pixels
   EXPECT_EQ(square[n], -1);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The model
+
+// The trail model fed as the detector feeds it (the cues computed from the frame, the map-size
+// image by cv::resize; learning while a trail is present), without the swarm and the field
+// unless given: S and F~ are zero by default, so the evidence is the appearance cues alone.
+const cv::Size kFrame{640, 480}, kMap{160, 120};
+constexpr int kScale = 4;  // frame pixels per map pixel
+
+class ModelRun {
+ public:
+  explicit ModelRun(const Config& config = Config{})
+      : ego_(config, kFrame, kMap),
+        cues_(kFrame, kMap),
+        model_(config, kMap.width, kMap.height),
+        zero_(kMap, CV_32F, cv::Scalar(0)) {}
+
+  const TrailEstimate& update(const cv::Mat& frame,
+                              const cv::Matx33d& homography = cv::Matx33d::eye(),
+                              const cv::Mat& saliency = cv::Mat(), bool featureless = false) {
+    cv::resize(frame, map_bgr_, kMap, 0, 0, cv::INTER_AREA);
+    AppearanceModel::bin_indices(map_bgr_, map_bins_);
+    cues_.compute(frame, map_bgr_, map_bins_, cue_map_);
+    const TrailEstimate& e = model_.update(
+        {cue_map_, saliency.empty() ? zero_ : saliency, zero_, ego_, homography, featureless});
+    if (e.present) model_.learn(cue_map_, ego_);
+    return e;
+  }
+  const TrailModel& model() const { return model_; }
+
+ private:
+  EgoMask ego_;
+  TrailCues cues_;
+  TrailModel model_;
+  cv::Mat zero_, map_bgr_, map_bins_, cue_map_;
+};
+
+// Map coordinates of a translation by dx map pixels.
+cv::Matx33d translation(double dx) {
+  return {1, 0, dx, 0, 1, 0, 0, 0, 1};
+}
+
+// A trail leaning left as it recedes (its far end left of its near end).
+constexpr testing_maps::Trapezoid kLeaningTrail{340, 150, 170, 230, 24};
+
+// What the model reports of a frame, for the failure messages.
+std::string describe(const TrailEstimate& e) {
+  std::ostringstream s;
+  const TrailShape& t = e.shape;
+  s << "presence " << e.presence << ", shape " << t.bottom_x << " " << t.bottom_half_width << " "
+    << t.apex_x << " " << t.apex_y << " " << t.apex_half_width << " " << t.bend << ", cues";
+  for (float c : e.cues) s << " " << c;
+  return s.str();
+}
+
+// The estimate's region and edges against the true trapezoid: the region's IoU with it (at least
+// min_iou), the heading within a degree of the truth's, the bottom row's edges within 1.5 map
+// pixels of the truth's and the top row within 2 rows of the trapezoid's top.
+void expect_fits(const TrailModel& model, const testing_maps::Trapezoid& trail, double min_iou,
+                 const std::string& at) {
+  const TrailEstimate& e = model.estimate();
+  const cv::Mat truth = trail.map_mask(kMap, kScale);
+  EXPECT_GT(testing_maps::iou(model.region(), truth), min_iou) << at << ": " << describe(e);
+  const std::optional<double> heading = trail_heading_deg(model.region(), kScale, kScale);
+  ASSERT_TRUE(heading) << at;
+  EXPECT_NEAR(*heading, *trail_heading_deg(truth, kScale, kScale), 1.0) << at;
+  ASSERT_FALSE(e.left.empty()) << at;
+  EXPECT_NEAR(e.left.back(), (trail.bottom_x - trail.bottom_half) / kScale, 1.5) << at;
+  EXPECT_NEAR(e.right.back(), (trail.bottom_x + trail.bottom_half) / kScale, 1.5) << at;
+  EXPECT_NEAR(e.top_row, trail.top_y / kScale, 2.0) << at;
+}
+
+// A trail clear in colour and texture is found from a cold start (before anything is learned)
+// and after: its region, its lean (about -20 degrees) and its edges, present with confidence.
+TEST(TrailModel, FitsAClearTrailBeforeAndAfterLearning) {
+  ModelRun run;
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  ASSERT_LT(*trail_heading_deg(kLeaningTrail.map_mask(kMap, kScale), kScale, kScale), -15);
+  for (int i = 0; i < 5; ++i) {
+    const TrailEstimate& e = run.update(frame);
+    const std::string at = "frame " + std::to_string(i);
+    EXPECT_TRUE(e.present) << at << ": " << describe(e);
+    EXPECT_GT(e.presence, 0.9f) << at;
+    expect_fits(run.model(), kLeaningTrail, 0.95, at);
+  }
+  EXPECT_TRUE(run.model().learned());
+}
+
+// Without a trail (grass everywhere, no pheromone) nothing is present and nothing is learned.
+TEST(TrailModel, UniformGrassShowsNoTrailAndTeachesNothing) {
+  ModelRun run;
+  const cv::Mat grass = testing_maps::grass_scene(kFrame, 2);
+  for (int i = 0; i < 5; ++i) {
+    const TrailEstimate& e = run.update(grass);
+    EXPECT_FALSE(e.present) << "frame " << i << ": " << describe(e);
+    EXPECT_LT(e.presence, 0.01f) << "frame " << i;
+    EXPECT_FALSE(run.model().learned()) << "frame " << i;
+  }
+}
+
+// The first appearance is learned on the confirm_frames-th frame in a row with a trail, no
+// sooner.
+TEST(TrailModel, LearnsOnlyOnceATrailIsConfirmed) {
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  for (int confirm : {1, 3, 5}) {
+    Config config;
+    config.trail.confirm_frames = confirm;
+    ModelRun run(config);
+    for (int i = 1; i <= confirm; ++i) {
+      ASSERT_TRUE(run.update(frame).present) << "confirm_frames " << confirm << ", frame " << i;
+      EXPECT_EQ(run.model().learned(), i == confirm)
+          << "confirm_frames " << confirm << ", frame " << i;
+    }
+  }
+}
+
+// The learned appearance is forgotten after forget_after frames in a row without a trail, not
+// one sooner, and a trail seen in between starts the count again; it is then learned afresh,
+// once confirmed again.
+TEST(TrailModel, ForgetsTheAppearanceAfterForgetAfterAbsentFramesInARow) {
+  Config config;
+  config.trail.forget_after = 4;
+  ModelRun run(config);
+  const cv::Mat trail = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  const cv::Mat flat(kFrame, CV_8UC3, cv::Scalar(60, 120, 80));
+  auto absent = [&](int frames, const std::string& at) {
+    for (int i = 1; i <= frames; ++i) {
+      const TrailEstimate& e = run.update(flat, cv::Matx33d::eye(), cv::Mat(), true);
+      EXPECT_FALSE(e.present) << at << ", absent frame " << i;
+      EXPECT_LT(e.presence, 0.001f) << at << ", absent frame " << i;
+      EXPECT_EQ(run.model().learned(), i < config.trail.forget_after)
+          << at << ", absent frame " << i;
+    }
+  };
+  for (int i = 0; i < config.trail.confirm_frames; ++i) run.update(trail);
+  ASSERT_TRUE(run.model().learned());
+  absent(config.trail.forget_after - 1, "first absence");
+  ASSERT_TRUE(run.update(trail).present);  // the count starts again
+  absent(config.trail.forget_after, "second absence");
+  for (int i = 1; i <= config.trail.confirm_frames; ++i) {
+    ASSERT_TRUE(run.update(trail).present) << "back, frame " << i;
+    EXPECT_EQ(run.model().learned(), i == config.trail.confirm_frames) << "back, frame " << i;
+  }
+}
+
+// A still view of a still trail (the identity homography, nothing learned, so each frame's
+// evidence is the same): the tracked shape, moved by the identity, stays where it is.
+TEST(TrailModel, AStillTrailKeepsItsShape) {
+  Config config;
+  config.trail.confirm_frames = 1000;
+  ModelRun run(config);
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  run.update(frame);
+  const TrailShape first = run.update(frame).shape;
+  for (int i = 2; i < 8; ++i) {
+    const TrailShape& s = run.update(frame).shape;
+    const float moved = std::max(
+        {std::fabs(s.bottom_x - first.bottom_x),
+         std::fabs(s.bottom_half_width - first.bottom_half_width),
+         std::fabs(s.apex_x - first.apex_x), std::fabs(s.apex_y - first.apex_y),
+         std::fabs(s.apex_half_width - first.apex_half_width), std::fabs(s.bend - first.bend)});
+    EXPECT_LT(moved, 0.01f) << "frame " << i << ": " << describe(run.model().estimate());
+  }
+}
+
+// The view moves 4 map pixels right per frame and the homography says so: the estimate follows
+// the trail, and the previous shape moved by the homography overlaps this one (the overlap cue);
+// told the identity instead, the overlap is that of shapes 4 pixels apart.
+TEST(TrailModel, FollowsATrailMovedByTheHomography) {
+  for (bool told : {true, false}) {
+    ModelRun run;
+    for (int i = 0; i < 5; ++i) {
+      const int shift = 16 * i;  // frame pixels
+      const cv::Mat frame = testing_maps::grass_scene(kFrame, 1 + i, &kLeaningTrail, shift);
+      const TrailEstimate& e = run.update(frame, translation(told && i > 0 ? 4.0 : 0.0));
+      const std::string at = (told ? "moved, frame " : "identity, frame ") + std::to_string(i);
+      ASSERT_TRUE(e.present) << at << ": " << describe(e);
+      expect_fits(run.model(), kLeaningTrail.shifted(shift), 0.95, at);
+      if (i == 0) continue;
+      if (told)
+        EXPECT_GT(e.cues[3], 0.95f) << at << ": " << describe(e);
+      else
+        EXPECT_LT(e.cues[3], 0.9f) << at << ": " << describe(e);
+    }
+  }
+}
+
+// trail.tracking false: the previous frames' shapes do not seed the search, so a frame gives the
+// shape a fresh model gives it (before anything is learned, when the evidence is the frame's
+// own); with tracking they do, and the shape differs.
+TEST(TrailModel, WithoutTrackingThePreviousShapesAreIgnored) {
+  const cv::Mat before = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail, 48);
+  const cv::Mat now = testing_maps::grass_scene(kFrame, 2, &kLeaningTrail);
+  for (bool tracking : {false, true}) {
+    Config config;
+    config.trail.tracking = tracking;
+    ModelRun tracked(config), fresh(config);
+    tracked.update(before);
+    const TrailEstimate& a = tracked.update(now, translation(-12));
+    const TrailEstimate& b = fresh.update(now);
+    ASSERT_FALSE(tracked.model().learned());
+    const bool same = std::memcmp(&a.shape, &b.shape, sizeof a.shape) == 0 && a.left == b.left &&
+                      a.right == b.right;
+    EXPECT_EQ(same, !tracking) << "tracking " << tracking << "\n  after others: " << describe(a)
+                               << "\n  fresh:        " << describe(b);
+  }
+}
+
+// trail.cold_start: the first appearance from the layout prior ignores S (here S is no evidence,
+// pheromone_weight 0, so the shape does not depend on S at all); from the pheromone, it follows
+// S: onto the trail when the p-ants marked the trail, off it when they marked a patch of grass.
+TEST(TrailModel, ColdStartFromTheLayoutOrFromThePheromone) {
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  cv::Mat on_trail, on_grass(kMap, CV_32F, cv::Scalar(0));
+  kLeaningTrail.map_mask(kMap, kScale).convertTo(on_trail, CV_32F, 1 / 255.0);
+  on_grass(cv::Rect(125, 60, 30, 60)).setTo(1);
+  const cv::Mat truth = kLeaningTrail.map_mask(kMap, kScale);
+  for (TrailColdStart start : {TrailColdStart::kLayout, TrailColdStart::kPheromone}) {
+    Config config;
+    config.trail.cold_start = start;
+    config.trail.pheromone_weight = 0;
+    ModelRun a(config), b(config);
+    const TrailEstimate& trail_marked = a.update(frame, cv::Matx33d::eye(), on_trail);
+    const TrailEstimate& grass_marked = b.update(frame, cv::Matx33d::eye(), on_grass);
+    const double iou_trail = testing_maps::iou(a.model().region(), truth);
+    const double iou_grass = testing_maps::iou(b.model().region(), truth);
+    if (start == TrailColdStart::kLayout) {
+      EXPECT_EQ(std::memcmp(&trail_marked.shape, &grass_marked.shape, sizeof(TrailShape)), 0)
+          << describe(trail_marked) << "\n"
+          << describe(grass_marked);
+      EXPECT_EQ(trail_marked.left, grass_marked.left);
+      EXPECT_EQ(trail_marked.right, grass_marked.right);
+      EXPECT_GT(iou_trail, 0.95);
+    } else {
+      EXPECT_GT(iou_trail, 0.95) << describe(trail_marked);
+      EXPECT_LT(iou_grass, 0.1) << describe(grass_marked);
+    }
+  }
 }
 
 }  // namespace
