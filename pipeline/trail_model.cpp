@@ -217,12 +217,13 @@ TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
     return cv::Point2f(static_cast<float>(p[0] / p[2] + 0.5), static_cast<float>(p[1] / p[2] + 0.5));
   };
   const float fh = static_cast<float>(h_);
-  const RowSpan mid = row_span(s, h_, static_cast<int>(0.5f * (fh + s.apex_y)));
+  // The centreline half way up (t = 1/2), where it lies bend off the chord from bottom to apex.
+  const float mid_x = 0.5f * (s.bottom_x + s.apex_x) + s.bend, mid_y = 0.5f * (fh + s.apex_y);
   const cv::Point2f bl = map(s.bottom_x - s.bottom_half_width, fh),
                     br = map(s.bottom_x + s.bottom_half_width, fh),
                     al = map(s.apex_x - s.apex_half_width, s.apex_y),
-                    ar = map(s.apex_x + s.apex_half_width, s.apex_y),
-                    centre = map(mid.centre, 0.5f * (fh + s.apex_y));
+                    ar = map(s.apex_x + s.apex_half_width, s.apex_y);
+  const cv::Point2f centre = map(mid_x, mid_y);
   // Each warped edge, extended to the bottom edge of the map.
   auto at_bottom = [&](cv::Point2f bottom, cv::Point2f apex) {
     const float dy = bottom.y - apex.y;
