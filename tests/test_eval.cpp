@@ -253,6 +253,19 @@ TEST(Methods, ParsesTheListAndRejectsUnknownNames) {
   EXPECT_EQ(parse_methods(built_methods()).size(), method_built(Method::kOpencvSr) ? 7u : 5u);
 }
 
+// `prior`, the fixed ellipse's name before it became `constant`, is still accepted: as constant,
+// with one notice that names the new method.
+TEST(Methods, PriorIsADeprecatedAliasOfConstant) {
+  std::vector<std::string> notices;
+  const auto note = [&](const std::string& notice) { notices.push_back(notice); };
+  EXPECT_EQ(parse_methods("adaptive,prior", note),
+            (std::vector<Method>{Method::kAdaptive, Method::kConstant}));
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_NE(notices[0].find("'prior' is deprecated: use 'constant'"), std::string::npos)
+      << notices[0];
+  EXPECT_THROW(parse_methods("prior,constant"), std::invalid_argument);
+}
+
 // The OpenCV saliency baselines exist only in a build with contrib's saliency module; without it,
 // asking for them says so.
 TEST(Methods, OpencvBaselinesAreThereOrSayTheyWereNotBuilt) {
@@ -943,6 +956,23 @@ TEST(EvalCli, BadInputGivesAClearErrorAndNonZeroExit) {
     EXPECT_EQ(r.exit_code, c.exit_code) << c.args << "\n" << r.output;
     EXPECT_NE(r.output.find(c.message), std::string::npos) << c.args << "\n" << r.output;
   }
+  fs::remove_all(dir);
+}
+
+// Scripts written for `prior` keep working: the report calls it constant, stderr says so once.
+TEST(EvalCli, PriorRunsAsConstantWithANotice) {
+  const fs::path dir = write_seq_dataset("trailswarm_test_eval_prior");
+  const fs::path json = dir / "prior.json";
+  const CliResult r = cli("eval --dataset seq:" + dir.string() +
+                          " --methods classic,prior --runs 1 --quiet --json " + json.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string notice = "eval: method 'prior' is deprecated: use 'constant'\n";
+  const std::size_t at = r.output.find(notice);
+  EXPECT_NE(at, std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find(notice, at + 1), std::string::npos) << r.output;
+  const nlohmann::json methods = nlohmann::json::parse(read_text(json))["methods"];
+  EXPECT_TRUE(methods.contains("constant")) << methods.dump();
+  EXPECT_FALSE(methods.contains("prior")) << methods.dump();
   fs::remove_all(dir);
 }
 

@@ -142,7 +142,11 @@ int eval(const EvalArguments& o, const CLI::App& app, const std::string& command
   protocol.sway.seed = static_cast<std::uint64_t>(config.seed);
   protocol.ego_mask = o.ego_mask;
   const std::string& selector = o.select;
-  const std::vector<Method> methods = usage_checked([&] { return parse_methods(o.methods); });
+  const std::vector<Method> methods = usage_checked([&] {
+    return parse_methods(o.methods, [](const std::string& notice) {
+      std::fprintf(stderr, "eval: %s\n", notice.c_str());
+    });
+  });
   const int runs = o.runs;
   const ThreadLimit threads(o.threads);
 

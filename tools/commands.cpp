@@ -39,7 +39,8 @@ const std::vector<Command>& commands() {
        "writes the protocol's sequences instead (docs/results.md).",
        "Methods: adaptive and base (the detector's two models), classic (the field on S = (C^I + "
        "C^C)/2, no swarm), opencv-sr and opencv-fg (OpenCV's static saliency into the same field), "
-       "constant (a fixed ellipse where the trail usually is), colour-seg (per-frame colour "
+       "constant (a fixed ellipse where the trail usually is; prior, its old name, is a "
+       "deprecated alias), colour-seg (per-frame colour "
        "segmentation). A method that uses the configuration runs with detector seeds seed to "
        "seed + runs - 1. Presence (trail reported, false alarms, the empty frames the confidence "
        "keeps at 90% and 95% of the trail frames) counts the frames after the first 10 of their "

@@ -27,6 +27,8 @@ constexpr std::pair<Method, const char*> kMethods[] = {
     {Method::kClassic, "classic"},     {Method::kOpencvSr, "opencv-sr"},
     {Method::kOpencvFg, "opencv-fg"},  {Method::kConstant, "constant"},
     {Method::kColourSeg, "colour-seg"}};
+// Old names still accepted, each with the method it became.
+constexpr std::pair<const char*, Method> kDeprecatedNames[] = {{"prior", Method::kConstant}};
 
 // Only the swarm draws random numbers: the other methods give the same result for every seed.
 bool uses_seed(Method method) {
@@ -219,12 +221,18 @@ FrameOutcome score(const MethodFrame& frame, const cv::Mat& trail) {
   return o;
 }
 
-std::vector<Method> parse_methods(const std::string& list) {
+std::vector<Method> parse_methods(const std::string& list, const Notice& notice) {
   std::vector<Method> methods;
   std::size_t begin = 0;
   while (begin <= list.size()) {
     const std::size_t end = std::min(list.find(',', begin), list.size());
-    const std::string name = list.substr(begin, end - begin);
+    std::string name = list.substr(begin, end - begin);
+    for (const auto& [old_name, method] : kDeprecatedNames) {
+      if (name != old_name) continue;
+      name = method_name(method);
+      if (notice)
+        notice("method '" + std::string(old_name) + "' is deprecated: use '" + name + "'");
+    }
     const auto it = std::find_if(std::begin(kMethods), std::end(kMethods),
                                  [&](const auto& m) { return name == m.second; });
     if (it == std::end(kMethods)) {

@@ -39,9 +39,12 @@
 namespace trailswarm::eval {
 
 enum class Method { kAdaptive, kBase, kClassic, kOpencvSr, kOpencvFg, kConstant, kColourSeg };
+// Told of a deprecated method name, with the name to use instead.
+using Notice = std::function<void(const std::string&)>;
 // A comma-separated list; throws std::invalid_argument naming an unknown method or one that
-// this build does not have.
-std::vector<Method> parse_methods(const std::string& list);
+// this build does not have. A deprecated name (prior: constant) is its new method's, told to
+// `notice`.
+std::vector<Method> parse_methods(const std::string& list, const Notice& notice = {});
 const char* method_name(Method method);
 // False for opencv-sr and opencv-fg in a build without OpenCV contrib's saliency module.
 bool method_built(Method method);
