@@ -13,9 +13,11 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -727,7 +729,11 @@ TEST_F(CliTest, ProgressIsPlainLinesWhenNotATerminal) {
 TEST_F(CliTest, ProgressIsABarOnATerminal) {
   int terminal = -1;
   const pid_t pid = forkpty(&terminal, nullptr, nullptr, nullptr);
-  ASSERT_GE(pid, 0);
+  // Like the real-data tests without their data: a machine without a terminal to give (a chroot
+  // without /dev/pts) cannot run this test, which says so.
+  if (pid < 0)
+    GTEST_SKIP() << "no pseudo-terminal to run the tool on: forkpty failed ("
+                 << std::strerror(errno) << "; a chroot without /dev/pts?)";
   if (pid == 0) {
     const std::string out = path("bar");
     execl(TRAILSWARM_CLI, TRAILSWARM_CLI, "demo", "--frames", "30", "--no-video", "--out",
