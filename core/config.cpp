@@ -431,16 +431,24 @@ const std::vector<Row>& rows() {
     t.push_back(number<float>("output.region_threshold", TS_FIELD(output.region_threshold), 0.0f,
                               1.0f, kProposed,
                               "trail region: F (or B) above this, connected to the blob"));
+    t.push_back(enumeration<OutputMasks>(
+        "output.masks", TS_FIELD(output.masks),
+        {{OutputMasks::kInput, "input"}, {OutputMasks::kMap, "map"}, {OutputMasks::kNone, "none"}},
+        kEngine,
+        "the masks a result holds: input: the blob's and the region's at map and input size; "
+        "map: at map size only (mask_input, region_input empty); none: none. Every other output "
+        "is the same"));
     // trail
     t.push_back(boolean("trail.enabled", TS_FIELD(trail.enabled), kEngine,
                         "the trail model: region, heading, presence and the creation band from "
                         "a tracked shape (false: the region grown from the blob)"));
-    t.push_back(number<float>("trail.cue_weight", TS_FIELD(trail.cue_weight), 0.0f, 10.0f,
-                              kEngine, "weight of the cues' summed log-likelihood ratios in E"));
+    t.push_back(number<float>("trail.cue_weight", TS_FIELD(trail.cue_weight), 0.0f, 10.0f, kEngine,
+                              "weight of the cues' summed log-likelihood ratios in E"));
     t.push_back(number<float>("trail.pheromone_weight", TS_FIELD(trail.pheromone_weight), 0.0f,
                               100.0f, kEngine, "weight of S / max S in the evidence E"));
     t.push_back(number<float>("trail.field_weight", TS_FIELD(trail.field_weight), 0.0f, 100.0f,
-                              kEngine, "weight of the previous field moved with the camera, F~, in E"));
+                              kEngine,
+                              "weight of the previous field moved with the camera, F~, in E"));
     t.push_back(number<int>("trail.evidence_blur", TS_FIELD(trail.evidence_blur), 0, 10, kEngine,
                             "E is averaged over (2 r + 1)^2 pixels before shapes are scored"));
     t.push_back(number<float>("trail.bias", TS_FIELD(trail.bias), -10.0f, 10.0f, kEngine,
@@ -463,7 +471,8 @@ const std::vector<Row>& rows() {
     t.push_back(number<int>("trail.edge_radius", TS_FIELD(trail.edge_radius), 0, 100, kEngine,
                             "row-by-row edge refinement: largest offset from the shape, map px"));
     t.push_back(number<float>("trail.edge_step_cost", TS_FIELD(trail.edge_step_cost), 0.0f, 100.0f,
-                              kEngine, "edge refinement: cost of a pixel of offset change per row"));
+                              kEngine,
+                              "edge refinement: cost of a pixel of offset change per row"));
     t.push_back(number<float>("trail.edge_offset_cost", TS_FIELD(trail.edge_offset_cost), 0.0f,
                               100.0f, kEngine, "edge refinement: cost per pixel of offset"));
     t.push_back(number<float>("trail.creation_share", TS_FIELD(trail.creation_share), 0.0f, 1.0f,
@@ -471,15 +480,16 @@ const std::vector<Row>& rows() {
                               "p-ants start on this middle share of the trail's bottom span "
                               "(0: the bootstrap band)"));
     t.push_back(number<float>("trail.field_outside", TS_FIELD(trail.field_outside), 0.0f, 1.0f,
-                              kEngine, "weight of S outside the trail region in the field's input"));
-    t.push_back(number<float>("trail.presence_bias", TS_FIELD(trail.presence_bias), -100.0f,
-                              100.0f, kEngine, "presence: the per-frame log-odds' constant"));
-    t.push_back(number<float>("trail.presence_contrast", TS_FIELD(trail.presence_contrast),
-                              -100.0f, 100.0f, kEngine,
-                              "presence: weight of E's contrast between interior and flanks"));
-    t.push_back(number<float>("trail.presence_texture", TS_FIELD(trail.presence_texture), -100.0f,
+                              kEngine,
+                              "weight of S outside the trail region in the field's input"));
+    t.push_back(number<float>("trail.presence_bias", TS_FIELD(trail.presence_bias), -100.0f, 100.0f,
+                              kEngine, "presence: the per-frame log-odds' constant"));
+    t.push_back(number<float>("trail.presence_contrast", TS_FIELD(trail.presence_contrast), -100.0f,
                               100.0f, kEngine,
-                              "presence: weight of the flanks' texture level minus the interior's"));
+                              "presence: weight of E's contrast between interior and flanks"));
+    t.push_back(number<float>(
+        "trail.presence_texture", TS_FIELD(trail.presence_texture), -100.0f, 100.0f, kEngine,
+        "presence: weight of the flanks' texture level minus the interior's"));
     t.push_back(number<float>("trail.presence_pheromone", TS_FIELD(trail.presence_pheromone),
                               -100.0f, 100.0f, kEngine,
                               "presence: weight of the share of S inside the shape"));
@@ -493,9 +503,8 @@ const std::vector<Row>& rows() {
                               -100.0f, 100.0f, kEngine,
                               "presence: weight of the interior colours' agreement with the "
                               "learned trail colours (Bhattacharyya)"));
-    t.push_back(number<float>("trail.presence_interior", TS_FIELD(trail.presence_interior),
-                              -100.0f, 100.0f, kEngine,
-                              "presence: weight of the interior's mean evidence"));
+    t.push_back(number<float>("trail.presence_interior", TS_FIELD(trail.presence_interior), -100.0f,
+                              100.0f, kEngine, "presence: weight of the interior's mean evidence"));
     t.push_back(number<float>("trail.presence_learned", TS_FIELD(trail.presence_learned), -100.0f,
                               100.0f, kEngine,
                               "presence: added once the trail's appearance has been learned"));
@@ -504,15 +513,15 @@ const std::vector<Row>& rows() {
                               "presence: weight of the interior's colour similarity to its flanks "
                               "(Bhattacharyya)"));
     t.push_back(number<float>("trail.presence_memory", TS_FIELD(trail.presence_memory), 0.0f, 1.0f,
-                              kEngine, "presence: share of the log-odds carried to the next frame"));
+                              kEngine,
+                              "presence: share of the log-odds carried to the next frame"));
     t.push_back(number<float>("trail.presence_threshold", TS_FIELD(trail.presence_threshold), 0.0f,
                               1.0f, kEngine, "the trail is present at this probability or above"));
     t.push_back(number<int>("trail.confirm_frames", TS_FIELD(trail.confirm_frames), 1, 1000,
                             kEngine,
                             "the first appearance is learned once a trail has been present this "
                             "many frames in a row"));
-    t.push_back(number<int>("trail.forget_after", TS_FIELD(trail.forget_after), 1, 1000000,
-                            kEngine,
+    t.push_back(number<int>("trail.forget_after", TS_FIELD(trail.forget_after), 1, 1000000, kEngine,
                             "the learned appearance is forgotten after this many frames in a row "
                             "without a trail"));
     return t;

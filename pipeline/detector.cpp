@@ -63,9 +63,9 @@ Detector::Stages::Stages(const Config& config)
       processing_to_map_(kernels::make_resampling(processing_size_.width, processing_size_.height,
                                                   map_size_.width, map_size_.height, 3)),
       processing_scratch_(processing_to_map_.scratch_size()) {
-  for (cv::Mat* m :
-       {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour, &backprojection_,
-        &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_, &field_input_, &field_activation_})
+  for (cv::Mat* m : {&prepared_.conspicuity_intensity, &prepared_.conspicuity_colour,
+                     &backprojection_, &pheromone_[0], &pheromone_[1], &warped_field_, &saliency_,
+                     &field_input_, &field_activation_})
     m->create(map_size_, CV_32F);
   reset();
 }
@@ -174,6 +174,7 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
                                             const cv::Mat* external_saliency) {
   FrameResult& r = result_;
   r.frame_index = frame_index_;
+  r.input_size = frame.input_size;
   r.times = frame.times;
   r.times.swarm = r.times.field = r.times.output = r.times.learning = 0;
   const cv::Size input = frame.input_size;
@@ -214,7 +215,8 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
                                    view(backprojection_),
                                    static_cast<std::uint32_t>(frame_index_),
                                    ego_.empty() ? nullptr : ego_.bottom().data(),
-                                   creation_band_.first, creation_band_.width};
+                                   creation_band_.first,
+                                   creation_band_.width};
       swarm_.run(swarm_frame, {span(pheromone_[0]), span(pheromone_[1])});
       kernels::average(view(pheromone_[0]), view(pheromone_[1]), span(saliency_));
     }
@@ -253,10 +255,10 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
     double max_field = 0;
     cv::minMaxLoc(field_activation_, nullptr, &max_field);
     r.max_activation = static_cast<float>(max_field);
-    blob = blobs_.extract(field_activation_, blob_threshold(r.max_activation), r.mask_map);
+    blob = blobs_.extract(field_activation_, blob_threshold(r.max_activation), blob_mask_);
     if (!present) {  // no trail in view: no blob either
       blob = Blob{};
-      fill_bytes(r.mask_map, 0);
+      fill_bytes(blob_mask_, 0);
     }
     r.found = blob.found;
     r.area_map_px = blob.area;
@@ -266,35 +268,32 @@ const FrameResult& Detector::Stages::finish(const PreparedFrame& frame,
                            ? cv::Point2d((blob.cx + 0.5) * sx - 0.5, (blob.cy + 0.5) * sy - 0.5)
                            : cv::Point2d(-1, -1);
     r.orientation_deg = blob.found ? blob_orientation_deg(blob, sx, sy) : 0.0;
-    scale_mask_nearest(r.mask_map, r.mask_input, input);
     if (!config_.trail.enabled) {
       const bool through_appearance =
           config_.output.region == RegionSource::kAppearance && config_.adaptive();
       r.region_area_map_px = blobs_.grow(through_appearance ? backprojection_ : field_activation_,
-                                         config_.output.region_threshold, r.mask_map,
-                                         r.region_map);
+                                         config_.output.region_threshold, blob_mask_, region_mask_);
       // No colour model yet (the first frames, the base model): no evidence to be confident
       // in, though the field takes the whole input meanwhile.
       r.confidence = blob.found && !appearance_.empty() ? evidence_ : 0.0f;
     }
     r.region_area_input_px = r.region_area_map_px * sx * sy;
-    r.heading_deg = trail_heading_deg(r.region_map, sx, sy);
-    scale_mask_nearest(r.region_map, r.region_input, input);
+    r.heading_deg = trail_heading_deg(region_mask_, sx, sy);
+    publish_masks(input, r);
   }
 
   // G: learn the trail's appearance when the blob is roughly centred (adaptive model only).
   {
     const StageScope stage("G learning", r.times.learning, trace_, frame_index_);
-    r.learned = config_.adaptive() && present && learning_gate(blob, r);
-    if (config_.trail.enabled && present)
-      trail_.learn(frame.trail_cues, ego_);
+    r.learned = config_.adaptive() && present && learning_gate(blob);
+    if (config_.trail.enabled && present) trail_.learn(frame.trail_cues, ego_);
     if (r.learned && config_.appearance.backprojection == Backprojection::kRatio) {
-      region_margins(r.region_map, config_.appearance.margin, trail_core_, background_,
+      region_margins(region_mask_, config_.appearance.margin, trail_core_, background_,
                      margin_scratch_);
       ego_.clear(background_);
       appearance_.learn_ratio(frame.map_bins, trail_core_, background_, r.max_activation);
     } else if (r.learned) {
-      appearance_.learn(frame.processing, r.mask_map, r.max_activation);
+      appearance_.learn(frame.processing, blob_mask_, r.max_activation);
     }
   }
 
@@ -316,13 +315,13 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
   r.confidence = trail.presence;
   creation_band_ = {0, 0};
   if (!trail.present) {
-    r.region_map.create(map_size_, CV_8U);
-    fill_bytes(r.region_map, 0);
+    region_mask_.create(map_size_, CV_8U);
+    fill_bytes(region_mask_, 0);
     r.region_area_map_px = 0;
     return;
   }
-  trail_.region().copyTo(r.region_map);
-  r.region_area_map_px = cv::countNonZero(r.region_map);
+  trail_.region().copyTo(region_mask_);
+  r.region_area_map_px = cv::countNonZero(region_mask_);
   // Edges (pixel edges at map scale) to input pixels, clipped to the frame, bottom row first.
   const float width = static_cast<float>(map_size_.width);
   auto to_input = [&](float x, int row) {
@@ -359,7 +358,25 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
   }
 }
 
-bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) const {
+void Detector::Stages::publish_masks(cv::Size input, FrameResult& r) {
+  const OutputMasks masks = config_.output.masks;
+  if (masks == OutputMasks::kNone) {
+    r.mask_map.release();
+    r.region_map.release();
+  } else {
+    r.mask_map = blob_mask_;
+    r.region_map = region_mask_;
+  }
+  if (masks == OutputMasks::kInput) {
+    scale_mask_nearest(blob_mask_, r.mask_input, input);
+    scale_mask_nearest(region_mask_, r.region_input, input);
+  } else {
+    r.mask_input.release();
+    r.region_input.release();
+  }
+}
+
+bool Detector::Stages::learning_gate(const Blob& blob) const {
   const AppearanceConfig& a = config_.appearance;
   if (!trailswarm::learning_gate(blob.found, blob.cx, map_size_.width, a.gate_width) ||
       evidence_ < a.gate_confidence)
@@ -373,7 +390,7 @@ bool Detector::Stages::learning_gate(const Blob& blob, const FrameResult& r) con
   cv::minMaxLoc(warped_field_, nullptr, &warped_peak);
   const float threshold = blob_threshold(static_cast<float>(warped_peak));
   for (int y = 0; y < map_size_.height; ++y) {
-    const std::uint8_t* in_blob = r.mask_map.ptr<std::uint8_t>(y);
+    const std::uint8_t* in_blob = blob_mask_.ptr<std::uint8_t>(y);
     const float* warped = warped_field_.ptr<float>(y);
     const float* distance = ego_.clearance().ptr<float>(y);
     for (int x = 0; x < map_size_.width; ++x) {
@@ -406,8 +423,9 @@ float Detector::Stages::field_input_weight() const {
 }
 
 DebugMaps Detector::Stages::debug_maps() const {
-  return {last_conspicuity_[0], last_conspicuity_[1], backprojection_,
-          pheromone_[0],        pheromone_[1],        saliency_,
+  return {last_conspicuity_[0], last_conspicuity_[1],
+          backprojection_,      pheromone_[0],
+          pheromone_[1],        saliency_,
           field_activation_,    config_.trail.enabled ? trail_.evidence() : cv::Mat()};
 }
 

@@ -92,9 +92,12 @@ class Detector::Stages {
 
   // Stage G's gate: the paper's (a centred blob), with the confidence, the blob's overlap with
   // the previous frame's warped blob and its clearance from the ego vehicle.
-  bool learning_gate(const Blob& blob, const FrameResult& r) const;
+  bool learning_gate(const Blob& blob) const;
   // Stage T: the trail's shape, region, heading and presence into r.
   void trail_outputs(const TrailEstimate& trail, cv::Size input, FrameResult& r);
+  // The masks output.masks asks for into r: the blob's and the region's, at map size (headers of
+  // the stages' own), scaled to the input.
+  void publish_masks(cv::Size input, FrameResult& r);
 
   Config config_;
   cv::Size processing_size_, map_size_;
@@ -110,7 +113,7 @@ class Detector::Stages {
   int frame_index_ = 0;  // frames finished since reset
   float evidence_ = 0;   // this frame's trail evidence (trail_evidence; 1 without a colour model)
   SwarmPlan::Band creation_band_{0, 0};  // from the last frame's trail (width 0: the bootstrap)
-  int prepared_frames_ = 0;  // frames prepared since reset (trace labels)
+  int prepared_frames_ = 0;              // frames prepared since reset (trace labels)
   Trace* trace_ = nullptr;
 
   // per-frame buffers, allocated once (the input resampling again when the input size changes)
@@ -123,6 +126,8 @@ class Detector::Stages {
   std::array<cv::Mat, 2> pheromone_;
   cv::Mat warped_field_, saliency_, field_input_, field_activation_, external_;
   cv::Mat trail_core_, background_, margin_scratch_;  // stage G, ratio variant
+  cv::Mat blob_mask_,
+      region_mask_;  // map size, 255 inside: made on every frame, published if asked
   FrameResult result_;
 };
 

@@ -46,6 +46,11 @@ py::array_t<T> to_numpy(const cv::Mat& mat) {
   return out;
 }
 
+// A mask the detector made as an array, or None for one not asked for (output.masks).
+py::object mask_or_none(const cv::Mat& mask) {
+  return mask.empty() ? py::object(py::none()) : py::object(to_numpy<std::uint8_t>(mask));
+}
+
 // An outline's points (x, y) as a float32 array of shape (n, 2).
 py::array_t<float> to_numpy(const std::vector<cv::Point2f>& points) {
   static_assert(sizeof(cv::Point2f) == 2 * sizeof(float));
@@ -73,10 +78,10 @@ struct Result {
   int area_map_px;
   float max_activation;
   bool motion_ok, learned;
-  py::array_t<std::uint8_t> mask, mask_map;      // 255 inside the blob
-  py::array_t<std::uint8_t> region, region_map;  // 255 inside the trail region
-  double region_area;                            // input-frame pixels
-  py::object heading_deg;                        // float, or None
+  // uint8 arrays, 255 inside the blob and the trail region, or None (output.masks)
+  py::object mask, mask_map, region, region_map;
+  double region_area;      // input-frame pixels
+  py::object heading_deg;  // float, or None
   float confidence;
   Trail trail;
   py::array_t<double> homography;
@@ -94,10 +99,10 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
              r.max_activation,
              r.motion_ok,
              r.learned,
-             to_numpy<std::uint8_t>(r.mask_input),
-             to_numpy<std::uint8_t>(r.mask_map),
-             to_numpy<std::uint8_t>(r.region_input),
-             to_numpy<std::uint8_t>(r.region_map),
+             mask_or_none(r.mask_input),
+             mask_or_none(r.mask_map),
+             mask_or_none(r.region_input),
+             mask_or_none(r.region_map),
              r.region_area_input_px,
              r.heading_deg ? py::object(py::float_(*r.heading_deg)) : py::object(py::none()),
              r.confidence,
@@ -206,7 +211,9 @@ Result process(Detector& detector, py::array frame, const py::object& saliency) 
 // Runs a fresh detector over (frame, trail mask) pairs and scores every frame after warm_up.
 SuccessTally evaluate(const py::iterable& sequence, const py::object& config, int warm_up,
                       double min_trail_fraction) {
-  Detector detector(to_config(config));
+  Config scored = to_config(config);
+  scored.output.masks = OutputMasks::kInput;  // the blob is scored at the frame's size
+  Detector detector(scored);
   SuccessTally tally;
   int index = 0;
   for (const py::handle& item : sequence) {
@@ -258,14 +265,18 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("max_activation", &Result::max_activation, "max of the field F")
       .def_readonly("motion_ok", &Result::motion_ok)
       .def_readonly("learned", &Result::learned)
-      .def_readonly("mask", &Result::mask, "uint8 (H, W) at input size, 255 inside the blob")
-      .def_readonly("mask_map", &Result::mask_map, "uint8 at map size")
+      .def_readonly("mask", &Result::mask,
+                    "uint8 (H, W) at input size, 255 inside the blob; None unless "
+                    "output.masks is input (the default)")
+      .def_readonly("mask_map", &Result::mask_map,
+                    "uint8 at map size; None with output.masks: none")
       .def_readonly("region", &Result::region,
                     "uint8 (H, W) at input size, 255 inside the trail region: the trail "
                     "model's shape, all 0 without a trail (trail.enabled: false: the blob grown "
                     "through the pixels whose learned trail colour B, or F, exceeds "
-                    "output.region_threshold)")
-      .def_readonly("region_map", &Result::region_map, "uint8 at map size")
+                    "output.region_threshold); None unless output.masks is input")
+      .def_readonly("region_map", &Result::region_map,
+                    "uint8 at map size; None with output.masks: none")
       .def_readonly("region_area", &Result::region_area, "region area, input-frame pixels")
       .def_readonly("heading_deg", &Result::heading_deg,
                     "the trail's direction from the centreline of the region (the trail's "

@@ -67,6 +67,20 @@ TEST(Allocations, PrepareAndFinishAllocateNothingInSteadyState) {
     }
 }
 
+// The same when the result holds fewer masks or none (output.masks): the published masks are
+// headers of the stages' own, released and taken again without an allocation.
+TEST(Allocations, NothingEitherWithFewerMasks) {
+  if (!allocation_counter::kCountsAllocations) GTEST_SKIP() << "the sanitizer owns malloc";
+  for (const auto& [masks, what] :
+       {std::pair{OutputMasks::kMap, "map"}, {OutputMasks::kNone, "none"}}) {
+    Config config;
+    config.output.masks = masks;
+    const PerFrame counts = allocations_per_frame(config);
+    EXPECT_EQ(counts.prepare, 0.0) << what;
+    EXPECT_EQ(counts.finish, 0.0) << what;
+  }
+}
+
 // The same with the ego vehicle masked, by bottom rows and by an image (a hood with a slanted
 // edge), for both models and, adaptive, both back-projections: each stage's maps are cleared on
 // the vehicle.

@@ -71,8 +71,16 @@ TEST(BenchCommand, WritesTheDocumentedJson) {
     EXPECT_EQ(json["threads"], 2);
     EXPECT_EQ(json["frames"], 30);
     EXPECT_EQ(json["mode"], mode);
+    EXPECT_EQ(json["masks"], "none");  // what a robot needs, by default
     EXPECT_EQ(json["input"], "demo");
   }
+  const std::string with_masks = std::string(TRAILSWARM_CLI) +
+                                 " bench --frames 3 --mode sync --masks input --json " + path +
+                                 " > /dev/null";
+  ASSERT_EQ(std::system(with_masks.c_str()), 0) << with_masks;
+  EXPECT_EQ(nlohmann::json::parse(read_file(path))["masks"], "input");
+  const std::string unknown = std::string(TRAILSWARM_CLI) + " bench --masks all > /dev/null 2>&1";
+  EXPECT_NE(std::system(unknown.c_str()), 0);
   std::filesystem::remove(path);
   const std::string bad = std::string(TRAILSWARM_CLI) + " bench --mode warp > /dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);

@@ -541,7 +541,7 @@ TEST(FrameRows, TrailColumnsFollowTheOldOnesAndOnlyTimesAreDropped) {
 // the outline's points, linear between them, and empty above its top.
 TEST(FrameRows, TrailSamplesAreTheOutlineAtFixedHeights) {
   FrameResult r;
-  r.mask_input = cv::Mat(480, 640, CV_8U, cv::Scalar(0));
+  r.input_size = cv::Size(640, 480);  // the heights are fractions of the frame's
   r.trail.present = true;
   r.trail.probability = 0.875f;
   r.trail.curvature = -1.25e-3;

@@ -6,6 +6,7 @@
 #include <tbb/global_control.h>
 #include <trailswarm/threads.hpp>
 
+#include "pipeline/blob.hpp"
 #include "pipeline/detector.hpp"
 #include "tests/test_maps.hpp"
 #include "tools/demo_sequence.hpp"
@@ -204,6 +205,61 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
 
 // Without the trail model (trail.enabled false, the older output) the region is the blob grown
 // through B and the confidence the frame's trail evidence.
+// output.masks: the masks are made only when asked for, and everything else is the same whichever
+// is asked for. At input, the masks at input size are those at map size scaled to the frame
+// (nearest), as they were before the key; at map, only those at map size; at none, none. With
+// the trail model and without it (the region then grown from the blob), at an input size the
+// map size does not divide.
+TEST(Detector, MasksAreMadeOnlyWhenAskedAndChangeNothingElse) {
+  const cv::Size input(1000, 700);
+  auto equal = [](const cv::Mat& a, const cv::Mat& b) {
+    return a.size() == b.size() && a.type() == b.type() && cv::countNonZero(a != b) == 0;
+  };
+  for (const bool trail_model : {true, false}) {
+    Config config;
+    config.trail.enabled = trail_model;
+    std::vector<Detector> detectors;
+    for (const OutputMasks masks : {OutputMasks::kInput, OutputMasks::kMap, OutputMasks::kNone}) {
+      config.output.masks = masks;
+      detectors.emplace_back(config);
+    }
+    int found = 0, region_rows = 0;
+    for (int i = 0; i < 40; ++i) {
+      cv::Mat bgr;
+      cv::resize(demo_sequence().frame(i).bgr, bgr, input);
+      const FrameResult& asked = detectors[0].process(bgr);
+      const FrameResult& map = detectors[1].process(bgr);
+      const FrameResult& none = detectors[2].process(bgr);
+      const std::string where =
+          (trail_model ? "trail model, frame " : "region grown, frame ") + std::to_string(i);
+      found += asked.found;
+      region_rows += cv::countNonZero(asked.region_map) > 0;
+      for (const FrameResult* other : {&map, &none}) {
+        EXPECT_EQ(without_timing(csv_row(*other)), without_timing(csv_row(asked))) << where;
+        EXPECT_EQ(other->input_size, input) << where;
+        EXPECT_EQ(other->trail.centre, asked.trail.centre) << where;
+        EXPECT_EQ(other->trail.left, asked.trail.left) << where;
+        EXPECT_EQ(other->trail.right, asked.trail.right) << where;
+        EXPECT_EQ(other->homography, asked.homography) << where;
+        EXPECT_EQ(other->learned, asked.learned) << where;
+        EXPECT_TRUE(other->mask_input.empty() && other->region_input.empty()) << where;
+      }
+      cv::Mat scaled;
+      scale_mask_nearest(asked.mask_map, scaled, input);
+      EXPECT_TRUE(equal(asked.mask_input, scaled)) << where;
+      scale_mask_nearest(asked.region_map, scaled, input);
+      EXPECT_TRUE(equal(asked.region_input, scaled)) << where;
+      EXPECT_EQ(cv::countNonZero(asked.mask_map), asked.area_map_px) << where;
+      EXPECT_EQ(cv::countNonZero(asked.region_map), asked.region_area_map_px) << where;
+      EXPECT_TRUE(equal(map.mask_map, asked.mask_map)) << where;
+      EXPECT_TRUE(equal(map.region_map, asked.region_map)) << where;
+      EXPECT_TRUE(none.mask_map.empty() && none.region_map.empty()) << where;
+    }
+    EXPECT_GT(found, 20) << trail_model;  // the masks compared hold something
+    EXPECT_GT(region_rows, 20) << trail_model;
+  }
+}
+
 TEST(Detector, WithoutTheTrailModelTheRegionGrowsFromTheBlob) {
   Config config;
   config.trail.enabled = false;

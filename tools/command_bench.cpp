@@ -66,8 +66,13 @@ double frame_floor_ms(const cv::Mat& frame, cv::Size processing) {
   return median(times);
 }
 
+// --masks: what the caller asks for (output.masks), none by default: what a robot steers by
+// (centroid, heading, confidence, the trail's outline in input pixels) comes without masks.
+constexpr std::pair<const char*, OutputMasks> kMasks[] = {
+    {"none", OutputMasks::kNone}, {"map", OutputMasks::kMap}, {"input", OutputMasks::kInput}};
+
 struct BenchArguments {
-  std::string input = "demo", mode = "pipelined", json, trace;
+  std::string input = "demo", mode = "pipelined", masks = "none", json, trace;
   int frames = 1000, threads = 0, in_flight = 3;
   ConfigOptions config;
 };
@@ -76,7 +81,9 @@ int bench(const BenchArguments& o) {
   const std::string& input = o.input;
   const std::string& mode = o.mode;
   const int frames = o.frames, threads = o.threads, in_flight = o.in_flight;
-  const Config config = o.config.load();
+  Config config = o.config.load();
+  for (const auto& [name, masks] : kMasks)
+    if (o.masks == name) config.output.masks = masks;
   const ThreadLimit limit(threads);
 
   const std::vector<cv::Mat> decoded = decode(input, 240);
@@ -87,10 +94,14 @@ int bench(const BenchArguments& o) {
   Trace trace(static_cast<std::size_t>(frames) * 12 + 16);
   if (!o.trace.empty()) DetectorAccess::stages(detector).set_trace(&trace);
   static constexpr std::pair<const char*, double StageTimes::*> kStages[] = {
-      {"conspicuity", &StageTimes::conspicuity}, {"appearance", &StageTimes::appearance},
-      {"motion", &StageTimes::motion},           {"swarm", &StageTimes::swarm},
-      {"trail", &StageTimes::trail},             {"field", &StageTimes::field},
-      {"output", &StageTimes::output},           {"learning", &StageTimes::learning}};
+      {"conspicuity", &StageTimes::conspicuity},
+      {"appearance", &StageTimes::appearance},
+      {"motion", &StageTimes::motion},
+      {"swarm", &StageTimes::swarm},
+      {"trail", &StageTimes::trail},
+      {"field", &StageTimes::field},
+      {"output", &StageTimes::output},
+      {"learning", &StageTimes::learning}};
   std::vector<double> latency;
   std::vector<std::vector<double>> stages(std::size(kStages));
   latency.reserve(frames);
@@ -128,6 +139,7 @@ int bench(const BenchArguments& o) {
       {"stages_ms", stages_ms},
       {"threads", threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())},
       {"mode", mode},
+      {"masks", o.masks},
       {"in_flight", mode == "sync" ? 1 : in_flight},
       {"frames", frames},
       {"distinct_frames", decoded.size()},
@@ -165,6 +177,15 @@ Action declare_bench(CLI::App& app) {
       ->check(CLI::IsMember({"sync", "pipelined"}).description(""));
   add_integer(app, "--in-flight", o->in_flight, 1, 64, "frames in flight in pipelined mode")
       ->capture_default_str();
+  std::vector<std::string> masks;
+  for (const auto& [name, value] : kMasks) masks.push_back(name);
+  app.add_option("--masks", o->masks,
+                 "the masks each result holds (output.masks, overriding the config): none, as a "
+                 "robot needs; map: at map size; input: also scaled to the input, as run's "
+                 "overlay needs")
+      ->type_name("M")
+      ->capture_default_str()
+      ->check(CLI::IsMember(masks).description(""));
   add_config_options(app, o->config);
   app.add_option("--json", o->json, "also write the JSON to F")->type_name("F");
   add_trace_option(app, o->trace);

@@ -140,7 +140,8 @@ Action declare_run(CLI::App& app) {
   add_trace_option(app, o->trace);
   return [o](const std::string&) {
     const RunOptions options = o->session.run_options();
-    const Config config = o->session.load_config();
+    Config config = o->session.load_config();
+    config.output.masks = masks_drawn(options);
     const ThreadLimit threads(o->session.threads);
     auto source = FrameSource::open(o->input);
     Detector detector(config);
@@ -162,7 +163,8 @@ Action declare_demo(CLI::App& app) {
       ->capture_default_str();
   return [o](const std::string&) {
     const RunOptions options = o->session.run_options();
-    const Config config = o->session.load_config();
+    Config config = o->session.load_config();
+    config.output.masks = OutputMasks::kInput;  // the blob is scored at input size
     const ThreadLimit threads(o->session.threads);
     const demo::DemoSequence sequence(demo::DemoOptions{.frames = o->frames});
     DemoSource source(sequence);

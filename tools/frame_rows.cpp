@@ -87,7 +87,7 @@ std::string csv_row(const FrameResult& r) {
                 t.output, t.learning);
   std::string row = line;
   append(row, "%.3f", t.trail);
-  append_trail(row, r.trail, r.mask_input.rows);
+  append_trail(row, r.trail, r.input_size.height);
   return row;
 }
 

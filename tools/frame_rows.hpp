@@ -9,7 +9,7 @@ namespace trailswarm {
 
 // The header of frames.csv and one row; the ms_ columns are the only non-deterministic ones.
 // The trail's columns follow the older ones (README.md lists them); its samples at fixed heights
-// are taken at fractions of r.mask_input's rows, the input frame's height.
+// are taken at fractions of the input frame's height (r.input_size): no mask is read.
 std::string csv_header();
 std::string csv_row(const FrameResult& r);
 // A frames.csv line (header or row) without its timing columns (the ms_ ones), which are the

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -12,6 +13,9 @@
 namespace trailswarm {
 
 void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out) {
+  if (result.mask_input.size() != frame.size() || result.region_input.size() != frame.size())
+    throw std::invalid_argument(
+        "draw_overlay: the result has no masks at the frame's size (output.masks: input)");
   frame.copyTo(out);
   const int thickness = std::max(1, out.rows / 160);
   if (result.trail.present || result.trail.probability > 0) {
@@ -19,8 +23,8 @@ void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out)
     const cv::Point at(out.cols / 60, out.rows / 14);
     cv::putText(out, presence, at, cv::FONT_HERSHEY_SIMPLEX, out.rows / 500.0, cv::Scalar::all(0),
                 3 * thickness, cv::LINE_AA);
-    cv::putText(out, presence, at, cv::FONT_HERSHEY_SIMPLEX, out.rows / 500.0,
-                cv::Scalar::all(255), thickness, cv::LINE_AA);
+    cv::putText(out, presence, at, cv::FONT_HERSHEY_SIMPLEX, out.rows / 500.0, cv::Scalar::all(255),
+                thickness, cv::LINE_AA);
   }
   if (!result.found && result.trail.left.empty()) return;
   const cv::Scalar red(0, 0, 255);

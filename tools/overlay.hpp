@@ -8,7 +8,8 @@
 namespace trailswarm {
 
 // Draws into out (same size as frame): frame with the blob tinted red, its centroid and a line
-// along its principal axis.
+// along its principal axis. The result must hold its masks at the frame's size (output.masks:
+// input); throws std::invalid_argument otherwise.
 void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out);
 
 // Draws into out: overlay on the left and, to its right, the maps in three rows of two, C^I C^C /

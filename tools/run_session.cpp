@@ -18,6 +18,11 @@
 namespace trailswarm {
 namespace fs = std::filesystem;
 
+OutputMasks masks_drawn(const RunOptions& options) {
+  return options.write_video || !options.snapshot.empty() ? OutputMasks::kInput
+                                                          : OutputMasks::kNone;
+}
+
 RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions& options,
                        const FrameCallback& on_frame) {
   if (!options.snapshot.empty() && !cv::haveImageWriter(options.snapshot.string()))

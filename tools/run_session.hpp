@@ -36,6 +36,10 @@ struct RunSummary {
 // Called after each frame with the input frame and its result (e.g. to score it).
 using FrameCallback = std::function<void(int index, const cv::Mat& frame, const FrameResult&)>;
 
+// The masks a run draws, for its detector's output.masks: at input size for the overlay (the
+// video or the snapshot), none for frames.csv and the JSON lines alone.
+OutputMasks masks_drawn(const RunOptions& options);
+
 RunSummary run_session(Detector& detector, FrameSource& source, const RunOptions& options,
                        const FrameCallback& on_frame = {});
 

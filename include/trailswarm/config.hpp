@@ -30,6 +30,10 @@ enum class BlobThreshold { kAbsolute, kRelative };
 // The trail region: the blob grown through F above output.region_threshold, or through the
 // back-projection B above it (the learned trail colours; the field's variant for the base model).
 enum class RegionSource { kField, kAppearance };
+// Which masks a FrameResult holds: the blob's and the region's at map and input size, at map
+// size only, or none. Scaling them to the input costs more than the rest of the output stage;
+// every other output is the same whichever is chosen.
+enum class OutputMasks { kInput, kMap, kNone };
 // Where a p-ant lays its pheromone: on the pixels it visited (paper), or on each visited row's
 // trail hypothesis, the span between the centre behaviour's boundaries.
 enum class DepositSpan { kPath, kHypothesis };
@@ -141,6 +145,7 @@ struct OutputConfig {
   BlobThreshold threshold_mode = BlobThreshold::kAbsolute;
   RegionSource region = RegionSource::kAppearance;
   float region_threshold = 0.05f;  // the trail region: F (or B) above this, connected to the blob
+  OutputMasks masks = OutputMasks::kInput;
 };
 
 // Where the trail model takes its first appearance from before it has learned one: the layout
@@ -163,8 +168,8 @@ struct TrailConfig {
   int tracked = 4;             // shapes kept from frame to frame (and refined)
   bool tracking = true;        // false: the previous shapes do not seed the search
   TrailColdStart cold_start = TrailColdStart::kLayout;
-  int refine_passes = 3;       // pattern-search passes, each halving the steps
-  int edge_radius = 6;         // row-by-row edge refinement: largest offset, map pixels
+  int refine_passes = 3;  // pattern-search passes, each halving the steps
+  int edge_radius = 6;    // row-by-row edge refinement: largest offset, map pixels
   float edge_step_cost = 0.5f, edge_offset_cost = 0.05f;
   // P-ants are created on this middle share of the trail's bottom span (0: the bootstrap band).
   float creation_share = 0.5f;

@@ -36,9 +36,12 @@ struct TrailOutline {
 
 struct FrameResult {
   int frame_index = 0;  // 0-based since construction or reset()
+  cv::Size input_size;  // the input frame's width and height
   // A trail is in view (trail.present) and the paper's blob, the biggest 8-connected part of F
   // above the threshold, exists. Without a trail the blob is not reported.
   bool found = false;
+  // The masks are made only when asked for (output.masks): mask_map and region_map with input or
+  // map, mask_input and region_input with input; otherwise empty (cv::Mat::empty()).
   cv::Mat mask_map;                    // CV_8U, map size, 255 inside the blob
   cv::Mat mask_input;                  // CV_8U, input size, 255 inside the blob
   cv::Point2d centroid_map{-1, -1};    // map pixels (x = column, y = row)

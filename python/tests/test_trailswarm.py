@@ -202,6 +202,29 @@ class DetectorTest(unittest.TestCase):
         self.assertEqual(again.frame_index, 0)
         np.testing.assert_array_equal(again.mask, first[0].mask)
 
+    def test_masks_only_when_asked(self):
+        # output.masks: input (the default) gives every mask, map those at map size, none none;
+        # the rest of the result is the same.
+        detectors = {m: trailswarm.Detector({"seed": 3, "output": {"masks": m}})
+                     for m in ("input", "map", "none")}
+        for i in range(25):
+            results = {m: d.process(self.sequence[i][0]) for m, d in detectors.items()}
+        asked, map_only, none = results["input"], results["map"], results["none"]
+        self.assertTrue(asked.found)
+        self.assertEqual(asked.mask.shape, (480, 640))
+        self.assertIsNone(map_only.mask)
+        self.assertIsNone(map_only.region)
+        np.testing.assert_array_equal(map_only.mask_map, asked.mask_map)
+        np.testing.assert_array_equal(map_only.region_map, asked.region_map)
+        for name in ("mask", "mask_map", "region", "region_map"):
+            self.assertIsNone(getattr(none, name), name)
+        for other in (map_only, none):
+            self.assertEqual(other.centroid, asked.centroid)
+            self.assertEqual(other.heading_deg, asked.heading_deg)
+            self.assertEqual(other.confidence, asked.confidence)
+            self.assertEqual(other.region_area, asked.region_area)
+            np.testing.assert_array_equal(other.trail.centre, asked.trail.centre)
+
     def test_non_contiguous_and_read_only_frames(self):
         frame = self.sequence[0][0]
         wide = np.zeros((480, 1280, 3), np.uint8)

@@ -41,6 +41,7 @@ Config method_config(const Variant& variant, int run) {
   config.model = variant.method == Method::kAdaptive ? Model::kAdaptive : Model::kBase;
   config.saliency =
       variant.method == Method::kClassic ? SaliencySource::kConspicuity : SaliencySource::kSwarm;
+  config.output.masks = OutputMasks::kInput;  // scored at the frame's size
   return config;
 }
 
