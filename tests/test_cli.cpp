@@ -13,9 +13,11 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -539,7 +541,7 @@ TEST(FrameRows, TrailColumnsFollowTheOldOnesAndOnlyTimesAreDropped) {
 // the outline's points, linear between them, and empty above its top.
 TEST(FrameRows, TrailSamplesAreTheOutlineAtFixedHeights) {
   FrameResult r;
-  r.mask_input = cv::Mat(480, 640, CV_8U, cv::Scalar(0));
+  r.input_size = cv::Size(640, 480);  // the heights are fractions of the frame's
   r.trail.present = true;
   r.trail.probability = 0.875f;
   r.trail.curvature = -1.25e-3;
@@ -727,7 +729,11 @@ TEST_F(CliTest, ProgressIsPlainLinesWhenNotATerminal) {
 TEST_F(CliTest, ProgressIsABarOnATerminal) {
   int terminal = -1;
   const pid_t pid = forkpty(&terminal, nullptr, nullptr, nullptr);
-  ASSERT_GE(pid, 0);
+  // Like the real-data tests without their data: a machine without a terminal to give (a chroot
+  // without /dev/pts) cannot run this test, which says so.
+  if (pid < 0)
+    GTEST_SKIP() << "no pseudo-terminal to run the tool on: forkpty failed ("
+                 << std::strerror(errno) << "; a chroot without /dev/pts?)";
   if (pid == 0) {
     const std::string out = path("bar");
     execl(TRAILSWARM_CLI, TRAILSWARM_CLI, "demo", "--frames", "30", "--no-video", "--out",
