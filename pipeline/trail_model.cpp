@@ -422,20 +422,24 @@ void TrailModel::cold_start(const Inputs& in) {
     count(in.cues, outside_, frame_background_);
     return;
   }
-  // Where a trail most often is (the bottom centre) against what lies well away from it.
+  // Where a trail most often is (the bottom centre) against what lies beside and above it. The
+  // trail's sample is narrower than most trails (a half-width of 0.25 w at the bottom, 0.08 w at
+  // mid-height) and the background begins 0.05 w beyond it: a sample as wide as 0.3 w took in
+  // the grass beside the demo's trail (0.2 w), and the shape then covered all the grass in front
+  // of the camera; on YCOR both give the same figures (docs/model.md, section 10).
   cv::Mat& inside = scratch_;
   fill_bytes(inside, 0);
   fill_bytes(outside_, 0);
   const float fw = static_cast<float>(w_), fh = static_cast<float>(h_);
   for (int y = 0; y < h_; ++y) {
     const float t = (fh - (static_cast<float>(y) + 0.5f)) / (0.5f * fh);  // 0 bottom, 1 at h/2
-    const float half = lerp(0.3f, 0.1f, t) * fw;
+    const float half = lerp(0.25f, 0.08f, t) * fw;
     std::uint8_t* in = inside.ptr<std::uint8_t>(y);
     std::uint8_t* out = outside_.ptr<std::uint8_t>(y);
     for (int x = 0; x < w_; ++x) {
       const float d = std::fabs(static_cast<float>(x) + 0.5f - 0.5f * fw);
       in[x] = t <= 1 && d < half ? 255 : 0;
-      out[x] = t > 1.2f || d > half + 0.15f * fw ? 255 : 0;
+      out[x] = t > 1.2f || d > half + 0.05f * fw ? 255 : 0;
     }
   }
   in.vehicle.clear(inside);

@@ -541,7 +541,9 @@ TEST(LearningGate, ClearanceKeepsLearningAwayFromTheVehicle) {
   Config config;
   config.motion.enabled = false;
   config.frame.ego_bottom = 0.15f;
-  config.appearance.gate_clearance = 6;
+  // Some of the demo's first 60 blobs come within 10 px of the vehicle and some stay farther (a
+  // clearance of 8 to 12 px splits them; 6 none since the demo's noise changed).
+  config.appearance.gate_clearance = 10;
   const GateTally tally = check_learning_gate(config);
   EXPECT_GT(tally.learned, 5);
   EXPECT_GT(tally.too_close, 5);
