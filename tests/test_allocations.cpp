@@ -89,7 +89,8 @@ TEST(Allocations, NothingEitherWithAnEgoMask) {
   cv::Mat hood = cv::Mat::zeros(480, 640, CV_8U);
   const std::vector<cv::Point> outline = {{0, 479}, {0, 430}, {320, 400}, {639, 440}, {639, 479}};
   cv::fillPoly(hood, std::vector{outline}, 255);
-  const std::string file = testing_scratch::scratch_path("allocations_hood.png").string();
+  const testing_scratch::ScratchFile scratch("allocations_hood.png");
+  const std::string file = scratch.string();
   ASSERT_TRUE(cv::imwrite(file, hood));
   for (const auto& [model, backprojection] :
        {std::pair{Model::kAdaptive, Backprojection::kReference},

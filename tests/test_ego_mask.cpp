@@ -15,6 +15,7 @@ namespace trailswarm {
 namespace {
 
 using testing_scratch::scratch_path;
+using testing_scratch::ScratchFile;
 
 const cv::Size kProcessing{320, 240}, kMap{64, 48};
 
@@ -26,10 +27,9 @@ Config with_mask(const std::string& file, float bottom = 0) {
 }
 
 // Writes image to a scratch file and returns its path.
-std::string write_image(const std::string& name, const cv::Mat& image) {
-  const std::string path = scratch_path(name).string();
-  EXPECT_TRUE(cv::imwrite(path, image)) << path;
-  return path;
+std::string write_image(const ScratchFile& file, const cv::Mat& image) {
+  EXPECT_TRUE(cv::imwrite(file.string(), image)) << file.string();
+  return file.string();
 }
 
 void expect_config_error(const Config& config, const std::string& fragment) {
@@ -50,22 +50,23 @@ TEST(EgoMask, NoneByDefault) {
 TEST(EgoMask, RefusesMissingCorruptSixteenBitAndFullMasks) {
   expect_config_error(with_mask("/nonexistent/hood.png"), "does not exist");
 
-  const std::string corrupt = scratch_path("corrupt_mask.png").string();
-  std::ofstream(corrupt) << "not a png";
-  expect_config_error(with_mask(corrupt), "not an image");
+  const ScratchFile corrupt("corrupt_mask.png"), wide("mask16.png"), full("mask_full.png");
+  std::ofstream(corrupt.string()) << "not a png";
+  expect_config_error(with_mask(corrupt.string()), "not an image");
 
-  const std::string wide = write_image("mask16.png", cv::Mat(48, 64, CV_16U, cv::Scalar(0)));
-  expect_config_error(with_mask(wide), "not an 8-bit image");
+  write_image(wide, cv::Mat(48, 64, CV_16U, cv::Scalar(0)));
+  expect_config_error(with_mask(wide.string()), "not an 8-bit image");
 
-  const std::string full = write_image("mask_full.png", cv::Mat(48, 64, CV_8U, cv::Scalar(255)));
-  expect_config_error(with_mask(full), "covers every column");
+  write_image(full, cv::Mat(48, 64, CV_8U, cv::Scalar(255)));
+  expect_config_error(with_mask(full.string()), "covers every column");
 }
 
 TEST(EgoMask, BottomRowsAndImageAreScaledToBothSizes) {
   // A hood over the right half's bottom quarter, drawn at another resolution and in colour.
   cv::Mat hood(100, 200, CV_8UC3, cv::Scalar::all(0));
   hood(cv::Rect(100, 75, 100, 25)).setTo(cv::Scalar(0, 0, 7));
-  const EgoMask mask(with_mask(write_image("hood.png", hood), 0.125f), kProcessing, kMap);
+  const ScratchFile file("hood.png");
+  const EgoMask mask(with_mask(write_image(file, hood), 0.125f), kProcessing, kMap);
   ASSERT_FALSE(mask.empty());
   EXPECT_EQ(mask.map().size(), kMap);
   EXPECT_EQ(mask.processing().size(), kProcessing);
@@ -86,7 +87,8 @@ TEST(EgoMask, AnyVehiclePixelUnderAPixelMasksIt) {
   cv::Mat labels = cv::Mat::zeros(480, 640, CV_8U);
   labels.rowRange(403, 480).setTo(1);           // map row 100 holds source rows 400-403
   labels(cv::Rect(321, 200, 1, 203)).setTo(1);  // a pole: map column 80, processing 160
-  const EgoMask mask(with_mask(write_image("zero_one.png", labels)), processing, map);
+  const ScratchFile file("zero_one.png");
+  const EgoMask mask(with_mask(write_image(file, labels)), processing, map);
   for (const auto& [size, scale] : {std::pair{map, 4}, std::pair{processing, 2}}) {
     cv::Mat expected = cv::Mat::zeros(size, CV_8U);
     expected.rowRange(403 / scale, size.height).setTo(255);
