@@ -4,10 +4,12 @@
 //   TRAILSWARM_SOAK_FRAMES=20000 build/tests/test_robustness_soak).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 #include <trailswarm/stream.hpp>
@@ -55,10 +57,12 @@ TEST(Soak, PipelinedStreamMemoryStaysFlatAndNoResultIsDropped) {
   const ThreadLimit threads(2);
   Detector detector{Config{}};
   Tally tally;
-  // The allocator's footprint moves by a few MiB from frame to frame (frame buffers come and go),
-  // so a leak is judged on the highest resident size of the first and of the last window.
+  // The allocator's footprint moves by a few MiB from frame to frame (frame buffers come and go,
+  // more of them at once when the machine is loaded), so a leak is judged on the median resident
+  // size of the first and of the last window, which a leak moves and a passing peak does not.
   const int window = std::max(50, (frames - kWarmUp) / 5);
-  double start = 0, early_max = 0, late_max = 0;
+  double start = 0;
+  std::vector<double> early, late;
   int pushed = 0;
   const int processed = run_stream(
       detector,
@@ -72,19 +76,27 @@ TEST(Soak, PipelinedStreamMemoryStaysFlatAndNoResultIsDropped) {
         if (i >= kWarmUp && i % 10 == 0) {
           const double rss = resident_bytes();
           if (i == kWarmUp) start = rss;
-          if (i < kWarmUp + window) early_max = std::max(early_max, rss);
-          if (i >= frames - window) late_max = std::max(late_max, rss);
+          if (i < kWarmUp + window) early.push_back(rss);
+          if (i >= frames - window) late.push_back(rss);
         }
         tally.add(r, i);
       },
       {.max_in_flight = 3});
   const double end = resident_bytes();
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  ASSERT_FALSE(early.empty());
+  ASSERT_FALSE(late.empty());
+  const double early_median = median(early), late_median = median(late);
   std::printf(
       "soak: %d frames (pipelined stream, 3 in flight, 2 threads); resident %.1f MiB after %d "
-      "frames, %.1f MiB at the end; highest %.1f MiB in the first %d frames measured, %.1f MiB "
+      "frames, %.1f MiB at the end; median %.1f MiB in the first %d frames measured, %.1f MiB "
       "in the last %d (growth %+.2f MiB); %d results, %d found, %d motion ok, %d out of order\n",
-      frames, start / kMiB, kWarmUp, end / kMiB, early_max / kMiB, window, late_max / kMiB, window,
-      (late_max - early_max) / kMiB, tally.results, tally.found, tally.motion_ok, tally.gaps);
+      frames, start / kMiB, kWarmUp, end / kMiB, early_median / kMiB, window, late_median / kMiB,
+      window, (late_median - early_median) / kMiB, tally.results, tally.found, tally.motion_ok,
+      tally.gaps);
   RecordProperty("resident_start_mib", std::to_string(start / kMiB));
   RecordProperty("resident_end_mib", std::to_string(end / kMiB));
   EXPECT_EQ(processed, frames);
@@ -92,7 +104,7 @@ TEST(Soak, PipelinedStreamMemoryStaysFlatAndNoResultIsDropped) {
   EXPECT_EQ(tally.gaps, 0);          // in frame order, none skipped
   EXPECT_EQ(tally.non_finite, 0);
   EXPECT_GT(tally.found, frames / 2);  // still detecting, not just running
-  EXPECT_LT((late_max - early_max) / kMiB, kAllowedGrowthMiB);
+  EXPECT_LT((late_median - early_median) / kMiB, kAllowedGrowthMiB);
 }
 
 }  // namespace
