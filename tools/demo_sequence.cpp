@@ -69,7 +69,8 @@ cv::Mat fractal_noise(cv::Size size, cv::Size2f cells, int octaves, cv::RNG& rng
   float amplitude = 1.0f, total = 0.0f;
   for (int o = 0; o < octaves; ++o, amplitude *= 0.5f, cells *= 2.0f) {
     cv::Mat grid(std::max(2, cvRound(cells.height)), std::max(2, cvRound(cells.width)), CV_32F);
-    for (float& v : cv::Mat_<float>(grid)) v = rng.uniform(-1.0f, 1.0f);
+    for (int y = 0; y < grid.rows; ++y)
+      for (int x = 0; x < grid.cols; ++x) grid.at<float>(y, x) = rng.uniform(-1.0f, 1.0f);
     const cv::Mat layer = upsample_cubic(grid, size);
     for (int y = 0; y < size.height; ++y)
       for (int x = 0; x < size.width; ++x) sum.at<float>(y, x) += amplitude * layer.at<float>(y, x);
@@ -157,11 +158,12 @@ DemoSequence::DemoSequence(const DemoOptions& options) : options_(options) {
   cv::Mat grain(cs, CV_32F);
   // About normal (the sum of four uniforms), standard deviation 0.05; drawn here, as OpenCV's
   // float fills round differently on arm64.
-  for (float& v : cv::Mat_<float>(grain)) {
-    float sum = 0;
-    for (int k = 0; k < 4; ++k) sum += rng.uniform(-1.0f, 1.0f);
-    v = sum * (0.05f * std::numbers::sqrt3_v<float> / 2);
-  }
+  for (int y = 0; y < grain.rows; ++y)
+    for (int x = 0; x < grain.cols; ++x) {
+      float sum = 0;
+      for (int k = 0; k < 4; ++k) sum += rng.uniform(-1.0f, 1.0f);
+      grain.at<float>(y, x) = sum * (0.05f * std::numbers::sqrt3_v<float> / 2);
+    }
   // 1-D noise for the irregular trail edges, the interruption band outline and the treeline.
   // Each edge = smooth wobble (relative to the width) + pixel-scale fray.
   const cv::Mat wobble_l = fractal_noise({ch, 1}, {10, 1}, 2, rng),
