@@ -610,6 +610,11 @@ void expect_outline_valid(const FrameResult& r) {
   }
 }
 
+// Values written with 3 decimals are within half the last digit of the value, plus the rounding
+// of the value and of the parsed text (78.3125 is written 78.312: exactly 5e-4 off in decimal,
+// a little more in binary).
+constexpr double kThreeDecimals = 5e-4 + 1e-9;
+
 // frames.csv's trail columns and the JSON line's trail object hold the result's values.
 void expect_rows_match(const FrameResult& r) {
   const TrailOutline& t = r.trail;
@@ -618,7 +623,7 @@ void expect_rows_match(const FrameResult& r) {
   EXPECT_NEAR(std::stod(c["trail_probability"]), t.probability, 5e-5);
   EXPECT_EQ(c["confidence"], c["trail_probability"]);  // confidence is the presence probability
   EXPECT_NEAR(std::stod(c["curvature"]), t.curvature, 1e-5 * std::fabs(t.curvature));
-  EXPECT_NEAR(std::stod(c["ms_trail"]), r.times.trail, 5e-4);
+  EXPECT_NEAR(std::stod(c["ms_trail"]), r.times.trail, kThreeDecimals);
   const std::vector<cv::Point2f>* outline[] = {&t.centre, &t.left, &t.right};
   const char* sides[] = {"centre", "left", "right"};
   for (int side = 0; side < 3; ++side) {
@@ -627,7 +632,7 @@ void expect_rows_match(const FrameResult& r) {
     if (points.empty()) {
       EXPECT_EQ(bottom, "");
     } else {
-      EXPECT_NEAR(std::stod(bottom), points.front().x, 5e-4) << sides[side];
+      EXPECT_NEAR(std::stod(bottom), points.front().x, kThreeDecimals) << sides[side];
     }
     // at a fixed height: within the x of the points less than a map row away, empty beyond
     const float row_height = static_cast<float>(r.mask_input.rows) / r.mask_map.rows;
@@ -644,13 +649,13 @@ void expect_rows_match(const FrameResult& r) {
         low = std::min<double>(low, p.x);
         high = std::max<double>(high, p.x);
       }
-      EXPECT_GE(std::stod(c[name]), low - 5e-4) << name;
-      EXPECT_LE(std::stod(c[name]), high + 5e-4) << name;
+      EXPECT_GE(std::stod(c[name]), low - kThreeDecimals) << name;
+      EXPECT_LE(std::stod(c[name]), high + kThreeDecimals) << name;
     }
   }
   if (!t.centre.empty()) {
-    EXPECT_NEAR(std::stod(c["centre_x_top"]), t.centre.back().x, 5e-4);
-    EXPECT_NEAR(std::stod(c["centre_y_top"]), t.centre.back().y, 5e-4);
+    EXPECT_NEAR(std::stod(c["centre_x_top"]), t.centre.back().x, kThreeDecimals);
+    EXPECT_NEAR(std::stod(c["centre_y_top"]), t.centre.back().y, kThreeDecimals);
   }
 
   const nlohmann::json object = nlohmann::json::parse(json_row(r));
@@ -665,8 +670,8 @@ void expect_rows_match(const FrameResult& r) {
     ASSERT_EQ(list.size(), points.size()) << sides[side];
     for (std::size_t k = 0; k < points.size(); ++k) {
       ASSERT_EQ(list[k].size(), 2u);
-      EXPECT_NEAR(list[k][0].get<double>(), points[k].x, 5e-4) << sides[side] << " " << k;
-      EXPECT_NEAR(list[k][1].get<double>(), points[k].y, 5e-4) << sides[side] << " " << k;
+      EXPECT_NEAR(list[k][0].get<double>(), points[k].x, kThreeDecimals) << sides[side] << " " << k;
+      EXPECT_NEAR(list[k][1].get<double>(), points[k].y, kThreeDecimals) << sides[side] << " " << k;
     }
   }
 }
