@@ -19,15 +19,21 @@ HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// b + g + r of the Lanes(d) BGR pixels at bgr, as int32 lanes.
+template <class D>
+hn::VFromD<hn::Rebind<std::int32_t, D>> ChannelSum(D, const std::uint8_t* bgr) {
+  const hn::Rebind<std::uint8_t, D> d8;
+  const hn::Rebind<std::int32_t, D> di;
+  hn::VFromD<decltype(d8)> b, g, r;
+  hn::LoadInterleaved3(d8, bgr, b, g, r);
+  return hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
+}
+
 int MaxChannelSum(const std::uint8_t* bgr, int n) {
   int best = 0;
   for_each_lane_block(0, n, [&](auto d, int i) {
-    const hn::Rebind<std::uint8_t, decltype(d)> d8;
     const hn::Rebind<std::int32_t, decltype(d)> di;
-    hn::VFromD<decltype(d8)> b, g, r;
-    hn::LoadInterleaved3(d8, bgr + 3 * i, b, g, r);
-    const auto sum =
-        hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
+    const auto sum = ChannelSum(d, bgr + 3 * i);
     best = std::max(best, static_cast<int>(hn::GetLane(hn::MaxOfLanes(di, sum))));
   });
   return best;
@@ -35,13 +41,7 @@ int MaxChannelSum(const std::uint8_t* bgr, int n) {
 
 void GreyAndSquare(const std::uint8_t* bgr, int n, float* grey, float* square) {
   for_each_lane_block(0, n, [&](auto d, int i) {
-    const hn::Rebind<std::uint8_t, decltype(d)> d8;
-    const hn::Rebind<std::int32_t, decltype(d)> di;
-    hn::VFromD<decltype(d8)> b, g, r;
-    hn::LoadInterleaved3(d8, bgr + 3 * i, b, g, r);
-    const auto sum =
-        hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
-    const auto v = hn::Div(hn::ConvertTo(d, sum), hn::Set(d, 3.0f));
+    const auto v = hn::Div(hn::ConvertTo(d, ChannelSum(d, bgr + 3 * i)), hn::Set(d, 3.0f));
     hn::StoreU(v, d, grey + i);
     hn::StoreU(hn::Mul(v, v), d, square + i);
   });

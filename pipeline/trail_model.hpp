@@ -92,7 +92,8 @@ class TrailModel {
     bool featureless;         // the frame has no structure at all: no trail can be present
   };
   const TrailEstimate& update(const Inputs& in);
-  // The trail region of the last update (CV_8U, 255 inside; empty when no trail is present).
+  // The last update's shape filled row by row (CV_8U, 255 inside), whether or not a trail is
+  // judged present (the detector reports it only when one is).
   const cv::Mat& region() const { return region_; }
   // E of the last update (CV_32F), for the mosaic.
   const cv::Mat& evidence() const { return evidence_; }
