@@ -109,6 +109,7 @@ add_library(trailswarm_tools
   tools/run_outputs.cpp
   tools/snapshot.cpp
   tools/run_session.cpp
+  tools/video_writer.cpp
   tools/cli.cpp
   tools/commands.cpp
   tools/command_run.cpp

@@ -190,6 +190,36 @@ TEST_F(RobustnessApi, SourceThatStopsEarlyLeavesCompleteOutputs) {
   EXPECT_EQ(files_in(path("out")), (std::vector<std::string>{"frames.csv", "overlay.mp4"}));
 }
 
+// run_session reads, detects and encodes different frames at once (the flow graph and the video's
+// thread): its results are still those of process() frame by frame, in order, and the video holds
+// every overlay.
+TEST_F(RobustnessApi, OverlappedRunGivesTheResultsOfProcessInOrder) {
+  constexpr int kFrames = 20;
+  Config config;
+  config.output.masks = OutputMasks::kInput;
+  Detector overlapped(config), reference(config);
+  StoppingSource source(kFrames, false);
+  RunOptions options;
+  options.out_dir = path("out");
+  options.progress = false;
+  int checked = 0;
+  run_session(overlapped, source, options, [&](int index, const cv::Mat&, const FrameResult& r) {
+    EXPECT_EQ(index, checked);
+    const FrameResult& expected = reference.process(small_demo().frame(index).bgr);
+    EXPECT_EQ(r.found, expected.found) << "frame " << index;
+    EXPECT_EQ(r.centroid_input, expected.centroid_input) << "frame " << index;
+    EXPECT_EQ(r.heading_deg, expected.heading_deg) << "frame " << index;
+    EXPECT_EQ(r.trail.probability, expected.trail.probability) << "frame " << index;
+    EXPECT_EQ(r.trail.left, expected.trail.left) << "frame " << index;
+    EXPECT_EQ(r.confidence, expected.confidence) << "frame " << index;
+    EXPECT_EQ(cv::countNonZero(r.mask_input != expected.mask_input), 0) << "frame " << index;
+    ++checked;
+  });
+  EXPECT_EQ(checked, kFrames);
+  cv::VideoCapture video(path("out/overlay.mp4"));
+  EXPECT_EQ(video.get(cv::CAP_PROP_FRAME_COUNT), kFrames);
+}
+
 TEST_F(RobustnessApi, SourceErrorMidRunLeavesNoOutputFile) {
   Detector detector{Config{}};
   StoppingSource source(7, true);

@@ -150,8 +150,8 @@ Action declare_run(CLI::App& app) {
     const RunSummary summary = run_session(detector, *source, options);
     if (!o->trace.empty()) trace.write_json(o->trace);
     std::cerr << "trailswarm: " << summary.frames << " frames in " << summary.seconds << " s ("
-              << summary.frames / std::max(1e-9, summary.seconds) << " frames/s); results in "
-              << options.out_dir.string() << "\n";
+              << summary.frames / std::max(1e-9, summary.seconds)
+              << " frames/s, start to finish); results in " << options.out_dir.string() << "\n";
     return session_status(summary);
   };
 }

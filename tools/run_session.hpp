@@ -1,8 +1,10 @@
 // The run loop of `trailswarm run` and `demo`: feed a frame source through a detector and write
 // frames.csv (one row per frame, tools/frame_rows.hpp), overlay.mp4 and optionally a JSON-lines
-// file and a snapshot image. Outputs are staged (tools/run_outputs.hpp), so a failed run never
+// file and a snapshot image. Reading, detection (pipelined, pipeline/stream.cpp: the results are
+// those of Detector::process() frame by frame) and encoding (on the video's own thread) of
+// different frames overlap. Outputs are staged (tools/run_outputs.hpp), so a failed run never
 // leaves a half-written result; SIGINT (Ctrl-C, tools/interrupt.hpp) ends the run after the
-// current frame with every output complete; progress on stderr (tools/progress.hpp).
+// frames in flight with every output complete; progress on stderr (tools/progress.hpp).
 #pragma once
 
 #include <filesystem>
@@ -29,7 +31,7 @@ struct RunOptions {
 
 struct RunSummary {
   int frames = 0;
-  double seconds = 0;        // wall time of process() calls only
+  double seconds = 0;        // wall time from the first frame read to the last output written
   bool interrupted = false;  // SIGINT stopped the run early; the outputs hold the frames so far
 };
 
