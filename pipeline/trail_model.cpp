@@ -114,6 +114,11 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   candidates_.reserve(grid_.size() + params_.tracked);
   ranked_.reserve(candidates_.capacity());
   tracked_.reserve(params_.tracked);
+  kept_fit_.tracked.reserve(params_.tracked);
+  kept_fit_.estimate.left.reserve(h_);
+  kept_fit_.estimate.right.reserve(h_);
+  kept_fit_.region.create(h_, w_, CV_8U);
+  kept_fit_.evidence.create(h_, w_, CV_32F);
   warped_.reserve(params_.tracked);
   reset();
 }
@@ -403,7 +408,7 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   return inside_n;
 }
 
-void TrailModel::cold_start(const Inputs& in) {
+void TrailModel::cold_start(const Inputs& in, float centre) {
   if (params_.cold_start == TrailColdStart::kPheromone) {
     // Where the p-ants laid pheromone against where they laid none.
     cv::Mat& inside = scratch_;
@@ -422,7 +427,8 @@ void TrailModel::cold_start(const Inputs& in) {
     count(in.cues, outside_, frame_background_);
     return;
   }
-  // Where a trail most often is (the bottom centre) against what lies beside and above it. The
+  // Where a trail most often is (the bottom centre, or centre * w) against what lies beside and
+  // above it. The
   // trail's sample is narrower than most trails (a half-width of 0.25 w at the bottom, 0.08 w at
   // mid-height) and the background begins 0.05 w beyond it: a sample as wide as 0.3 w took in
   // the grass beside the demo's trail (0.2 w), and the shape then covered all the grass in front
@@ -437,7 +443,7 @@ void TrailModel::cold_start(const Inputs& in) {
     std::uint8_t* in = inside.ptr<std::uint8_t>(y);
     std::uint8_t* out = outside_.ptr<std::uint8_t>(y);
     for (int x = 0; x < w_; ++x) {
-      const float d = std::fabs(static_cast<float>(x) + 0.5f - 0.5f * fw);
+      const float d = std::fabs(static_cast<float>(x) + 0.5f - centre * fw);
       in[x] = t <= 1 && d < half ? 255 : 0;
       out[x] = t > 1.2f || d > half + 0.05f * fw ? 255 : 0;
     }
@@ -465,6 +471,49 @@ void TrailModel::surroundings(const EgoMask& vehicle) {
   vehicle.clear(outside_);
 }
 
+void TrailModel::fit_own_appearance(const Inputs& in, float centre) {
+  cold_start(in, centre);
+  build_evidence(in, frame_trail_, frame_background_);
+  estimate_.shape = search(warped_);
+  refine_edges();
+  make_region(in.vehicle);
+  surroundings(in.vehicle);
+  count(in.cues, region_, frame_trail_);
+  count(in.cues, outside_, frame_background_);
+  build_evidence(in, frame_trail_, frame_background_);
+  estimate_.shape = search(tracked_);  // (search copies its seeds before it replaces tracked_)
+}
+
+void TrailModel::keep_fit() {
+  kept_fit_.estimate = estimate_;
+  kept_fit_.tracked = tracked_;
+  region_.copyTo(kept_fit_.region);
+  evidence_.copyTo(kept_fit_.evidence);
+}
+
+void TrailModel::restore_fit() {
+  estimate_ = kept_fit_.estimate;
+  tracked_ = kept_fit_.tracked;
+  kept_fit_.region.copyTo(region_);
+  kept_fit_.evidence.copyTo(evidence_);
+}
+
+float TrailModel::judge(const Inputs& in, const TrailShape& predicted) {
+  refine_edges();
+  make_region(in.vehicle);
+  const int interior = measure_cues(in.cues, in.saliency, predicted);
+  // A frame without any structure, or whose best shape holds no pixel, shows no trail.
+  if (in.featureless || interior == 0) return -kMaxLogOdds;
+  const auto& c = estimate_.cues;
+  const TrailConfig& p = params_;
+  const float z = p.presence_bias + p.presence_contrast * c[0] + p.presence_texture * c[1] +
+                  p.presence_pheromone * c[2] + p.presence_overlap * c[3] +
+                  p.presence_bottom * c[4] + p.presence_agreement * c[5] +
+                  p.presence_interior * c[6] + p.presence_learned * c[7] +
+                  p.presence_similarity * c[8];
+  return std::clamp(p.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
+}
+
 const TrailEstimate& TrailModel::update(const Inputs& in) {
   TrailEstimate& e = estimate_;
   // The previous frame's shapes, moved with the camera, seed the search.
@@ -472,38 +521,30 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
   if (params_.tracking)
     for (const TrailShape& s : tracked_) warped_.push_back(warp(s, in.homography));
   const TrailShape predicted = warp(previous_shape_, in.homography);
+  float log_odds = -INFINITY;
   if (learned_) {
     build_evidence(in, trail_, background_);
     e.shape = search(warped_);
+    log_odds = judge(in, predicted);
   } else {
-    // No model yet: this frame's own appearance, first from the layout prior (where trails
-    // usually are) or the pheromone, then once more from the shape that this finds.
-    cold_start(in);
-    build_evidence(in, frame_trail_, frame_background_);
-    e.shape = search(warped_);
-    refine_edges();
-    make_region(in.vehicle);
-    surroundings(in.vehicle);
-    count(in.cues, region_, frame_trail_);
-    count(in.cues, outside_, frame_background_);
-    build_evidence(in, frame_trail_, frame_background_);
-    e.shape = search(tracked_);  // (search copies its seeds before it replaces tracked_)
+    // No model yet: the frame's own appearance, first sampled where trails usually are (the
+    // bottom centre), then towards either side (a camera turned away from the trail); a side's
+    // fit is kept only when its presence log-odds beat the centre's by trail.side_margin.
+    static constexpr std::array<float, 3> kCentres = {0.5f, 0.25f, 0.75f};
+    const int samples = params_.cold_start == TrailColdStart::kLayout ? 3 : 1;
+    int best = 0;
+    for (int k = 0; k < samples; ++k) {
+      fit_own_appearance(in, kCentres[k]);
+      const float candidate = judge(in, predicted) - (k > 0 ? params_.side_margin : 0.0f);
+      if (candidate <= log_odds) continue;
+      log_odds = candidate;
+      best = k;
+      if (k + 1 < samples) keep_fit();
+    }
+    if (best + 1 < samples) restore_fit();  // the last fit is not the one kept
+    if (best > 0) log_odds += params_.side_margin;
   }
-  refine_edges();
-  make_region(in.vehicle);
-  const int interior = measure_cues(in.cues, in.saliency, predicted);
-  const auto& c = e.cues;
-  const TrailConfig& p = params_;
-  const float z = p.presence_bias + p.presence_contrast * c[0] + p.presence_texture * c[1] +
-                  p.presence_pheromone * c[2] + p.presence_overlap * c[3] +
-                  p.presence_bottom * c[4] + p.presence_agreement * c[5] +
-                  p.presence_interior * c[6] + p.presence_learned * c[7] +
-                  p.presence_similarity * c[8];
-  // A frame without any structure, or whose best shape holds no pixel, shows no trail.
-  presence_log_odds_ =
-      in.featureless || interior == 0
-          ? -kMaxLogOdds
-          : std::clamp(params_.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
+  presence_log_odds_ = log_odds;
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
   // A model learned from what is no longer in view (or was never a trail) is forgotten after a

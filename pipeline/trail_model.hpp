@@ -120,8 +120,18 @@ class TrailModel {
   // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
   static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
   static void normalise(Histograms& h);
-  // This frame's first histograms without a learned appearance (trail.cold_start).
-  void cold_start(const Inputs& in);
+  // This frame's first histograms without a learned appearance (trail.cold_start); the layout
+  // prior's sample is centred at centre * the map's width.
+  void cold_start(const Inputs& in, float centre);
+  // Fits the shape to the frame's own appearance: first from cold_start's histograms, then once
+  // more from the interior and surroundings of the shape that these find.
+  void fit_own_appearance(const Inputs& in, float centre);
+  // Refines the edges of estimate_.shape, fills the region, measures the cues; returns the
+  // presence log-odds this frame would carry.
+  float judge(const Inputs& in, const TrailShape& predicted);
+  // Keep and restore one fit (estimate, tracked shapes, region, evidence), to compare several.
+  void keep_fit();
+  void restore_fit();
   void surroundings(const EgoMask& vehicle);
 
   TrailConfig params_;
@@ -139,6 +149,11 @@ class TrailModel {
   bool has_previous_ = false;
   TrailShape previous_shape_;
   TrailEstimate estimate_;
+  struct Fit {
+    TrailEstimate estimate;
+    std::vector<TrailShape> tracked;
+    cv::Mat region, evidence;
+  } kept_fit_;
   cv::Mat evidence_, region_, outside_, scratch_;
   std::vector<float> prefix_, lut_, initial_, dp_value_;
   std::vector<int> dp_choice_;

@@ -521,5 +521,31 @@ TEST(TrailModel, ColdStartFromTheLayoutOrFromThePheromone) {
   }
 }
 
+// A camera turned away from the trail: the trail enters at the left of the frame, clear of the
+// layout prior's bottom-centre sample. Sampled towards the sides too (the default), the cold
+// start finds it; from the centre alone (trail.side_margin 16: a side never wins) it does not.
+TEST(TrailModel, ColdStartFindsATrailAtTheSideOfTheFrame) {
+  constexpr testing_maps::Trapezoid kSideTrail{90, 70, 200, 200, 16};
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 3, &kSideTrail);
+  const cv::Mat truth = kSideTrail.map_mask(kMap, kScale);
+  for (const float margin : {Config{}.trail.side_margin, 16.0f}) {
+    Config config;
+    config.trail.side_margin = margin;
+    ModelRun run(config);
+    for (int i = 0; i < 5; ++i) {
+      const TrailEstimate& e = run.update(frame);
+      const double iou = testing_maps::iou(run.model().region(), truth);
+      const std::string at = "margin " + std::to_string(margin) + ", frame " + std::to_string(i) +
+                             ": IoU " + std::to_string(iou) + ", " + describe(e);
+      if (margin < 16) {
+        EXPECT_TRUE(e.present) << at;
+        EXPECT_GT(iou, 0.8) << at;
+      } else {
+        EXPECT_FALSE(e.present && iou > 0.5) << at;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace trailswarm

@@ -167,6 +167,10 @@ struct TrailConfig {
   int tracked = 4;             // shapes kept from frame to frame (and refined)
   bool tracking = true;        // false: the previous shapes do not seed the search
   TrailColdStart cold_start = TrailColdStart::kLayout;
+  // With the layout cold start, the sample is also taken towards either side (centred at
+  // 0.25 w and 0.75 w); a side's fit is kept when its presence log-odds exceed the centre's by
+  // this margin (16 or more: never, the log-odds lie in [-8, 8]).
+  float side_margin = 3.0f;
   int refine_passes = 3;  // pattern-search passes, each halving the steps
   int edge_radius = 6;    // row-by-row edge refinement: largest offset, map pixels
   float edge_step_cost = 0.5f, edge_offset_cost = 0.05f;
