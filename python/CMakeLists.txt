@@ -1,11 +1,27 @@
 # The Python module `trailswarm` (pybind11). Built when Python 3 (with NumPy and its headers) and
 # pybind11 are found, skipped with a message otherwise. Debian's /usr/bin/python3 is the default
 # because a python3 first on PATH (pyenv, venv) may lack NumPy.
+#
+# A cross build (cmake/aarch64-linux-gnu.cmake) is for the sysroot's Python, which must be the
+# build machine's minor version (both Debian 12's): FindPython takes the headers and the extension
+# suffix from the sysroot's <triplet>-python3.X-config (a shell script), and NumPy's headers
+# where the build machine's NumPy has them, found again under the sysroot. pybind11 would ask the
+# build machine's interpreter for the extension suffix (and FindPython leaves Python3_SOABI empty
+# when cross-compiling), so it is given the target's, from that script.
 if(EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the bindings are built for")
 endif()
+if(CMAKE_CROSSCOMPILING AND CMAKE_SYSROOT)
+  set(Python3_ROOT_DIR ${CMAKE_SYSROOT}/usr)
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
 if(Python3_FOUND)
+  if(CMAKE_CROSSCOMPILING)
+    find_program(TRAILSWARM_PYTHON_CONFIG REQUIRED NO_DEFAULT_PATH HINTS ${Python3_ROOT_DIR}/bin
+      NAMES ${CMAKE_LIBRARY_ARCHITECTURE}-python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}-config)
+    execute_process(COMMAND ${TRAILSWARM_PYTHON_CONFIG} --extension-suffix COMMAND_ERROR_IS_FATAL ANY
+      OUTPUT_VARIABLE PYTHON_MODULE_EXTENSION OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endif()
   find_package(pybind11 CONFIG)
 endif()
 if(NOT Python3_FOUND OR NOT pybind11_FOUND)
@@ -24,7 +40,9 @@ install(TARGETS trailswarm_python LIBRARY DESTINATION ${TRAILSWARM_PYTHON_INSTAL
 set(TRAILSWARM_PYTHON_VERSION ${Python3_VERSION_MAJOR} ${Python3_VERSION_MINOR} PARENT_SCOPE)
 set(TRAILSWARM_NUMPY_HEADER ${Python3_NumPy_INCLUDE_DIRS}/numpy/arrayobject.h PARENT_SCOPE)
 
-if(TRAILSWARM_BUILD_TESTS)
+# Not in a cross build: the tests start the command line tool, which an emulated Python cannot
+# (.ci/package.sh imports the arm64 package's module under qemu-user instead).
+if(TRAILSWARM_BUILD_TESTS AND NOT CMAKE_CROSSCOMPILING)
   add_test(NAME python_bindings
     COMMAND ${Python3_EXECUTABLE} -m unittest discover -v -s ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python_bindings PROPERTIES TIMEOUT 600 ENVIRONMENT

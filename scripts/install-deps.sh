@@ -6,4 +6,4 @@ set -euo pipefail
 # shellcheck source-path=SCRIPTDIR
 source "$(dirname "$0")/lib/packages.sh"
 need_packages build-essential cmake ninja-build pkg-config \
-  "${TRAILSWARM_LIBRARY_PACKAGES[@]}" libbenchmark-dev pybind11-dev python3-dev python3-numpy
+  "${TRAILSWARM_LIBRARY_PACKAGES[@]}" libbenchmark-dev "${TRAILSWARM_PYTHON_PACKAGES[@]}"

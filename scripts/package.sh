@@ -4,10 +4,11 @@
 #   dist/trailswarm_<version>_arm64.deb  from an arm64 cross build in build-deb-arm64/, against
 #                                        the sysroot of scripts/lib/arm64.sh
 # Each holds the trailswarm tool (/usr/bin), the static library, the public headers, the CMake
-# package and trailswarm.pc (under /usr/lib/<multiarch>/), and on amd64 the Python module
-# (/usr/lib/python3/dist-packages, where Debian's python3 finds it); the arm64 build has no
-# Python module (its sysroot has no Python). Dependencies are computed: dpkg-shlibdeps for the
-# shared libraries, the owners of the files the build found for the development packages.
+# package and trailswarm.pc (under /usr/lib/<multiarch>/), and the Python module
+# (/usr/lib/python3/dist-packages, where Debian's python3 finds it; the arm64 one built against
+# the sysroot's Python and NumPy). Dependencies are computed: dpkg-shlibdeps for the shared
+# libraries, the owners of the files the build found for the development packages and NumPy,
+# and the Python version the module was built for.
 # Release builds with neither tests nor benchmarks; with CMAKE_CXX_COMPILER_LAUNCHER=ccache in the
 # environment (as CI sets it) they reuse the objects of build/ and build-arm64/.
 # Usage: bash scripts/package.sh [amd64] [arm64]   (both when none is given)

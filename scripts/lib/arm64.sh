@@ -8,8 +8,9 @@
 # are not Multi-Arch: same (gdal-plugins, libarmadillo11, ...).
 TRAILSWARM_ARM64_SYSROOT=${TRAILSWARM_ARM64_SYSROOT:-$HOME/.cache/trailswarm/sysroot-arm64}
 
-# arm64_sysroot: unpacks (once; again when the package list changes) the library packages of
-# scripts/lib/packages.sh with libc6-dev and libstdc++-12-dev into $TRAILSWARM_ARM64_SYSROOT, and
+# arm64_sysroot: unpacks (once; again when the package list changes) the library and Python
+# packages of scripts/lib/packages.sh with libc6-dev and libstdc++-12-dev into
+# $TRAILSWARM_ARM64_SYSROOT (with its python3.11, which runs under qemu-aarch64 -L), and
 # writes their package database to $TRAILSWARM_ARM64_SYSROOT/var/lib/dpkg. mmdebstrap's extract
 # variant runs no maintainer script and records nothing (it cannot run arm64 programs here), so
 # the database is made from the .deb files themselves, for dpkg-query and dpkg-shlibdeps
@@ -17,7 +18,8 @@ TRAILSWARM_ARM64_SYSROOT=${TRAILSWARM_ARM64_SYSROOT:-$HOME/.cache/trailswarm/sys
 # under their place in the sysroot (which is why the sysroot must not move).
 arm64_sysroot() {
   local sysroot=$TRAILSWARM_ARM64_SYSROOT
-  local packages=(libc6-dev libstdc++-12-dev "${TRAILSWARM_LIBRARY_PACKAGES[@]}")
+  local packages=(libc6-dev libstdc++-12-dev "${TRAILSWARM_LIBRARY_PACKAGES[@]}"
+    "${TRAILSWARM_PYTHON_PACKAGES[@]}")
   local marker="${packages[*]} (with its package database)"
   [ "$(cat "$sysroot/.packages" 2>/dev/null)" = "$marker" ] && return 0
   echo "arm64 sysroot: unpacking Debian 12 arm64 packages into $sysroot: ${packages[*]}" >&2

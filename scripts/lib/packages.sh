@@ -10,6 +10,11 @@ TRAILSWARM_LIBRARY_PACKAGES=(
   libopencv-video-dev libopencv-calib3d-dev libopencv-features2d-dev libopencv-contrib-dev
   libeigen3-dev libtbb-dev libhwy-dev libgtest-dev nlohmann-json3-dev libcli11-dev
 )
+# The Python module's: Python's headers, NumPy (with its headers) and pybind11. Installed for the
+# native build and unpacked into the arm64 sysroot, where the cross build finds the target's
+# python3-config, NumPy headers and pybind11 package (python/CMakeLists.txt).
+# shellcheck disable=SC2034 # used by the scripts that source this file
+TRAILSWARM_PYTHON_PACKAGES=(python3-dev python3-numpy pybind11-dev)
 
 # need_packages PACKAGE...: installs those not yet installed with apt-get (via sudo when not
 # root), saying which on stderr; prints nothing and changes nothing when all are present.
