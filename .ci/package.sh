@@ -32,7 +32,7 @@ for package in libc6 libstdc++6 libopencv-core406 libtbb12 libhwy1 libopencv-cor
     fail "$arm64 does not depend on $package: $depends"
 done
 contents() { dpkg-deb --fsys-tarfile "$1" | tar -t | grep -v '/$' | sed 's|^\./||' | sort; }
-expected=$(contents "$amd64" | sed 's|x86_64-linux-gnu|aarch64-linux-gnu|')
+expected=$(contents "$amd64" | sed 's|x86_64-linux-gnu|aarch64-linux-gnu|' | sort)
 diff -u <(echo "$expected") <(contents "$arm64") || fail "$arm64 holds other files than $amd64"
 unpacked=$(mktemp -d)
 trap 'rm -rf "$unpacked"' EXIT
