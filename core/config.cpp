@@ -464,11 +464,13 @@ const std::vector<Row>& rows() {
         {{TrailColdStart::kLayout, "layout"}, {TrailColdStart::kPheromone, "pheromone"}}, kEngine,
         "first appearance before one is learned: the bottom centre against what lies away from it "
         "(layout), or the pixels the p-ants marked against the others (pheromone)"));
+    t.push_back(boolean("trail.cold_start_sides", TS_FIELD(trail.cold_start_sides), kEngine,
+                        "layout cold start: also sample the trail towards either side (0.25 w, "
+                        "0.75 w), for a camera turned away from it (docs/model.md, section 10)"));
     t.push_back(number<float>("trail.side_margin", TS_FIELD(trail.side_margin), 0.0f, 100.0f,
                               kEngine,
-                              "layout cold start: the trail is also sampled towards either side "
-                              "(0.25 w, 0.75 w), kept when its presence log-odds beat the "
-                              "centre's by this margin (16 or more: never)"));
+                              "with trail.cold_start_sides: a side's fit is kept when its presence "
+                              "log-odds beat the centre's by this margin"));
     t.push_back(number<int>("trail.refine_passes", TS_FIELD(trail.refine_passes), 0, 10, kEngine,
                             "pattern-search passes per kept shape, each halving the steps"));
     t.push_back(number<int>("trail.edge_radius", TS_FIELD(trail.edge_radius), 0, 100, kEngine,

@@ -528,10 +528,12 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     log_odds = judge(in, predicted);
   } else {
     // No model yet: the frame's own appearance, first sampled where trails usually are (the
-    // bottom centre), then towards either side (a camera turned away from the trail); a side's
-    // fit is kept only when its presence log-odds beat the centre's by trail.side_margin.
+    // bottom centre), with trail.cold_start_sides then towards either side (a camera turned away
+    // from the trail); a side's fit is kept only when its presence log-odds beat the centre's by
+    // trail.side_margin.
     static constexpr std::array<float, 3> kCentres = {0.5f, 0.25f, 0.75f};
-    const int samples = params_.cold_start == TrailColdStart::kLayout ? 3 : 1;
+    const bool sides = params_.cold_start == TrailColdStart::kLayout && params_.cold_start_sides;
+    const int samples = sides ? static_cast<int>(kCentres.size()) : 1;
     int best = 0;
     for (int k = 0; k < samples; ++k) {
       fit_own_appearance(in, kCentres[k]);

@@ -522,22 +522,23 @@ TEST(TrailModel, ColdStartFromTheLayoutOrFromThePheromone) {
 }
 
 // A camera turned away from the trail: the trail enters at the left of the frame, clear of the
-// layout prior's bottom-centre sample. Sampled towards the sides too (the default), the cold
-// start finds it; from the centre alone (trail.side_margin 16: a side never wins) it does not.
-TEST(TrailModel, ColdStartFindsATrailAtTheSideOfTheFrame) {
+// layout prior's bottom-centre sample. Sampled towards the sides too (trail.cold_start_sides),
+// the cold start finds it; from the centre alone (the default) it does not.
+TEST(TrailModel, ColdStartWithTheSidesFindsATrailAtTheSideOfTheFrame) {
   constexpr testing_maps::Trapezoid kSideTrail{90, 70, 200, 200, 16};
   const cv::Mat frame = testing_maps::grass_scene(kFrame, 3, &kSideTrail);
   const cv::Mat truth = kSideTrail.map_mask(kMap, kScale);
-  for (const float margin : {Config{}.trail.side_margin, 16.0f}) {
+  for (const bool sides : {true, false}) {
     Config config;
-    config.trail.side_margin = margin;
+    config.trail.cold_start_sides = sides;
     ModelRun run(config);
     for (int i = 0; i < 5; ++i) {
       const TrailEstimate& e = run.update(frame);
       const double iou = testing_maps::iou(run.model().region(), truth);
-      const std::string at = "margin " + std::to_string(margin) + ", frame " + std::to_string(i) +
-                             ": IoU " + std::to_string(iou) + ", " + describe(e);
-      if (margin < 16) {
+      const std::string at = std::string(sides ? "with" : "without") + " the sides, frame " +
+                             std::to_string(i) + ": IoU " + std::to_string(iou) + ", " +
+                             describe(e);
+      if (sides) {
         EXPECT_TRUE(e.present) << at;
         EXPECT_GT(iou, 0.8) << at;
       } else {

@@ -169,7 +169,8 @@ struct TrailConfig {
   TrailColdStart cold_start = TrailColdStart::kLayout;
   // With the layout cold start, the sample is also taken towards either side (centred at
   // 0.25 w and 0.75 w); a side's fit is kept when its presence log-odds exceed the centre's by
-  // this margin (16 or more: never, the log-odds lie in [-8, 8]).
+  // side_margin. Off by default: it finds trails at the frame's side (redtail) but loses on YCOR.
+  bool cold_start_sides = false;
   float side_margin = 3.0f;
   int refine_passes = 3;  // pattern-search passes, each halving the steps
   int edge_radius = 6;    // row-by-row edge refinement: largest offset, map pixels
