@@ -14,10 +14,14 @@
 #include "core/trace.hpp"
 #include "pipeline/detector.hpp"
 #include "tests/scratch_path.hpp"
+#include "tests/test_cli_runner.hpp"
 #include "tools/demo_sequence.hpp"
 
 namespace trailswarm {
 namespace {
+
+using testing_cli::cli;
+using testing_cli::CliResult;
 
 std::string read_file(const std::string& path) {
   std::ifstream in(path);
@@ -84,6 +88,40 @@ TEST(BenchCommand, WritesTheDocumentedJson) {
   std::filesystem::remove(path);
   const std::string bad = std::string(TRAILSWARM_CLI) + " bench --mode warp > /dev/null 2>&1";
   EXPECT_NE(std::system(bad.c_str()), 0);
+}
+
+// --streams N: N cameras, each --frames frames from its own start frame; the totals and each
+// stream's figures in the JSON; N outside [1, 16] is refused naming the option.
+TEST(BenchCommand, StreamsProcessTheirFramesEach) {
+  const std::string path = testing_scratch::scratch_path("trailswarm_bench_streams.json").string();
+  for (const char* mode : {"sync", "pipelined"}) {
+    const CliResult run = cli(std::string("bench --frames 12 --threads 2 --streams 3 --mode ") +
+                              mode + " --json " + path);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json json = nlohmann::json::parse(read_file(path));
+    EXPECT_EQ(json["streams"], 3) << mode;
+    EXPECT_EQ(json["frames"], 36) << mode;
+    ASSERT_EQ(json["per_stream"].size(), 3u) << mode;
+    const int distinct = json["distinct_frames"];
+    double per_stream_fps = 0;
+    for (int s = 0; s < 3; ++s) {
+      const nlohmann::json& stream = json["per_stream"][s];
+      EXPECT_EQ(stream["frames"], 12) << mode << " stream " << s;
+      EXPECT_EQ(stream["first_frame"], s * distinct / 3) << mode << " stream " << s;
+      EXPECT_GT(stream["latency_ms_p99"].get<double>(), 0.0) << mode << " stream " << s;
+      EXPECT_GE(stream["latency_ms_p99"].get<double>(), stream["latency_ms_p50"].get<double>());
+      per_stream_fps += stream["fps"].get<double>();
+    }
+    // Each stream's rate counts to its last result, the total's to the last of all.
+    EXPECT_GE(per_stream_fps, json["fps"].get<double>() * (1 - 1e-9)) << mode;
+  }
+  for (const char* bad : {"0", "17", "two", "-1"}) {
+    const CliResult run = cli(std::string("bench --frames 2 --streams ") + bad);
+    EXPECT_EQ(run.exit_code, 2) << bad;
+    EXPECT_NE(run.output.find("--streams: expects an integer in [1, 16]"), std::string::npos)
+        << run.output;
+  }
+  std::filesystem::remove(path);
 }
 
 // The input's name goes into the JSON as it is: a tab, a quote, a control character and a

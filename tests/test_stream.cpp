@@ -2,6 +2,7 @@
 // depth; the latest-frame grabber drops stale frames and counts them.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -9,6 +10,7 @@
 #include <trailswarm/stream.hpp>
 #include <trailswarm/threads.hpp>
 
+#include "pipeline/streams.hpp"
 #include "tools/demo_sequence.hpp"
 #include "tools/frame_rows.hpp"
 
@@ -20,19 +22,20 @@ const demo::DemoSequence& sequence() {
   return s;
 }
 
-std::vector<std::string> sync_rows() {
+// Detector::process over the demo frames first .. first + count - 1.
+std::vector<std::string> sync_rows(int first = 0, int count = sequence().size()) {
   Detector detector{Config{}};
   std::vector<std::string> rows;
-  for (int i = 0; i < sequence().size(); ++i)
+  for (int i = first; i < first + count; ++i)
     rows.push_back(without_timing(csv_row(detector.process(sequence().frame(i).bgr))));
   return rows;
 }
 
-// A source over the demo frames.
-NextFrame demo_frames(int& index, int count) {
-  return [&index, count](cv::Mat& bgr) {
+// A source over the demo frames first .. first + count - 1; index counts the frames given.
+NextFrame demo_frames(int& index, int count, int first = 0) {
+  return [&index, count, first](cv::Mat& bgr) {
     if (index >= count) return false;
-    bgr = sequence().frame(index++).bgr;
+    bgr = sequence().frame(first + index++).bgr;
     return true;
   };
 }
@@ -84,6 +87,76 @@ TEST(Stream, ErrorsStopTheStreamAndAreRethrown) {
       InputError);
   EXPECT_LT(calls, 50);
   EXPECT_LE(delivered, 2);
+}
+
+// Several streams in one graph, each over its own frames: each gets the results of its own
+// detector alone, whatever the thread count.
+TEST(Streams, EachStreamGetsItsOwnSynchronousResults) {
+  constexpr int kStreams = 3, kFrames = 20, kOffset = 10;
+  std::vector<std::vector<std::string>> expected;
+  for (int s = 0; s < kStreams; ++s) expected.push_back(sync_rows(s * kOffset, kFrames));
+  ASSERT_NE(expected[0], expected[1]);  // a stream given another's results would be seen
+  for (int threads : {1, 2}) {
+    const ThreadLimit limit(threads);
+    std::vector<Detector> detectors;
+    std::vector<std::vector<std::string>> rows(kStreams);
+    std::vector<int> index(kStreams, 0);
+    std::vector<StreamEnds> ends;
+    for (int s = 0; s < kStreams; ++s) {
+      detectors.emplace_back(Config{});
+      ends.push_back({nullptr, demo_frames(index[s], kFrames, s * kOffset),
+                      [&rows, s](const FrameResult& r, const cv::Mat&) {
+                        rows[s].push_back(without_timing(csv_row(r)));
+                      }});
+    }
+    for (int s = 0; s < kStreams; ++s) ends[s].detector = &detectors[s];
+    EXPECT_EQ(run_streams(ends, {.max_in_flight = 2}), std::vector<int>(kStreams, kFrames));
+    for (int s = 0; s < kStreams; ++s)
+      EXPECT_EQ(rows[s], expected[s]) << "stream " << s << ", threads " << threads;
+  }
+}
+
+// No stream runs ahead: when a stream delivers its frame k, every other has delivered at least
+// k + 1 - max_in_flight (the scheduler left alone would keep to one stream).
+TEST(Streams, KeepWithinMaxInFlightFramesOfEachOther) {
+  constexpr int kStreams = 3, kFrames = 15, kInFlight = 2;
+  for (int threads : {1, 2}) {
+    const ThreadLimit limit(threads);
+    std::vector<Detector> detectors;
+    std::array<std::atomic<int>, kStreams> delivered{};
+    std::vector<int> index(kStreams, 0);
+    std::vector<StreamEnds> ends;
+    for (int s = 0; s < kStreams; ++s) detectors.emplace_back(Config{});
+    for (int s = 0; s < kStreams; ++s)
+      ends.push_back({&detectors[s], demo_frames(index[s], kFrames),
+                      [&, s](const FrameResult& r, const cv::Mat&) {
+                        for (int other = 0; other < kStreams; ++other)
+                          EXPECT_GE(delivered[other].load(), r.frame_index + 1 - kInFlight)
+                              << "stream " << s << " ran ahead of " << other << ", threads "
+                              << threads;
+                        ++delivered[s];
+                      }});
+    run_streams(ends, {.max_in_flight = kInFlight});
+    for (const auto& d : delivered) EXPECT_EQ(d.load(), kFrames);
+  }
+}
+
+TEST(Streams, AnErrorInOneStreamStopsThemAllAndIsRethrown) {
+  Detector failing{Config{}}, healthy{Config{}};
+  int calls = 0, index = 0;
+  const NextFrame good_frames = demo_frames(index, sequence().size());
+  const std::vector<StreamEnds> ends = {
+      {&failing,
+       [&](cv::Mat& bgr) {
+         if (++calls == 3) throw std::runtime_error("camera lost");
+         bgr = sequence().frame(0).bgr;
+         return true;
+       },
+       [](const FrameResult&, const cv::Mat&) {}},
+      {&healthy, good_frames, [](const FrameResult&, const cv::Mat&) {}}};
+  EXPECT_THROW(run_streams(ends), std::runtime_error);
+  EXPECT_EQ(calls, 3);
+  EXPECT_LT(index, sequence().size());
 }
 
 TEST(LatestFrameGrabber, SlowConsumerGetsTheNewestFramesAndDropsAreCounted) {
