@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include <trailswarm/config.hpp>
+
 #include "core/map.hpp"
 #include "kernels/philox.hpp"
 
