@@ -212,8 +212,9 @@ BENCHMARK(BM_Lookup)->Apply(map_sizes);
 
 // ---- field_kernels --------------------------------------------------------------------------
 
-// The field's two lateral kernels at the default sigmas scaled to the map width (one output
-// pixel: 2 (2r + 1) multiply-adds, a row pass and a column pass).
+// The field's two lateral kernels at the default sigmas scaled to the map width. flops counts
+// the operations the symmetric sum does: per pixel and pass, a multiply and three operations per
+// pair of taps around the centre (3 radius + 1).
 template <float FieldConfig::*kSigma>
 void BM_SeparableConvolve(benchmark::State& state) {
   const cv::Mat in = plane_at(size_of(state));
@@ -224,7 +225,7 @@ void BM_SeparableConvolve(benchmark::State& state) {
   cv::Mat out(in.size(), CV_32F);
   for (auto _ : state) kernels::separable_convolve(view(in), taps, scratch, span(out));
   set_rates(state, in.total() * 8.0, in.total());
-  set_flops(state, in.total() * 4.0 * static_cast<double>(taps.size()));
+  set_flops(state, in.total() * 2.0 * (3 * radius + 1));
   state.counters["taps"] = static_cast<double>(taps.size());
 }
 BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_excitation>)
@@ -249,7 +250,7 @@ void BM_ProjectRow(benchmark::State& state) {
 }
 BENCHMARK(BM_ProjectRow)->Apply(map_sizes);
 
-// One explicit Euler step: reads u, excitation, inhibition and s, writes u (about 10 flops).
+// One explicit Euler step: reads u, excitation, inhibition and s, writes u (11 flops a pixel).
 void BM_EulerStep(benchmark::State& state) {
   const cv::Mat s = plane_at(size_of(state));
   cv::Mat u = s * 0.5f, excitation = s * 0.8f, inhibition = s * 0.6f;
@@ -258,7 +259,7 @@ void BM_EulerStep(benchmark::State& state) {
                                      f.gain_inhibition, f.input_gain, f.resting_level};
   for (auto _ : state) kernels::euler_step(span(u), view(excitation), view(inhibition), view(s), k);
   set_rates(state, s.total() * 20.0, s.total());
-  set_flops(state, s.total() * 10.0);
+  set_flops(state, s.total() * 11.0);
 }
 BENCHMARK(BM_EulerStep)->Apply(map_sizes);
 
