@@ -89,28 +89,27 @@ TEST(Stream, ErrorsStopTheStreamAndAreRethrown) {
   EXPECT_LE(delivered, 2);
 }
 
-// Several streams in one graph, each over its own frames: each gets the results of its own
-// detector alone, whatever the thread count.
+// Several streams in one graph, each over its own frames (one ending early, which must not hold
+// up the others): each gets the results of its own detector alone, whatever the thread count.
 TEST(Streams, EachStreamGetsItsOwnSynchronousResults) {
-  constexpr int kStreams = 3, kFrames = 20, kOffset = 10;
+  constexpr int kStreams = 3, kOffset = 10;
+  const std::vector<int> frames = {20, 6, 20};
   std::vector<std::vector<std::string>> expected;
-  for (int s = 0; s < kStreams; ++s) expected.push_back(sync_rows(s * kOffset, kFrames));
-  ASSERT_NE(expected[0], expected[1]);  // a stream given another's results would be seen
+  for (int s = 0; s < kStreams; ++s) expected.push_back(sync_rows(s * kOffset, frames[s]));
+  ASSERT_NE(expected[0], expected[2]);  // a stream given another's results would be seen
   for (int threads : {1, 2}) {
     const ThreadLimit limit(threads);
     std::vector<Detector> detectors;
     std::vector<std::vector<std::string>> rows(kStreams);
     std::vector<int> index(kStreams, 0);
+    for (int s = 0; s < kStreams; ++s) detectors.emplace_back(Config{});
     std::vector<StreamEnds> ends;
-    for (int s = 0; s < kStreams; ++s) {
-      detectors.emplace_back(Config{});
-      ends.push_back({nullptr, demo_frames(index[s], kFrames, s * kOffset),
+    for (int s = 0; s < kStreams; ++s)
+      ends.push_back({&detectors[s], demo_frames(index[s], frames[s], s * kOffset),
                       [&rows, s](const FrameResult& r, const cv::Mat&) {
                         rows[s].push_back(without_timing(csv_row(r)));
                       }});
-    }
-    for (int s = 0; s < kStreams; ++s) ends[s].detector = &detectors[s];
-    EXPECT_EQ(run_streams(ends, {.max_in_flight = 2}), std::vector<int>(kStreams, kFrames));
+    EXPECT_EQ(run_streams(ends, {.max_in_flight = 2}), frames);
     for (int s = 0; s < kStreams; ++s)
       EXPECT_EQ(rows[s], expected[s]) << "stream " << s << ", threads " << threads;
   }
