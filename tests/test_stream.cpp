@@ -91,7 +91,7 @@ TEST(Stream, ErrorsStopTheStreamAndAreRethrown) {
 
 // Several streams in one graph, each over its own frames (one ending early, which must not hold
 // up the others): each gets the results of its own detector alone, whatever the thread count.
-TEST(Streams, EachStreamGetsItsOwnSynchronousResults) {
+TEST(Stream, SeveralStreamsEachGetTheirOwnSynchronousResults) {
   constexpr int kStreams = 3, kOffset = 10;
   const std::vector<int> frames = {20, 6, 20};
   std::vector<std::vector<std::string>> expected;
@@ -117,7 +117,7 @@ TEST(Streams, EachStreamGetsItsOwnSynchronousResults) {
 
 // No stream runs ahead: when a stream delivers its frame k, every other has delivered at least
 // k + 1 - max_in_flight (the scheduler left alone would keep to one stream).
-TEST(Streams, KeepWithinMaxInFlightFramesOfEachOther) {
+TEST(Stream, SeveralStreamsKeepWithinMaxInFlightFramesOfEachOther) {
   constexpr int kStreams = 3, kFrames = 15, kInFlight = 2;
   for (int threads : {1, 2}) {
     const ThreadLimit limit(threads);
@@ -140,7 +140,7 @@ TEST(Streams, KeepWithinMaxInFlightFramesOfEachOther) {
   }
 }
 
-TEST(Streams, AnErrorInOneStreamStopsThemAllAndIsRethrown) {
+TEST(Stream, AnErrorInOneOfSeveralStreamsStopsThemAllAndIsRethrown) {
   Detector failing{Config{}}, healthy{Config{}};
   int calls = 0, index = 0;
   const NextFrame good_frames = demo_frames(index, sequence().size());
