@@ -27,10 +27,14 @@ void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out)
                 thickness, cv::LINE_AA);
   }
   if (!result.found && result.trail.left.empty()) return;
-  const cv::Scalar red(0, 0, 255);
-  cv::Mat tinted(out.size(), out.type(), red);
-  cv::addWeighted(out, 0.45, tinted, 0.55, 0, tinted);
-  tinted.copyTo(out, result.mask_input);
+  // The blob tinted red, within its bounding box only: a frame-size tint allocated and blended
+  // on every frame cost `run` more than the detector's output stage.
+  const cv::Rect box = cv::boundingRect(result.mask_input);
+  if (!box.empty()) {
+    cv::Mat part = out(box), tinted(box.size(), out.type(), cv::Scalar(0, 0, 255));
+    cv::addWeighted(part, 0.45, tinted, 0.55, 0, tinted);
+    tinted.copyTo(part, result.mask_input(box));
+  }
   const double radians = result.orientation_deg * std::numbers::pi / 180.0;
   const double half = 0.2 * out.rows;
   const cv::Point2d axis(std::sin(radians) * half, -std::cos(radians) * half);
