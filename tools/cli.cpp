@@ -220,8 +220,8 @@ void add_trace_option(CLI::App& app, std::string& file) {
 const char* const kSessionNotes =
     "Outputs are written under temporary names (*.partial.*) and renamed when complete. Progress "
     "goes to stderr: a bar with frames/s and ETA on a terminal, a plain line every 25 frames "
-    "otherwise. Ctrl-C stops after the current frame with every output complete and valid (exit "
-    "code 130).";
+    "otherwise. Ctrl-C stops after the frames in flight (at most 4) with every output complete "
+    "and valid (exit code 130).";
 
 void add_session_options(CLI::App& app, SessionOptions& options) {
   app.add_option("--out", options.out, "output folder (created): frames.csv and overlay.mp4")
