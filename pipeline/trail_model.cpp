@@ -428,11 +428,10 @@ void TrailModel::cold_start(const Inputs& in, float centre) {
     return;
   }
   // Where a trail most often is (the bottom centre, or centre * w) against what lies beside and
-  // above it. The
-  // trail's sample is narrower than most trails (a half-width of 0.25 w at the bottom, 0.08 w at
-  // mid-height) and the background begins 0.05 w beyond it: a sample as wide as 0.3 w took in
-  // the grass beside the demo's trail (0.2 w), and the shape then covered all the grass in front
-  // of the camera; on YCOR both give the same figures (docs/model.md, section 10).
+  // above it. The trail's sample is narrower than most trails (a half-width of 0.25 w at the
+  // bottom, 0.08 w at mid-height) and the background begins 0.05 w beyond it: a sample as wide as
+  // 0.3 w took in the grass beside the demo's trail (0.2 w), and the shape then covered all the
+  // grass in front of the camera; on YCOR both give the same figures (docs/model.md, section 10).
   cv::Mat& inside = scratch_;
   fill_bytes(inside, 0);
   fill_bytes(outside_, 0);
@@ -535,16 +534,18 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     const bool sides = params_.cold_start == TrailColdStart::kLayout && params_.cold_start_sides;
     const int samples = sides ? static_cast<int>(kCentres.size()) : 1;
     int best = 0;
+    float best_score = -INFINITY;  // the log-odds, a side's less the margin
     for (int k = 0; k < samples; ++k) {
       fit_own_appearance(in, kCentres[k]);
-      const float candidate = judge(in, predicted) - (k > 0 ? params_.side_margin : 0.0f);
-      if (candidate <= log_odds) continue;
+      const float candidate = judge(in, predicted);
+      const float score = candidate - (k > 0 ? params_.side_margin : 0.0f);
+      if (score <= best_score) continue;
+      best_score = score;
       log_odds = candidate;
       best = k;
       if (k + 1 < samples) keep_fit();
     }
     if (best + 1 < samples) restore_fit();  // the last fit is not the one kept
-    if (best > 0) log_odds += params_.side_margin;
   }
   presence_log_odds_ = log_odds;
   e.presence = sigmoid(presence_log_odds_);
