@@ -517,6 +517,14 @@ const std::vector<Row>& rows() {
                               -100.0f, 100.0f, kEngine,
                               "presence: weight of the interior's colour similarity to its flanks "
                               "(Bhattacharyya)"));
+    t.push_back(number<float>("trail.presence_vegetation", TS_FIELD(trail.presence_vegetation),
+                              -100.0f, 100.0f, kEngine,
+                              "presence: weight of the interior's share of green vegetation "
+                              "colours"));
+    t.push_back(number<float>("trail.presence_greener_flanks",
+                              TS_FIELD(trail.presence_greener_flanks), -100.0f, 100.0f, kEngine,
+                              "presence: weight of the flanks' share of green vegetation colours "
+                              "less the interior's"));
     t.push_back(number<float>("trail.presence_memory", TS_FIELD(trail.presence_memory), 0.0f, 1.0f,
                               kEngine,
                               "presence: share of the log-odds carried to the next frame"));

@@ -5,6 +5,7 @@
 
 #include "kernels/map_kernels.hpp"
 #include "kernels/trail_kernels.hpp"
+#include "pipeline/appearance.hpp"
 
 namespace trailswarm {
 namespace {
@@ -39,6 +40,15 @@ Columns columns(float l, float r, int w) {
   const int first = std::clamp(static_cast<int>(std::ceil(l - 0.5f)), 0, w);
   const int end = std::clamp(static_cast<int>(std::ceil(r - 0.5f)), first, w);
   return {first, end};
+}
+
+// Whether a hue-saturation bin (AppearanceModel::bin_indices) holds the colours of green
+// vegetation: hues from yellow-green to blue-green (60-150 degrees), not grey. Dry grass, earth
+// and gravel lie below 60 degrees and are not counted.
+bool is_vegetation_bin(int bin) {
+  const int hue = bin / AppearanceModel::kSaturationBins;
+  const int saturation = bin % AppearanceModel::kSaturationBins;
+  return hue >= 2 && hue <= 4 && saturation >= 1;
 }
 
 float sigmoid(float z) {
@@ -389,12 +399,16 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   auto mean = [](double sum, int n) { return n > 0 ? static_cast<float>(sum / n) : 0.0f; };
   const Columns bottom =
       e.left.empty() ? Columns{0, 0} : columns(e.left.back(), e.right.back(), w_);
-  float agreement = 0, similarity = 0;
+  float agreement = 0, similarity = 0, vegetation = 0, flank_vegetation = 0;
   for (int b = 0; b < TrailCues::kColourBins && inside_n > 0; ++b) {
     const float share = colours[b] / static_cast<float>(inside_n);
+    const float flank_share = flank_n > 0 ? flank_colours[b] / static_cast<float>(flank_n) : 0.0f;
     if (learned_) agreement += std::sqrt(share * trail_[0][b]);
-    if (flank_n > 0)
-      similarity += std::sqrt(share * flank_colours[b] / static_cast<float>(flank_n));
+    similarity += std::sqrt(share * flank_share);
+    if (is_vegetation_bin(b)) {
+      vegetation += share;
+      flank_vegetation += flank_share;
+    }
   }
   e.cues = {mean(inside, inside_n) - mean(flank, flank_n),
             mean(flank_texture, flank_n) - mean(inside_texture, inside_n),
@@ -404,7 +418,9 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
             agreement,
             mean(inside, inside_n),
             learned_ ? 1.0f : 0.0f,
-            similarity};
+            similarity,
+            vegetation,
+            flank_n > 0 ? flank_vegetation - vegetation : 0.0f};
   return inside_n;
 }
 
@@ -509,7 +525,8 @@ float TrailModel::judge(const Inputs& in, const TrailShape& predicted) {
                   p.presence_pheromone * c[2] + p.presence_overlap * c[3] +
                   p.presence_bottom * c[4] + p.presence_agreement * c[5] +
                   p.presence_interior * c[6] + p.presence_learned * c[7] +
-                  p.presence_similarity * c[8];
+                  p.presence_similarity * c[8] + p.presence_vegetation * c[9] +
+                  p.presence_greener_flanks * c[10];
   return std::clamp(p.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
 }
 

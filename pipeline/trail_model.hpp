@@ -51,6 +51,19 @@ struct TrailShape {
   float bottom_x = 0, bottom_half_width = 0, apex_x = 0, apex_y = 0, apex_half_width = 0, bend = 0;
 };
 
+// The presence cues, in TrailEstimate::cues order: the evidence's mean contrast between the
+// interior and the flanks; the flanks' fine texture level minus the interior's; the share of S
+// inside; the overlap (IoU) with the previous frame's shape warped to this one; the share of
+// the bottom row covered; the Bhattacharyya coefficient of the interior's colours and the
+// learned trail colours (0 before learning); the interior's mean evidence; 1 once learned; the
+// Bhattacharyya coefficient of the interior's and the flanks' colours (0 without flanks); the
+// interior's share of vegetation colours (is_vegetation_bin); the flanks' share less the
+// interior's (0 without flanks).
+constexpr std::array<const char*, 11> kPresenceCues = {
+    "contrast", "texture", "pheromone",  "overlap",    "bottom",        "agreement",
+    "interior", "learned", "similarity", "vegetation", "greener_flanks"};
+using PresenceCues = std::array<float, kPresenceCues.size()>;
+
 // What the trail model found in one frame.
 struct TrailEstimate {
   TrailShape shape;
@@ -58,19 +71,8 @@ struct TrailEstimate {
   std::vector<float> left, right;  // refined edges of rows top_row .. h - 1 (unclipped)
   float presence = 0;              // probability that a trail is in view
   bool present = false;
-  // The frame's presence cues (kPresenceCues, docs/architecture.md).
-  std::array<float, 9> cues{};
+  PresenceCues cues{};  // the frame's presence cues (kPresenceCues, docs/architecture.md)
 };
-
-// The presence cues, in TrailEstimate::cues order: the evidence's mean contrast between the
-// interior and the flanks; the flanks' fine texture level minus the interior's; the share of S
-// inside; the overlap (IoU) with the previous frame's shape warped to this one; the share of
-// the bottom row covered; the Bhattacharyya coefficient of the interior's colours and the
-// learned trail colours (0 before learning); the interior's mean evidence; 1 once learned; the
-// Bhattacharyya coefficient of the interior's and the flanks' colours (0 without flanks).
-constexpr std::array<const char*, 9> kPresenceCues = {"contrast", "texture", "pheromone",
-                                                      "overlap",  "bottom",  "agreement",
-                                                      "interior", "learned", "similarity"};
 
 class TrailModel {
  public:

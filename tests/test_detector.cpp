@@ -1,6 +1,7 @@
 // End to end on the embedded demo sequence: accuracy, determinism, reset, bad input.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <type_traits>
 
 #include <tbb/global_control.h>
@@ -634,22 +635,28 @@ TEST(TrailPresence, NoneOnAFeaturelessFrameAndNothingLearned) {
   EXPECT_TRUE(detector.process(trail).trail.present);
 }
 
-// Uniform grass (texture, but no trail) from a cold start: no trail, nothing learned.
-// DISABLED: fails on the current default calibration. The swarm's pheromone gathers on some
-// grass; the trail model fits a sliver a few pixels wide there (pheromone share 0.45-0.95 of S)
-// and the presence log-odds stay positive (trail.presence_bias 3.85 outweighs the sliver's cues,
-// though its colours equal its flanks': similarity 0.98-1.0), so the probability is 0.74-0.99,
-// found is true, the paper's appearance model learns grass from the first frame and the trail
-// model from the third. The trail model
-// alone (no S) judges the same view absent (TrailModel.UniformGrassShowsNoTrailAndTeachesNothing).
-TEST(TrailPresence, DISABLED_NoneOnUniformGrassAndNothingLearned) {
+// Uniform grass (texture, but no trail) from a cold start. With the defaults the swarm's pheromone
+// gathers on some grass and the trail model fits a sliver there whose cues say "trail": found is
+// true and grass is learned. With the vegetation cues (examples/configs/no-lawn.yaml) its green
+// interior says no: no trail, nothing learned. The first frame, with no history, is the least sure
+// (probability 0.03 for seed 2): it is only asked to report no trail.
+TEST(TrailPresence, NoneOnUniformGrassWithTheVegetationCues) {
+  const Config no_lawn = Config::load(
+      (std::filesystem::path(TRAILSWARM_SOURCE_DIR) / "examples/configs/no-lawn.yaml").string());
   for (std::uint32_t seed : {2u, 3u}) {
-    Detector detector{Config{}};
+    Detector detector{no_lawn};
     const cv::Mat grass = testing_maps::grass_scene(kFrameSize, seed);
-    for (int i = 0; i < 6; ++i)
+    const FrameResult first = detector.process(grass);
+    EXPECT_FALSE(first.trail.present) << "seed " << seed;
+    EXPECT_FALSE(first.found) << "seed " << seed;
+    EXPECT_LT(first.trail.probability, 0.1f) << "seed " << seed;
+    for (int i = 1; i < 6; ++i)
       expect_no_trail(detector, detector.process(grass),
                       "seed " + std::to_string(seed) + ", frame " + std::to_string(i));
   }
+  Detector detector{Config{}};
+  EXPECT_TRUE(detector.process(testing_maps::grass_scene(kFrameSize, 2)).trail.present)
+      << "the defaults take the grass for a trail";
 }
 
 // The trail model's whole estimate of every frame, as bytes: shape, rows, edges, presence, cues,

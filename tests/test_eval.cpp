@@ -752,7 +752,7 @@ TEST(Report, WritersProduceTheRequiredKeysAndRows) {
             "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
             "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
             "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
-            "cue_interior,cue_learned,cue_similarity,near_x");
+            "cue_interior,cue_learned,cue_similarity,cue_vegetation,cue_greener_flanks,near_x");
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 11 * 4 + 10 * 4);
@@ -1205,7 +1205,8 @@ TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
 
 // The presets in examples/configs do what their comments promise, on a few YCOR stills (30-frame
 // views): long-walk a larger blob and fewer false alarms than the defaults, trail-evidence far
-// fewer false alarms on views without a trail (the defaults ignite a blob on every one).
+// fewer false alarms on views without a trail (the defaults ignite a blob on every one), no-lawn
+// far fewer as well while its success on the trail views stays within 2 points of the defaults'.
 TEST(EvalRealData, PresetsKeepTheirPromises) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
   const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
@@ -1214,7 +1215,8 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
       {"defaults", Method::kAdaptive, Config{}},
       {"long-walk", Method::kAdaptive, Config::load((presets / "long-walk.yaml").string())},
       {"trail-evidence", Method::kAdaptive,
-       Config::load((presets / "trail-evidence.yaml").string())}};
+       Config::load((presets / "trail-evidence.yaml").string())},
+      {"no-lawn", Method::kAdaptive, Config::load((presets / "no-lawn.yaml").string())}};
   ProtocolOptions options;
   options.sway.frames = 30;
   const auto trail = summarise(
@@ -1229,6 +1231,8 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   EXPECT_LT(no_trail[1].false_alarm_percent, no_trail[0].false_alarm_percent - 20);
   EXPECT_GT(no_trail[0].false_alarm_percent, 90);
   EXPECT_LT(no_trail[2].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
+  EXPECT_LT(no_trail[3].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
+  EXPECT_GT(trail[3].success.mean, trail[0].success.mean - 2);
 }
 
 // The redtail: check on the five real stills: the labels give right, centre, left, centre and

@@ -11,7 +11,10 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include <opencv2/imgproc.hpp>
 
 #include "kernels/map_kernels.hpp"
 #include "kernels/trail_kernels.hpp"
@@ -378,6 +381,41 @@ TEST(TrailModel, UniformGrassShowsNoTrailAndTeachesNothing) {
     EXPECT_FALSE(e.present) << "frame " << i << ": " << describe(e);
     EXPECT_LT(e.presence, 0.01f) << "frame " << i;
     EXPECT_FALSE(run.model().learned()) << "frame " << i;
+  }
+}
+
+// The vegetation cues: a tan trail through green grass has an interior without green and flanks
+// of grass; a strip of smooth green (a mown lane) is green inside and out, and a grey view has no
+// green at all.
+TEST(TrailModel, VegetationCuesAreTheGreenSharesOfTheInteriorAndItsFlanks) {
+  auto cue = [](const TrailEstimate& e, std::string_view name) {
+    const auto at = std::find(kPresenceCues.begin(), kPresenceCues.end(), name);
+    EXPECT_NE(at, kPresenceCues.end()) << name;
+    return e.cues[static_cast<std::size_t>(at - kPresenceCues.begin())];
+  };
+  const cv::Mat trail = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  {
+    ModelRun run;
+    const TrailEstimate& e = run.update(trail);
+    EXPECT_LT(cue(e, "vegetation"), 0.1f) << describe(e);
+    EXPECT_GT(cue(e, "greener_flanks"), 0.6f) << describe(e);
+  }
+  {
+    cv::Mat lane = trail.clone();
+    lane.setTo(cv::Scalar(60, 150, 90), kLeaningTrail.map_mask(kFrame, 1.0));
+    ModelRun run;
+    const TrailEstimate& e = run.update(lane);
+    EXPECT_GT(cue(e, "vegetation"), 0.9f) << describe(e);
+    EXPECT_NEAR(cue(e, "greener_flanks"), 0.0f, 0.1f) << describe(e);
+  }
+  {
+    cv::Mat grey;
+    cv::cvtColor(trail, grey, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(grey, grey, cv::COLOR_GRAY2BGR);
+    ModelRun run;
+    const TrailEstimate& e = run.update(grey);
+    EXPECT_EQ(cue(e, "vegetation"), 0.0f) << describe(e);
+    EXPECT_EQ(cue(e, "greener_flanks"), 0.0f) << describe(e);
   }
 }
 

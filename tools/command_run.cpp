@@ -99,7 +99,9 @@ std::string config_markdown() {
 
 `examples/configs/` holds measured alternatives to the defaults, each with what it trades
 (docs/results.md, docs/model.md): `trail-evidence.yaml` (a field that lets go of views
-without a trail) and `long-walk.yaml` (longer walks steered by the trail's colours).
+without a trail), `long-walk.yaml` (longer walks steered by the trail's colours) and
+`no-lawn.yaml` (the trail model's presence also asks whether the shape is green vegetation, so
+that an open lawn is not taken for a trail).
 
 ## The ego vehicle in view
 

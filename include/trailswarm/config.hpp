@@ -180,12 +180,13 @@ struct TrailConfig {
   // The field's input S is weighted by this outside the trail region (1: not at all).
   float field_outside = 1.0f;
   // Presence: log-odds z = bias + sum of weight * cue per frame (TrailEstimate::cues), filtered
-  // as L <- memory * L + z; the trail is present when sigmoid(L) >= threshold. The weights are a
-  // logistic fit on the YCOR tuning split (docs/architecture.md, "Presence").
+  // as L <- memory * L + z; the trail is present when sigmoid(L) >= threshold. The weights up to
+  // similarity are a logistic fit on the YCOR tuning split; the vegetation weights were chosen
+  // on it (docs/model.md, "Presence").
   float presence_bias = 3.85f, presence_contrast = -0.28f, presence_texture = 0.29f,
         presence_pheromone = -3.27f, presence_overlap = 0.0f, presence_bottom = -1.25f,
         presence_agreement = 10.0f, presence_interior = 1.82f, presence_learned = -9.0f,
-        presence_similarity = -0.64f;
+        presence_similarity = -0.64f, presence_vegetation = 0.0f, presence_greener_flanks = 0.0f;
   float presence_memory = 0.5f;
   float presence_threshold = 0.5f;
   // The first appearance is learned once a trail has been present this many frames in a row; it

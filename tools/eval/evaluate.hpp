@@ -34,9 +34,17 @@
 #include <trailswarm/config.hpp>
 #include <trailswarm/types.hpp>
 
+#include "pipeline/trail_model.hpp"
 #include "tools/eval/dataset.hpp"
 
 namespace trailswarm::eval {
+
+// The presence cues of a method without them (the baselines, or the trail model off).
+inline PresenceCues nan_cues() {
+  PresenceCues c;
+  c.fill(NAN);
+  return c;
+}
 
 enum class Method { kAdaptive, kBase, kClassic, kOpencvSr, kOpencvFg, kConstant, kColourSeg };
 // Told of a deprecated method name, with the name to use instead.
@@ -82,7 +90,7 @@ struct FrameOutcome {
   float heading_error = NAN;
   float confidence = NAN;  // the detector's confidence (NaN for the baselines)
   // The trail model's presence cues (TrailEstimate::cues; NaN for the baselines or without it).
-  std::array<float, 9> trail_cues{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
+  PresenceCues trail_cues = nan_cues();
   int view_frame = 0;  // frames since the view began (Sequence::view_frame)
   // Where the method's trail is: its centreline's mean x over the lower third of the rows, as a
   // fraction of the still's width (side.hpp; NaN without a centreline there).
@@ -101,7 +109,7 @@ struct MethodFrame {
   cv::Point2d centroid{-1, -1};
   std::optional<double> heading;
   float confidence = NAN;
-  std::array<float, 9> trail_cues{NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN};
+  PresenceCues trail_cues = nan_cues();
   const DebugMaps* maps = nullptr;  // the detector's maps (nullptr for the plain baselines)
   // The trail's centreline, frame pixels, bottom first: the trail model's (the detector; its
   // region's with the trail model off) or the region's rows' mean columns (the baselines).

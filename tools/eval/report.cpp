@@ -594,9 +594,9 @@ void write_side_markdown(const std::filesystem::path& file, const ReportInfo& in
 void write_frames_csv(const std::filesystem::path& file, const Results& results) {
   std::ofstream out = open_output(file);
   out << "sequence,frame,method,run,counted,success,found,inside_fraction,blob_area,cx,cy,"
-         "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence,"
-         "cue_contrast,cue_texture,cue_pheromone,cue_overlap,cue_bottom,cue_agreement,"
-         "cue_interior,cue_learned,cue_similarity,near_x\n";
+         "centroid_error,iou,precision,coverage,heading,trail_heading,heading_error,confidence";
+  for (const char* cue : kPresenceCues) out << ",cue_" << cue;
+  out << ",near_x\n";
   char row[400];
   for (std::size_t s = 0; s < results.sequences.size(); ++s)
     for (std::size_t v = 0; v < results.variants.size(); ++v)
@@ -606,14 +606,17 @@ void write_frames_csv(const std::filesystem::path& file, const Results& results)
           const FrameOutcome& o = unit[t];
           std::snprintf(row, sizeof row,
                         ",%zu,%s,%d,%d,%d,%d,%.4f,%.0f,%.1f,%.1f,%.4f,%.4f,%.4f,%.5f,%.3f,%.3f,"
-                        "%.3f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.0f,%.4f,%.4f\n",
+                        "%.3f,%.4f",
                         t, results.variants[v].c_str(), r, o.counted, o.success, o.found,
                         o.inside_fraction, o.area, o.cx, o.cy, o.centroid_error, o.iou, o.precision,
-                        o.coverage, o.heading, o.trail_heading, o.heading_error, o.confidence,
-                        o.trail_cues[0], o.trail_cues[1], o.trail_cues[2], o.trail_cues[3],
-                        o.trail_cues[4], o.trail_cues[5], o.trail_cues[6], o.trail_cues[7],
-                        o.trail_cues[8], o.near_x);
+                        o.coverage, o.heading, o.trail_heading, o.heading_error, o.confidence);
           out << results.sequences[s] << row;
+          for (float cue : o.trail_cues) {
+            std::snprintf(row, sizeof row, ",%.4f", cue);
+            out << row;
+          }
+          std::snprintf(row, sizeof row, ",%.4f\n", o.near_x);
+          out << row;
         }
       }
   check_written(out, file);
