@@ -279,11 +279,14 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
     const float* f = in.field.ptr<float>(y);
     const std::uint8_t* v = in.vehicle.empty() ? nullptr : in.vehicle.map().ptr<std::uint8_t>(y);
     float* e = evidence_.ptr<float>(y);
+    const float* above = y > 0 ? evidence_.ptr<float>(y - 1) : nullptr;
     for (int x = 0; x < w_; ++x) {
       const std::uint8_t* p = c + 4 * x;
       const float ratio = lut_[p[0]] + lut_[256 + p[1]] + lut_[512 + p[2]] + lut_[768 + p[3]];
+      // Under the vehicle the trail is taken to continue as it enters it: each masked pixel
+      // repeats the evidence above it, so the shape's width there follows the visible rows.
       e[x] = v && v[x]
-                 ? 0.0f
+                 ? (above ? above[x] : 0.0f)
                  : params_.cue_weight * ratio + pheromone * s[x] + field * f[x] + params_.bias;
     }
   }

@@ -542,9 +542,10 @@ TEST(LearningGate, ClearanceKeepsLearningAwayFromTheVehicle) {
   Config config;
   config.motion.enabled = false;
   config.frame.ego_bottom = 0.15f;
-  // Some of the demo's first 60 blobs come within 10 px of the vehicle and some stay farther (a
-  // clearance of 8 to 12 px splits them; 6 none since the demo's noise changed).
-  config.appearance.gate_clearance = 10;
+  // Some of the demo's first 60 blobs come within 9 px of the vehicle and some stay farther (a
+  // clearance of 8 or 9 px splits them, 10 leaves 5 learned, 7 none too close; 8 to 12 split
+  // them before the trail model carried its evidence under the vehicle).
+  config.appearance.gate_clearance = 9;
   const GateTally tally = check_learning_gate(config);
   EXPECT_GT(tally.learned, 5);
   EXPECT_GT(tally.too_close, 5);
