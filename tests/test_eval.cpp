@@ -1235,6 +1235,26 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   EXPECT_GT(trail[3].success.mean, trail[0].success.mean - 2);
 }
 
+// examples/configs/short-runs.yaml keeps its promise on YCOR's runs of consecutive stills (24 of
+// them, without the ego mask): far more frames succeed than with the defaults, which keep the
+// first still's appearance and then judge the next stills absent.
+TEST(EvalRealData, ShortRunsPresetSucceedsOnRuns) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  const fs::path presets = fs::path(TRAILSWARM_SOURCE_DIR) / "examples/configs";
+  const std::vector<Variant> variants = {
+      {"defaults", Method::kAdaptive, Config{}},
+      {"short-runs", Method::kAdaptive, Config::load((presets / "short-runs.yaml").string())}};
+  ProtocolOptions options;
+  options.protocol = Protocol::kRuns;
+  const auto runs = summarise(
+      evaluate(select(open_dataset(ycor, options), "report,stride:4"), variants, 1, false));
+  std::cout << summary_table(runs);
+  ASSERT_GT(runs[0].frames, 150);
+  EXPECT_GT(runs[1].success.mean, runs[0].success.mean + 10);
+  EXPECT_GT(runs[1].iou.mean, runs[0].iou.mean + 0.1);
+}
+
 // The redtail: check on the five real stills: the labels give right, centre, left, centre and
 // left (rot_l, rot_c, rot_r, tran_l, tran_r); the constant ellipse is always in the centre; the
 // detector's figures are those of its own results (the trail model's centreline and found) on the

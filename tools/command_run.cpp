@@ -101,7 +101,8 @@ std::string config_markdown() {
 (docs/results.md, docs/model.md): `trail-evidence.yaml` (a field that lets go of views
 without a trail), `long-walk.yaml` (longer walks steered by the trail's colours) and
 `no-lawn.yaml` (the trail model's presence also asks whether the shape is green vegetation, so
-that an open lawn is not taken for a trail).
+that an open lawn is not taken for a trail) and `short-runs.yaml` (no-lawn, and the learned
+appearance forgotten after one frame without a trail, for views that jump from frame to frame).
 
 ## The ego vehicle in view
 
