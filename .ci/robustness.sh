@@ -80,7 +80,7 @@ case $stage in
       -E '^(Soak|RealData|EvalRealData)\.|DemoSuccess|install_consumer|python'
     ;;
   tsan)
-    echo "== TSan: detector and stream tests (build-tsan)"
+    echo "== TSan: detector, stream and video writer tests (build-tsan)"
     mkdir -p build-tsan
     build_tsan_tbb
     configure build-tsan "-fsanitize=thread" -DTBB_DIR="$PWD/build-tsan/tbb/lib/cmake/TBB"
@@ -89,7 +89,7 @@ case $stage in
     # TSan and run no code path the other detector tests do not.
     TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/.ci/tsan.supp" \
       ctest --test-dir build-tsan --output-on-failure --parallel "$jobs" \
-      -R '^(Detector|Stream|LatestFrameGrabber)\.' -E 'DemoSuccess|TwoRunsAreIdentical'
+      -R '^(Detector|Stream|LatestFrameGrabber|VideoWriterThread)\.' -E 'DemoSuccess|TwoRunsAreIdentical'
     ;;
   fuzz)
     echo "== libFuzzer + ASan + UBSan: ${FUZZ_SECONDS:-60} s per target (build-fuzz)"

@@ -11,8 +11,10 @@
 #include <trailswarm/threads.hpp>
 
 #include "pipeline/streams.hpp"
+#include "tests/scratch_path.hpp"
 #include "tools/demo_sequence.hpp"
 #include "tools/frame_rows.hpp"
+#include "tools/video_writer.hpp"
 
 namespace trailswarm {
 namespace {
@@ -176,6 +178,37 @@ TEST(LatestFrameGrabber, SlowConsumerGetsTheNewestFramesAndDropsAreCounted) {
   EXPECT_GT(grabber.dropped(), 0);
   EXPECT_EQ(static_cast<int>(seen.size()) + grabber.dropped(), 60);
   for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_GT(seen[i], seen[i - 1]);
+}
+
+// The overlay video's encoder thread (trailswarm run): every frame written reaches the file, in
+// order, whether the writer is closed or only destroyed; a frame is copied when written, so the
+// caller may reuse its buffer at once. (Also run under TSan, .ci/robustness.sh.)
+TEST(VideoWriterThread, EncodesEveryFrameInOrderAndTheCallerMayReuseItsBuffer) {
+  constexpr int kFrames = 30;
+  const cv::Size size(96, 64);
+  for (const bool explicit_close : {true, false}) {
+    SCOPED_TRACE(explicit_close ? "closed" : "destroyed");
+    const std::string file = testing_scratch::scratch_path("video_writer_thread").string() + ".mp4";
+    {
+      VideoWriterThread writer(file, 10, size);
+      cv::Mat frame(size, CV_8UC3);
+      for (int i = 0; i < kFrames; ++i) {
+        frame.setTo(cv::Scalar::all(20 + 7 * i));  // the same buffer, overwritten each frame
+        writer.write(frame);
+      }
+      if (explicit_close) writer.close();
+    }
+    cv::VideoCapture capture(file);
+    ASSERT_TRUE(capture.isOpened());
+    cv::Mat frame;
+    int read = 0;
+    while (capture.read(frame)) {
+      EXPECT_NEAR(cv::mean(frame)[1], 20 + 7 * read, 4) << "frame " << read;
+      ++read;
+    }
+    EXPECT_EQ(read, kFrames);
+    std::filesystem::remove(file);
+  }
 }
 
 }  // namespace
