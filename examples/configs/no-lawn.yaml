@@ -3,8 +3,9 @@
 # Measured (docs/results.md, "Views without a trail"): false alarms on the 22 empty YCOR views from
 # a cold start fall from 100% to 31%, after a cut from 30% to 17%, with the sway report split's
 # success, IoU and heading unchanged. Not the default: a trail whose surface reads green (a grey
-# road under a green colour cast) is judged absent, and under a vehicle mask of 15% or more of the
-# frame's height the demo's trail is lost.
+# road under a green colour cast) is judged absent, static views behind YCOR's vehicle mask lose
+# a point of success, and behind a vehicle of 20% of the frame's height the demo's trail is
+# judged absent on every frame (the defaults keep about half).
 trail:
   presence_vegetation: -6
   presence_greener_flanks: 4
