@@ -71,7 +71,7 @@ struct TrailEstimate {
   std::vector<float> left, right;  // refined edges of rows top_row .. h - 1 (unclipped)
   float presence = 0;              // probability that a trail is in view
   bool present = false;
-  PresenceCues cues{};  // the frame's presence cues (kPresenceCues, docs/architecture.md)
+  PresenceCues cues{};  // the frame's presence cues (kPresenceCues, docs/model.md "Presence")
 };
 
 class TrailModel {

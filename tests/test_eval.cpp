@@ -1203,6 +1203,12 @@ TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
   fs::remove_all(options.ego_mask_dir);
 }
 
+// The adaptive detector with the preset examples/configs/NAME.yaml, labelled NAME.
+Variant preset(const std::string& name) {
+  const fs::path file = fs::path(TRAILSWARM_SOURCE_DIR) / "examples/configs" / (name + ".yaml");
+  return {name, Method::kAdaptive, Config::load(file.string())};
+}
+
 // The presets in examples/configs do what their comments promise, on a few YCOR stills (30-frame
 // views): long-walk a larger blob and fewer false alarms than the defaults, trail-evidence far
 // fewer false alarms on views without a trail (the defaults ignite a blob on every one), no-lawn
@@ -1210,13 +1216,10 @@ TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
 TEST(EvalRealData, PresetsKeepTheirPromises) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
   const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
-  const fs::path presets = fs::path(TRAILSWARM_SOURCE_DIR) / "examples/configs";
-  const std::vector<Variant> variants = {
-      {"defaults", Method::kAdaptive, Config{}},
-      {"long-walk", Method::kAdaptive, Config::load((presets / "long-walk.yaml").string())},
-      {"trail-evidence", Method::kAdaptive,
-       Config::load((presets / "trail-evidence.yaml").string())},
-      {"no-lawn", Method::kAdaptive, Config::load((presets / "no-lawn.yaml").string())}};
+  const std::vector<Variant> variants = {{"defaults", Method::kAdaptive, Config{}},
+                                         preset("long-walk"),
+                                         preset("trail-evidence"),
+                                         preset("no-lawn")};
   ProtocolOptions options;
   options.sway.frames = 30;
   const auto trail = summarise(
@@ -1241,10 +1244,8 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
 TEST(EvalRealData, ShortRunsPresetSucceedsOnRuns) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
   const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
-  const fs::path presets = fs::path(TRAILSWARM_SOURCE_DIR) / "examples/configs";
-  const std::vector<Variant> variants = {
-      {"defaults", Method::kAdaptive, Config{}},
-      {"short-runs", Method::kAdaptive, Config::load((presets / "short-runs.yaml").string())}};
+  const std::vector<Variant> variants = {{"defaults", Method::kAdaptive, Config{}},
+                                         preset("short-runs")};
   ProtocolOptions options;
   options.protocol = Protocol::kRuns;
   const auto runs = summarise(
