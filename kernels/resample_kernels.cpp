@@ -98,16 +98,75 @@ HWY_INLINE void ResampleColumns(const In* in, std::ptrdiff_t stride, const std::
 
 // out[i] = sum over taps of weight[k][i] * in[index[k][i]], in tap order.
 template <typename T>
-HWY_INLINE void ResampleRow(const float* in, const std::int32_t* index, const float* weight,
-                            int taps, T* out, int n) {
+HWY_INLINE void GatherRow(const float* in, const ResampleAxis& a, T* out) {
+  const int n = a.out_size;
   for_each_lane_block(0, n, [&](auto d, int i) {
     const hn::RebindToSigned<decltype(d)> di;
     auto acc = hn::Zero(d);
-    for (int k = 0; k < taps; ++k)
-      acc = hn::Add(acc, hn::Mul(hn::LoadU(d, weight + k * n + i),
-                                 hn::GatherIndex(d, in, hn::LoadU(di, index + k * n + i))));
+    for (int k = 0; k < a.taps; ++k)
+      acc =
+          hn::Add(acc, hn::Mul(hn::LoadU(d, a.weight.data() + k * n + i),
+                               hn::GatherIndex(d, in, hn::LoadU(di, a.index.data() + k * n + i))));
     StoreFloat(d, acc, out + i);
   });
+}
+
+// The same sum where output i averages the `factor` pixels from factor * i of a plane: the
+// deinterleaving loads give the taps of consecutive outputs, with GatherRow's weights and order.
+template <typename T>
+HWY_INLINE void FactorPlane(const float* in, int factor, const float* weight, T* out, int n) {
+  for_each_lane_block(0, n, [&](auto d, int i) {
+    using V = hn::VFromD<decltype(d)>;
+    const float* p = in + factor * i;
+    V acc = hn::Zero(d), t0, t1, t2, t3;
+    auto add = [&](V t, int k) { acc = hn::Add(acc, hn::Mul(hn::Set(d, weight[k]), t)); };
+    switch (factor) {
+      case 1:
+        add(hn::LoadU(d, p), 0);
+        break;
+      case 2:
+        hn::LoadInterleaved2(d, p, t0, t1);
+        add(t0, 0), add(t1, 1);
+        break;
+      case 3:
+        hn::LoadInterleaved3(d, p, t0, t1, t2);
+        add(t0, 0), add(t1, 1), add(t2, 2);
+        break;
+      default:
+        hn::LoadInterleaved4(d, p, t0, t1, t2, t3);
+        add(t0, 0), add(t1, 1), add(t2, 2), add(t3, 3);
+    }
+    StoreFloat(d, acc, out + i);
+  });
+}
+
+// The x pass of one row (in: a.in_size floats). Integer factors of one- and three-channel rows
+// avoid the gathers, which cost most of a large frame's resampling; planes: a.row_scratch().
+template <typename T>
+HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* planes, T* out) {
+  if (a.factor == 0) return GatherRow(in, a, out);
+  float weight[4];  // every output shares each tap's weight (make_axis checks)
+  for (int k = 0; k < a.taps; ++k) weight[k] = a.weight[k * a.out_size];
+  if (a.channels == 1) return FactorPlane(in, a.factor, weight, out, a.out_size);
+  const int in_px = a.in_size / 3, out_px = a.out_size / 3;
+  float* source = planes;                  // 3 planes of in_px
+  float* sums = source + a.in_size;        // 3 planes of out_px
+  float* interleaved = sums + a.out_size;  // out_px pixels
+  for_each_lane_block(0, in_px, [&](auto d, int q) {
+    hn::VFromD<decltype(d)> b, g, r;
+    hn::LoadInterleaved3(d, in + 3 * q, b, g, r);
+    hn::StoreU(b, d, source + q);
+    hn::StoreU(g, d, source + in_px + q);
+    hn::StoreU(r, d, source + 2 * in_px + q);
+  });
+  for (int c = 0; c < 3; ++c)
+    FactorPlane(source + c * in_px, a.factor, weight, sums + c * out_px, out_px);
+  for_each_lane_block(0, out_px, [&](auto d, int p) {
+    hn::StoreInterleaved3(hn::LoadU(d, sums + p), hn::LoadU(d, sums + out_px + p),
+                          hn::LoadU(d, sums + 2 * out_px + p), d, interleaved + 3 * p);
+  });
+  for_each_lane_block(
+      0, a.out_size, [&](auto d, int e) { StoreFloat(d, hn::LoadU(d, interleaved + e), out + e); });
 }
 
 template <typename T>
@@ -118,6 +177,7 @@ HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* scr
     // Each source row once (the gathers are the costly part), into rows at output width;
     // 8-bit rows are converted to float first, after those rows.
     float* rows = scratch;
+    float* planes = scratch + static_cast<std::ptrdiff_t>(y.in_size) * x.out_size + x.in_size;
     for (int j = 0; j < y.in_size; ++j) {
       const float* src;
       if constexpr (std::is_same_v<T, float>) {
@@ -129,7 +189,7 @@ HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* scr
         });
         src = converted;
       }
-      ResampleRow(src, x.index.data(), x.weight.data(), x.taps, rows + j * x.out_size, x.out_size);
+      ResampleRow(src, x, planes, rows + j * x.out_size);
     }
     for (int j = 0; j < y.out_size; ++j)
       ResampleColumns(static_cast<const float*>(rows), x.out_size, y.index.data() + j,
@@ -139,7 +199,7 @@ HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* scr
   for (int j = 0; j < y.out_size; ++j) {
     ResampleColumns(in.data, in.stride, y.index.data() + j, y.weight.data() + j, y.out_size, y.taps,
                     scratch, in.width);
-    ResampleRow(scratch, x.index.data(), x.weight.data(), x.taps, out.row(j), x.out_size);
+    ResampleRow(scratch, x, scratch + x.in_size, out.row(j));
   }
 }
 
@@ -217,7 +277,7 @@ ResampleAxis make_axis(int in, int out, int channels) {
     taps[i] = in == out  ? Taps{{i, 1.0}}
               : in > out ? area_taps(i, in, scale)
                          : linear_taps(i, in, scale);
-  ResampleAxis axis{in * channels, out * channels, 0, {}, {}};
+  ResampleAxis axis{in * channels, out * channels, 0, {}, {}, channels, 0};
   for (const Taps& t : taps) axis.taps = std::max(axis.taps, static_cast<int>(t.size()));
   const int n = axis.out_size;
   axis.index.resize(static_cast<std::size_t>(axis.taps) * n);
@@ -231,6 +291,14 @@ ResampleAxis make_axis(int in, int out, int channels) {
         axis.index[e] = (used ? taps[i][k].first : taps[i].back().first) * channels + c;
         axis.weight[e] = used ? static_cast<float>(taps[i][k].second) : 0.0f;
       }
+  const int factor = in / out;
+  if ((channels == 1 || channels == 3) && in % out == 0 && factor <= 4 && axis.taps == factor) {
+    // The gather-free x pass takes each tap's weight from the first output: all must share it.
+    bool shared = true;
+    for (int k = 0; k < axis.taps; ++k)
+      for (int e = 0; e < n; ++e) shared &= axis.weight[k * n + e] == axis.weight[k * n];
+    if (shared) axis.factor = factor;
+  }
   return axis;
 }
 

@@ -29,6 +29,18 @@ struct ResampleAxis {
   int in_size = 0, out_size = 0, taps = 0;
   std::vector<std::int32_t> index;
   std::vector<float> weight;
+  int channels = 1;
+  // 1 to 4 where every output pixel is the mean of `factor` whole source pixels (an integer
+  // shrinking factor, or 1 for the identity) of 1 or 3 channels, which the x pass computes
+  // without gathers; otherwise 0.
+  int factor = 0;
+
+  // The x pass's gather-free path deinterleaves 3 channels into planes first.
+  bool uses_planes() const { return factor > 0 && channels == 3; }
+  // Floats of scratch the x pass needs besides its input row.
+  std::size_t row_scratch() const {
+    return uses_planes() ? static_cast<std::size_t>(in_size) + 2 * out_size : 0;
+  }
 };
 
 // Area averaging where an axis shrinks (cv::INTER_AREA's weights, any factor), bilinear between
@@ -41,8 +53,9 @@ struct Resampling {
   bool horizontal_first() const { return y.out_size > y.in_size; }
   // Floats of scratch resample() needs.
   std::size_t scratch_size() const {
-    return horizontal_first() ? static_cast<std::size_t>(y.in_size) * x.out_size + x.in_size
-                              : static_cast<std::size_t>(x.in_size);
+    return (horizontal_first() ? static_cast<std::size_t>(y.in_size) * x.out_size + x.in_size
+                               : static_cast<std::size_t>(x.in_size)) +
+           x.row_scratch();
   }
 };
 Resampling make_resampling(int in_width, int in_height, int out_width, int out_height,

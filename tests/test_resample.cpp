@@ -104,10 +104,8 @@ cv::Mat reference_resample(const cv::Mat& src, cv::Size size) {
   return out;
 }
 
-cv::Mat resample(const cv::Mat& src, cv::Size size) {
-  const int channels = src.channels();
-  const kernels::Resampling r =
-      kernels::make_resampling(src.cols, src.rows, size.width, size.height, channels);
+cv::Mat resample(const cv::Mat& src, const kernels::Resampling& r) {
+  const cv::Size size(r.x.out_size / src.channels(), r.y.out_size);
   std::vector<float> scratch(r.scratch_size());
   cv::Mat out(size, src.type());
   if (src.depth() == CV_32F)
@@ -115,6 +113,11 @@ cv::Mat resample(const cv::Mat& src, cv::Size size) {
   else
     kernels::resample(byte_view(src), r, scratch.data(), byte_span(out));
   return out;
+}
+
+cv::Mat resample(const cv::Mat& src, cv::Size size) {
+  return resample(
+      src, kernels::make_resampling(src.cols, src.rows, size.width, size.height, src.channels()));
 }
 
 struct Case {
@@ -156,6 +159,34 @@ TEST(Resample, BgrImagesMatchTheReferenceRounded) {
     cv::resize(src, theirs, c.to, 0, 0, shrinking ? cv::INTER_AREA : cv::INTER_LINEAR);
     EXPECT_LE(max_difference(ours, theirs), 1.0) << c.from << c.to;
   }
+}
+
+// Integer shrinking factors (and the identity) of one- and three-channel rows take the x pass
+// without gathers; it must give the gather path's bits, growing, shrinking or keeping the height.
+TEST(Resample, IntegerFactorsGiveTheGatherPathsBits) {
+  const cv::Mat plane = testing_maps::noise(173, 41, 3);
+  const cv::Mat image = testing_maps::textured_bgr(173, 41, 4);
+  for (const cv::Mat* src : {&plane, &image})
+    for (int factor = 1; factor <= 5; ++factor)
+      for (int height : {13, 41, 60}) {
+        const int width = src->cols / factor;
+        kernels::Resampling r =
+            kernels::make_resampling(width * factor, src->rows, width, height, src->channels());
+        ASSERT_EQ(r.x.factor, factor <= 4 ? factor : 0) << "factor " << factor;
+        const cv::Mat cropped = (*src)(cv::Rect(0, 0, width * factor, src->rows));
+        const cv::Mat fast = resample(cropped, r);
+        r.x.factor = 0;
+        EXPECT_EQ(testing_maps::count_different_bits(fast, resample(cropped, r)), 0)
+            << "factor " << factor << ", height " << height << ", channels " << src->channels();
+      }
+}
+
+// Unequal weights (a shrinking factor that is not an integer) keep the gathers.
+TEST(Resample, OtherFactorsKeepTheGathers) {
+  EXPECT_EQ(kernels::make_resampling(100, 10, 40, 10, 3).x.factor, 0);
+  EXPECT_EQ(kernels::make_resampling(40, 10, 100, 10, 1).x.factor, 0);
+  EXPECT_EQ(kernels::make_resampling(1920, 1080, 640, 480, 3).x.factor, 3);
+  EXPECT_EQ(kernels::make_resampling(96, 10, 24, 10, 2).x.factor, 0);  // two channels
 }
 
 }  // namespace
