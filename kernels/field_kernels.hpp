@@ -6,6 +6,7 @@
 
 #include <opencv2/core/matx.hpp>
 
+#include "core/aligned.hpp"
 #include "core/map.hpp"
 
 namespace trailswarm::kernels {
@@ -19,7 +20,7 @@ std::vector<float> gaussian_taps(float sigma);
 struct ConvolutionScratch {
   ConvolutionScratch(int width, int height, int max_radius);
   int width, height, max_radius;
-  std::vector<float> row, rows;
+  AlignedVector<float> row, rows;
 };
 
 // out = taps (x) taps * in with symmetric taps, zero outside the map. Throws

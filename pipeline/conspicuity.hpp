@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 #include <trailswarm/config.hpp>
 
+#include "core/aligned.hpp"
 #include "kernels/resample_kernels.hpp"
 
 namespace trailswarm {
@@ -32,7 +33,7 @@ class ConspicuityStage {
   // Surround level s to centre level c, per (c, delta) in loop order; centre level c to map size.
   std::vector<kernels::Resampling> surround_to_centre_, centre_to_map_;
   cv::Mat at_map_size_;
-  std::vector<float> scratch_;  // for pyr_down and resample
+  AlignedVector<float> scratch_;  // for pyr_down and resample
   // The frame row each stored level-0 row holds: one per frame row, or the ring's five.
   std::vector<int> level0_source_row_;
 };

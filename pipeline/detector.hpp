@@ -12,6 +12,7 @@
 #include <trailswarm/detector.hpp>
 #include <trailswarm/types.hpp>
 
+#include "core/aligned.hpp"
 #include "core/trace.hpp"
 #include "kernels/resample_kernels.hpp"
 #include "pipeline/appearance.hpp"
@@ -121,7 +122,7 @@ class Detector::Stages {
   // per-frame buffers, allocated once (the input resampling again when the input size changes)
   cv::Size resampled_input_size_;
   kernels::Resampling input_to_processing_, processing_to_map_;
-  std::vector<float> input_scratch_, processing_scratch_;
+  AlignedVector<float> input_scratch_, processing_scratch_;
   PreparedFrame prepared_;  // for process()
   cv::Mat backprojection_;
   std::array<cv::Mat, 2> last_conspicuity_;  // headers of the last finished frame's C^I, C^C

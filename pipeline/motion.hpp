@@ -14,6 +14,7 @@
 #include <opencv2/core.hpp>
 #include <trailswarm/config.hpp>
 
+#include "core/aligned.hpp"
 #include "core/map.hpp"
 #include "kernels/resample_kernels.hpp"
 
@@ -104,9 +105,9 @@ class MotionEstimator {
   cv::Size processing_size_, grey_size_;
   cv::Point2d to_processing_;          // grey pixels -> processing pixels, per axis
   kernels::Resampling to_grey_;        // area taps, processing -> grey size (channels = 1)
-  std::vector<float> row_sum_;         // BGR, one processing row: the vertical area sum
-  std::vector<float> pyramid_row_;     // pyr_down's scratch row
-  std::vector<float> corner_score_;    // min eigenvalue per level-0 pixel
+  AlignedVector<float> row_sum_;       // BGR, one processing row: the vertical area sum
+  AlignedVector<float> pyramid_row_;   // pyr_down's scratch row
+  AlignedVector<float> corner_score_;  // min eigenvalue per level-0 pixel
   std::vector<Candidate> candidates_;  // corner candidates, sorted
   std::array<Pyramid, 2> pyramids_;    // the previous frame's and the current one
   int previous_ = 0;                   // which pyramid holds the previous frame

@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 #include <trailswarm/config.hpp>
 
+#include "core/aligned.hpp"
 #include "core/map.hpp"
 #include "kernels/resample_kernels.hpp"
 #include "pipeline/ego_mask.hpp"
@@ -39,7 +40,7 @@ class TrailCues {
 
  private:
   kernels::Resampling to_map_;
-  std::vector<float> scratch_;
+  AlignedVector<float> scratch_;
   cv::Mat grey_, square_, grey_mean_, square_mean_;  // processing size, then map size
 };
 
@@ -157,7 +158,8 @@ class TrailModel {
     cv::Mat region, evidence;
   } kept_fit_;
   cv::Mat evidence_, region_, outside_, scratch_;
-  std::vector<float> prefix_, lut_, initial_, dp_value_;
+  AlignedVector<float> prefix_;
+  std::vector<float> lut_, initial_, dp_value_;
   std::vector<int> dp_choice_;
 };
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <stdexcept>
 #include <vector>
@@ -79,6 +80,17 @@ TEST(SeparableConvolve, RefusesAScratchTooSmallForTheMapOrTaps) {
                  std::invalid_argument);
   kernels::ConvolutionScratch enough(40, 30, 6);
   EXPECT_NO_THROW(kernels::separable_convolve(view(in), taps, enough, span(out)));
+}
+
+// The column pass loads whole vectors from the scratch rows: they start on a cache line, with
+// sizes that leave the heap unaligned between them.
+TEST(SeparableConvolve, ScratchRowsStartOnACacheLine) {
+  for (int width : {1, 13, 160})
+    for (int radius : {1, 5}) {
+      const kernels::ConvolutionScratch scratch(width, 7, radius);
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(scratch.row.data()) % kCacheLine, 0u) << width;
+      EXPECT_EQ(reinterpret_cast<std::uintptr_t>(scratch.rows.data()) % kCacheLine, 0u) << width;
+    }
 }
 
 TEST(SeparableConvolve, WorksOnRoiViewsWithAStride) {
