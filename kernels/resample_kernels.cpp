@@ -96,11 +96,11 @@ HWY_INLINE void ResampleColumns(const In* in, std::ptrdiff_t stride, const std::
   });
 }
 
-// out[i] = sum over taps of weight[k][i] * in[index[k][i]], in tap order.
+// out[i] = sum over taps of weight[k][i] * in[index[k][i]], in tap order, for i in [begin, end).
 template <typename T>
-HWY_INLINE void GatherRow(const float* in, const ResampleAxis& a, T* out) {
+HWY_INLINE void GatherRow(const float* in, const ResampleAxis& a, T* out, int begin, int end) {
   const int n = a.out_size;
-  for_each_lane_block(0, n, [&](auto d, int i) {
+  for_each_lane_block(begin, end, [&](auto d, int i) {
     const hn::RebindToSigned<decltype(d)> di;
     auto acc = hn::Zero(d);
     for (int k = 0; k < a.taps; ++k)
@@ -111,10 +111,10 @@ HWY_INLINE void GatherRow(const float* in, const ResampleAxis& a, T* out) {
   });
 }
 
-// The same sum where output i averages the `factor` pixels from factor * i of a plane: the
-// deinterleaving loads give the taps of consecutive outputs, with GatherRow's weights and order.
+// GatherRow's sum where output i averages the `factor` pixels from factor * i of a plane: the
+// deinterleaving loads give the taps of consecutive outputs, with the same weights and order.
 template <typename T>
-HWY_INLINE void FactorPlane(const float* in, int factor, const float* weight, T* out, int n) {
+HWY_INLINE void ShrinkPlane(const float* in, int factor, const float* weight, T* out, int n) {
   for_each_lane_block(0, n, [&](auto d, int i) {
     using V = hn::VFromD<decltype(d)>;
     const float* p = in + factor * i;
@@ -140,33 +140,71 @@ HWY_INLINE void FactorPlane(const float* in, int factor, const float* weight, T*
   });
 }
 
-// The x pass of one row (in: a.in_size floats). Integer factors of one- and three-channel rows
-// avoid the gathers, which cost most of a large frame's resampling; planes: a.row_scratch().
+// GatherRow's sum for a plane of n pixels doubled (bilinear): outputs 2q and 2q + 1 lie between
+// pixels q - 1, q and q, q + 1, for q in [1, n - 1); the two outputs at either end (where the
+// edge pixel repeats) are left to GatherRow. weight: the even outputs' two, then the odd ones'.
+template <typename T>
+HWY_INLINE void DoublePlane(const float* in, const float* weight, T* out, int n) {
+  for_each_lane_block(1, n - 1, [&](auto d, int q) {
+    auto pair = [&](auto a, auto b, int k) {
+      return hn::Add(hn::Add(hn::Zero(d), hn::Mul(hn::Set(d, weight[k]), a)),
+                     hn::Mul(hn::Set(d, weight[k + 1]), b));
+    };
+    const auto before = hn::LoadU(d, in + q - 1), at = hn::LoadU(d, in + q),
+               after = hn::LoadU(d, in + q + 1);
+    float interleaved[2 * HWY_MAX_BYTES / sizeof(float)];
+    hn::StoreInterleaved2(pair(before, at, 0), pair(at, after, 2), d, interleaved);
+    const int lanes = static_cast<int>(hn::Lanes(d));
+    StoreFloat(d, hn::LoadU(d, interleaved), out + 2 * q);
+    StoreFloat(d, hn::LoadU(d, interleaved + lanes), out + 2 * q + lanes);
+  });
+}
+
+// The x pass of one row (in: a.in_size floats). Rows of one or three channels shrunk by an
+// integer factor up to 4, or doubled, avoid the gathers, which cost most of a large frame's
+// resampling; three channels go through planes (a.row_scratch() floats).
 template <typename T>
 HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* planes, T* out) {
-  if (a.factor == 0) return GatherRow(in, a, out);
-  float weight[4];  // every output shares each tap's weight (make_axis checks)
-  for (int k = 0; k < a.taps; ++k) weight[k] = a.weight[k * a.out_size];
-  if (a.channels == 1) return FactorPlane(in, a.factor, weight, out, a.out_size);
-  const int in_px = a.in_size / 3, out_px = a.out_size / 3;
-  float* source = planes;                  // 3 planes of in_px
-  float* sums = source + a.in_size;        // 3 planes of out_px
-  float* interleaved = sums + a.out_size;  // out_px pixels
-  for_each_lane_block(0, in_px, [&](auto d, int q) {
-    hn::VFromD<decltype(d)> b, g, r;
-    hn::LoadInterleaved3(d, in + 3 * q, b, g, r);
-    hn::StoreU(b, d, source + q);
-    hn::StoreU(g, d, source + in_px + q);
-    hn::StoreU(r, d, source + 2 * in_px + q);
-  });
-  for (int c = 0; c < 3; ++c)
-    FactorPlane(source + c * in_px, a.factor, weight, sums + c * out_px, out_px);
-  for_each_lane_block(0, out_px, [&](auto d, int p) {
-    hn::StoreInterleaved3(hn::LoadU(d, sums + p), hn::LoadU(d, sums + out_px + p),
-                          hn::LoadU(d, sums + 2 * out_px + p), d, interleaved + 3 * p);
-  });
-  for_each_lane_block(
-      0, a.out_size, [&](auto d, int e) { StoreFloat(d, hn::LoadU(d, interleaved + e), out + e); });
+  if (a.factor == 0 && !a.doubles) return GatherRow(in, a, out, 0, a.out_size);
+  const int c = a.channels, n = a.out_size;
+  float weight[4];  // the taps' weights shared by the outputs (make_axis checks)
+  if (a.doubles)
+    for (int k = 0; k < 4; ++k) weight[k] = a.weight[(k % 2) * n + (2 + k / 2) * c];
+  else
+    for (int k = 0; k < a.taps; ++k) weight[k] = a.weight[k * n];
+  auto plane_pass = [&](const float* plane, auto* result, int in_px) {
+    if (a.doubles)
+      DoublePlane(plane, weight, result, in_px);
+    else
+      ShrinkPlane(plane, a.factor, weight, result, in_px / a.factor);
+  };
+  if (c == 1) {
+    plane_pass(in, out, a.in_size);
+  } else {
+    const int in_px = a.in_size / 3, out_px = n / 3;
+    float* source = planes;                  // 3 planes of in_px
+    float* sums = source + a.in_size;        // 3 planes of out_px
+    float* interleaved = sums + a.out_size;  // out_px pixels
+    for_each_lane_block(0, in_px, [&](auto d, int q) {
+      hn::VFromD<decltype(d)> b, g, r;
+      hn::LoadInterleaved3(d, in + 3 * q, b, g, r);
+      hn::StoreU(b, d, source + q);
+      hn::StoreU(g, d, source + in_px + q);
+      hn::StoreU(r, d, source + 2 * in_px + q);
+    });
+    for (int k = 0; k < 3; ++k) plane_pass(source + k * in_px, sums + k * out_px, in_px);
+    for_each_lane_block(0, out_px, [&](auto d, int p) {
+      hn::StoreInterleaved3(hn::LoadU(d, sums + p), hn::LoadU(d, sums + out_px + p),
+                            hn::LoadU(d, sums + 2 * out_px + p), d, interleaved + 3 * p);
+    });
+    for_each_lane_block(
+        0, n, [&](auto d, int e) { StoreFloat(d, hn::LoadU(d, interleaved + e), out + e); });
+  }
+  if (a.doubles) {
+    const int ends = std::min(2 * c, n);
+    GatherRow(in, a, out, 0, ends);
+    GatherRow(in, a, out, n - ends, n);
+  }
 }
 
 template <typename T>
@@ -277,7 +315,7 @@ ResampleAxis make_axis(int in, int out, int channels) {
     taps[i] = in == out  ? Taps{{i, 1.0}}
               : in > out ? area_taps(i, in, scale)
                          : linear_taps(i, in, scale);
-  ResampleAxis axis{in * channels, out * channels, 0, {}, {}, channels, 0};
+  ResampleAxis axis{in * channels, out * channels, 0, {}, {}, channels, 0, false};
   for (const Taps& t : taps) axis.taps = std::max(axis.taps, static_cast<int>(t.size()));
   const int n = axis.out_size;
   axis.index.resize(static_cast<std::size_t>(axis.taps) * n);
@@ -291,13 +329,27 @@ ResampleAxis make_axis(int in, int out, int channels) {
         axis.index[e] = (used ? taps[i][k].first : taps[i].back().first) * channels + c;
         axis.weight[e] = used ? static_cast<float>(taps[i][k].second) : 0.0f;
       }
+  if (channels != 1 && channels != 3) return axis;
+  // The gather-free x pass takes the weights from one output of each kind: all must share them.
   const int factor = in / out;
-  if ((channels == 1 || channels == 3) && in % out == 0 && factor <= 4 && axis.taps == factor) {
-    // The gather-free x pass takes each tap's weight from the first output: all must share it.
+  if (in % out == 0 && factor <= 4 && axis.taps == factor) {
     bool shared = true;
     for (int k = 0; k < axis.taps; ++k)
       for (int e = 0; e < n; ++e) shared &= axis.weight[k * n + e] == axis.weight[k * n];
     if (shared) axis.factor = factor;
+  }
+  if (out == 2 * in && in >= 2) {
+    // Pixel i in [2, out - 2) lies between pixels i / 2 - 1 and i / 2 (even i) or i / 2 and
+    // i / 2 + 1 (odd i), with the weights of pixel 2 or 3.
+    bool shared = axis.taps == 2;
+    for (int i = 2; i < out - 2 && shared; ++i)
+      for (int k = 0; k < 2; ++k)
+        for (int ch = 0; ch < channels; ++ch) {
+          const int e = k * n + i * channels + ch, first = k * n + (2 + i % 2) * channels + ch;
+          shared &= axis.index[e] == (i / 2 - 1 + i % 2 + k) * channels + ch &&
+                    axis.weight[e] == axis.weight[first];
+        }
+    axis.doubles = shared;
   }
   return axis;
 }

@@ -30,13 +30,14 @@ struct ResampleAxis {
   std::vector<std::int32_t> index;
   std::vector<float> weight;
   int channels = 1;
-  // 1 to 4 where every output pixel is the mean of `factor` whole source pixels (an integer
-  // shrinking factor, or 1 for the identity) of 1 or 3 channels, which the x pass computes
-  // without gathers; otherwise 0.
+  // Axes of 1 or 3 channels the x pass resamples without gathers: `factor` 1 to 4 where every
+  // output pixel is the mean of that many whole source pixels (an integer shrinking factor, or 1
+  // for the identity), otherwise 0; `doubles` where the axis grows to twice its size.
   int factor = 0;
+  bool doubles = false;
 
   // The x pass's gather-free path deinterleaves 3 channels into planes first.
-  bool uses_planes() const { return factor > 0 && channels == 3; }
+  bool uses_planes() const { return (factor > 0 || doubles) && channels == 3; }
   // Floats of scratch the x pass needs besides its input row.
   std::size_t row_scratch() const {
     return uses_planes() ? static_cast<std::size_t>(in_size) + 2 * out_size : 0;

@@ -161,32 +161,46 @@ TEST(Resample, BgrImagesMatchTheReferenceRounded) {
   }
 }
 
-// Integer shrinking factors (and the identity) of one- and three-channel rows take the x pass
-// without gathers; it must give the gather path's bits, growing, shrinking or keeping the height.
-TEST(Resample, IntegerFactorsGiveTheGatherPathsBits) {
+// Integer shrinking factors (and the identity) and doubling, of one- and three-channel rows,
+// take the x pass without gathers; it must give the gather path's bits, whether the height
+// shrinks, stays or grows.
+TEST(Resample, GatherFreeRowsGiveTheGatherPathsBits) {
   const cv::Mat plane = testing_maps::noise(173, 41, 3);
   const cv::Mat image = testing_maps::textured_bgr(173, 41, 4);
   for (const cv::Mat* src : {&plane, &image})
-    for (int factor = 1; factor <= 5; ++factor)
-      for (int height : {13, 41, 60}) {
-        const int width = src->cols / factor;
+    for (int height : {13, 41, 60}) {
+      auto expect_same_bits = [&](int width, int to_width, const char* what) {
         kernels::Resampling r =
-            kernels::make_resampling(width * factor, src->rows, width, height, src->channels());
-        ASSERT_EQ(r.x.factor, factor <= 4 ? factor : 0) << "factor " << factor;
-        const cv::Mat cropped = (*src)(cv::Rect(0, 0, width * factor, src->rows));
+            kernels::make_resampling(width, src->rows, to_width, height, src->channels());
+        const cv::Mat cropped = (*src)(cv::Rect(0, 0, width, src->rows));
         const cv::Mat fast = resample(cropped, r);
         r.x.factor = 0;
+        r.x.doubles = false;
         EXPECT_EQ(testing_maps::count_different_bits(fast, resample(cropped, r)), 0)
-            << "factor " << factor << ", height " << height << ", channels " << src->channels();
+            << what << " " << width << " to " << to_width << ", height " << height << ", "
+            << src->channels() << " channels";
+      };
+      for (int factor = 1; factor <= 4; ++factor) {
+        const int width = src->cols / factor;
+        ASSERT_EQ(kernels::make_resampling(width * factor, 9, width, 9, 3).x.factor, factor);
+        expect_same_bits(width * factor, width, "shrinking");
       }
+      for (int width : {2, 3, 5, 86}) {
+        ASSERT_TRUE(kernels::make_resampling(width, 9, 2 * width, 9, 3).x.doubles) << width;
+        expect_same_bits(width, 2 * width, "doubling");
+      }
+    }
 }
 
-// Unequal weights (a shrinking factor that is not an integer) keep the gathers.
+// Other factors keep the gathers.
 TEST(Resample, OtherFactorsKeepTheGathers) {
-  EXPECT_EQ(kernels::make_resampling(100, 10, 40, 10, 3).x.factor, 0);
-  EXPECT_EQ(kernels::make_resampling(40, 10, 100, 10, 1).x.factor, 0);
+  for (const kernels::Resampling& r :
+       {kernels::make_resampling(100, 10, 40, 10, 3), kernels::make_resampling(40, 10, 100, 10, 1),
+        kernels::make_resampling(640, 10, 128, 10, 1), kernels::make_resampling(40, 10, 120, 10, 3),
+        kernels::make_resampling(96, 10, 48, 10, 2), kernels::make_resampling(48, 10, 96, 10, 2)})
+    EXPECT_TRUE(r.x.factor == 0 && !r.x.doubles) << r.x.in_size << " to " << r.x.out_size;
   EXPECT_EQ(kernels::make_resampling(1920, 1080, 640, 480, 3).x.factor, 3);
-  EXPECT_EQ(kernels::make_resampling(96, 10, 24, 10, 2).x.factor, 0);  // two channels
+  EXPECT_TRUE(kernels::make_resampling(320, 240, 640, 480, 3).x.doubles);
 }
 
 }  // namespace

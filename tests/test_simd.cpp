@@ -152,16 +152,19 @@ TEST(Simd, ResampleKernelsAreBitIdenticalAcrossTargets) {
       out.push_back(plane);
       out.push_back(image);
     }
-    // Integer factors (the x pass without gathers): 1/4 of a plane, 1/3 of an image's width.
-    cv::Mat plane(9, 13, CV_32F), image(22, 33, CV_8UC3);
+    // The x pass without gathers: 1/4 of a plane, 1/3 of an image's width, twice an image's.
+    cv::Mat plane(9, 13, CV_32F), image(22, 33, CV_8UC3), doubled(80, 202, CV_8UC3);
     const auto quarter = kernels::make_resampling(52, 36, 13, 9, 1);
     const auto third = kernels::make_resampling(99, 67, 33, 22, 3);
-    scratch.resize(std::max(quarter.scratch_size(), third.scratch_size()));
+    const auto twice = kernels::make_resampling(101, 67, 202, 80, 3);
+    scratch.resize(std::max({quarter.scratch_size(), third.scratch_size(), twice.scratch_size()}));
     kernels::resample(view(f(cv::Rect(0, 0, 52, 36))), quarter, scratch.data(), span(plane));
     kernels::resample(byte_view(bgr(cv::Rect(0, 0, 99, 67))), third, scratch.data(),
                       byte_span(image));
+    kernels::resample(byte_view(bgr), twice, scratch.data(), byte_span(doubled));
     out.push_back(plane);
     out.push_back(image);
+    out.push_back(doubled);
     return out;
   });
 }
