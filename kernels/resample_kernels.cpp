@@ -84,16 +84,37 @@ template <typename In, typename Out>
 HWY_INLINE void ResampleColumns(const In* in, std::ptrdiff_t stride, const std::int32_t* index,
                                 const float* weight, std::ptrdiff_t tap_step, int taps, Out* out,
                                 int w) {
-  for_each_lane_block(0, w, [&](auto d, int x) {
-    auto acc = hn::Zero(d);
+  // `count` (1 or 4) vectors from x: four at a time share each tap's set-up, and their sums,
+  // independent, overlap.
+  auto sums = [&](auto d, int x, auto count) {
+    constexpr bool kFour = decltype(count)::value == 4;
+    const int n = static_cast<int>(hn::Lanes(d));
+    auto a0 = hn::Zero(d), a1 = a0, a2 = a0, a3 = a0;
     for (int k = 0; k < taps; ++k) {
       const float wk = weight[k * tap_step];
       if (wk == 0) continue;
-      acc = hn::Add(acc,
-                    hn::Mul(hn::Set(d, wk), LoadFloat(d, in + index[k * tap_step] * stride + x)));
+      const auto v = hn::Set(d, wk);
+      const In* row = in + index[k * tap_step] * stride + x;
+      a0 = hn::Add(a0, hn::Mul(v, LoadFloat(d, row)));
+      if constexpr (kFour) {
+        a1 = hn::Add(a1, hn::Mul(v, LoadFloat(d, row + n)));
+        a2 = hn::Add(a2, hn::Mul(v, LoadFloat(d, row + 2 * n)));
+        a3 = hn::Add(a3, hn::Mul(v, LoadFloat(d, row + 3 * n)));
+      }
     }
-    StoreFloat(d, acc, out + x);
-  });
+    StoreFloat(d, a0, out + x);
+    if constexpr (kFour) {
+      StoreFloat(d, a1, out + x + n);
+      StoreFloat(d, a2, out + x + 2 * n);
+      StoreFloat(d, a3, out + x + 3 * n);
+    }
+  };
+  const hn::ScalableTag<float> d;
+  const int four = 4 * static_cast<int>(hn::Lanes(d));
+  int x = 0;
+  for (; x + four <= w; x += four) sums(d, x, std::integral_constant<int, 4>{});
+  for_each_lane_block(x, w,
+                      [&](auto d1, int x1) { sums(d1, x1, std::integral_constant<int, 1>{}); });
 }
 
 // out[i] = sum over taps of weight[k][i] * in[index[k][i]], in tap order, for i in [begin, end).
