@@ -174,12 +174,16 @@ void AverageRow(const float* a, const float* b, float* dst, int n) {
   });
 }
 
-// flag[i] = 1 where row[i] (interior: row[-1], row[n], above and below exist) is above the
-// threshold and a local maximum in Itti's sense: strictly above the neighbours before it in
-// raster order, at least equal to those after it (a plateau counts once); else 0.
-void InteriorMaximaRow(const float* above, const float* row, const float* below, int n,
-                       float threshold, float* flag) {
+// The i, in increasing order, where row[i] (interior: row[-1], row[n], above and below exist)
+// is above the threshold and a local maximum in Itti's sense: strictly above the neighbours
+// before it in raster order, at least equal to those after it (a plateau counts once). Writes
+// them to found (n + the lanes of a vector ints) and returns how many: maxima are few, so the
+// caller visits them instead of every pixel.
+int InteriorMaximaRow(const float* above, const float* row, const float* below, int n,
+                      float threshold, std::int32_t* found) {
+  int count = 0;
   for_each_lane_block(0, n, [&](auto d, int i) {
+    const hn::RebindToSigned<decltype(d)> di;
     const auto v = hn::LoadU(d, row + i);
     auto is_max = hn::Gt(v, hn::Set(d, threshold));
     for (int dx = -1; dx <= 1; ++dx) {
@@ -188,8 +192,12 @@ void InteriorMaximaRow(const float* above, const float* row, const float* below,
     }
     is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, row + i - 1)));
     is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, row + i + 1)));
-    hn::StoreU(hn::IfThenElseZero(is_max, hn::Set(d, 1.0f)), d, flag + i);
+    // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores)
+    const auto mask = hn::RebindMask(di, is_max);
+    hn::StoreU(hn::Compress(hn::Iota(di, i), mask), di, found + count);
+    count += static_cast<int>(hn::CountTrue(di, mask));
   });
+  return count;
 }
 
 }  // namespace trailswarm::kernels::HWY_NAMESPACE
@@ -268,7 +276,7 @@ float itti_weight(MapView map, float threshold) {
     return true;
   };
   constexpr int kChunk = 256;
-  float flag[kChunk];
+  std::int32_t found[kChunk + HWY_MAX_BYTES / sizeof(std::int32_t)];  // a vector's slack
   int gx = 0, gy = 0;
   float global = -1;
   double sum = 0;
@@ -293,10 +301,9 @@ float itti_weight(MapView map, float threshold) {
     if (border_maximum(0, y)) add(0, y);
     for (int x0 = 1; x0 < map.width - 1; x0 += kChunk) {
       const int n = std::min(kChunk, map.width - 1 - x0);
-      HWY_DYNAMIC_DISPATCH(InteriorMaximaRow)
-      (map.row(y - 1) + x0, map.row(y) + x0, map.row(y + 1) + x0, n, threshold, flag);
-      for (int i = 0; i < n; ++i)
-        if (flag[i] != 0) add(x0 + i, y);
+      const int maxima = HWY_DYNAMIC_DISPATCH(InteriorMaximaRow)(
+          map.row(y - 1) + x0, map.row(y) + x0, map.row(y + 1) + x0, n, threshold, found);
+      for (int k = 0; k < maxima; ++k) add(x0 + found[k], y);
     }
     if (border_maximum(map.width - 1, y)) add(map.width - 1, y);
   }
