@@ -200,6 +200,30 @@ int InteriorMaximaRow(const float* above, const float* row, const float* below, 
   return count;
 }
 
+// score[i] = the smaller eigenvalue of the structure tensor of (dx, dy) summed over the 3x3
+// block around i, each sum in row then column order; returns the largest score (at least 0).
+float MinEigenvalueRow(const float* const* dx, const float* const* dy, int n, float* score) {
+  float best = 0;
+  for_each_lane_block(0, n, [&](auto d, int i) {
+    auto xx = hn::Zero(d), xy = xx, yy = xx;
+    for (int j = 0; j < 3; ++j)
+      for (int k = -1; k <= 1; ++k) {
+        const auto gx = hn::LoadU(d, dx[j] + i + k), gy = hn::LoadU(d, dy[j] + i + k);
+        xx = hn::Add(xx, hn::Mul(gx, gx));
+        xy = hn::Add(xy, hn::Mul(gx, gy));
+        yy = hn::Add(yy, hn::Mul(gy, gy));
+      }
+    const auto half = hn::Set(d, 0.5f);
+    const auto half_difference = hn::Mul(half, hn::Sub(xx, yy));
+    const auto s =
+        hn::Sub(hn::Mul(half, hn::Add(xx, yy)),
+                hn::Sqrt(hn::Add(hn::Mul(half_difference, half_difference), hn::Mul(xy, xy))));
+    hn::StoreU(s, d, score + i);
+    best = std::max(best, hn::GetLane(hn::MaxOfLanes(d, s)));
+  });
+  return best;
+}
+
 }  // namespace trailswarm::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -219,6 +243,7 @@ HWY_EXPORT(AccumulateScaledRow);
 HWY_EXPORT(Clamp01Row);
 HWY_EXPORT(ScaleRow);
 HWY_EXPORT(AverageRow);
+HWY_EXPORT(MinEigenvalueRow);
 HWY_EXPORT(InteriorMaximaRow);
 
 int max_channel_sum(const std::uint8_t* bgr, int n) {
@@ -330,6 +355,10 @@ void scale(MapView in, float a, MapSpan out) {
 void average(MapView a, MapView b, MapSpan out) {
   for (int y = 0; y < a.height; ++y)
     HWY_DYNAMIC_DISPATCH(AverageRow)(a.row(y), b.row(y), out.row(y), a.width);
+}
+
+float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int n, float* score) {
+  return HWY_DYNAMIC_DISPATCH(MinEigenvalueRow)(dx, dy, n, score);
 }
 
 void lookup(const std::uint8_t* index, const float* table, float* out, int n) {

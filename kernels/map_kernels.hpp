@@ -53,6 +53,12 @@ void scale(MapView in, float a, MapSpan out);
 // out = 0.5 a + 0.5 b
 void average(MapView a, MapView b, MapSpan out);
 
+// Shi-Tomasi's corner response: score[i] = the smaller eigenvalue of the structure tensor
+// (sum dx^2, sum dx dy, sum dy^2) over the 3x3 block around pixel i, each sum taken over rows
+// 0, 1, 2 of dx and dy, then columns i - 1, i, i + 1 (readable); the eigenvalue is
+// (xx + yy) / 2 - sqrt(((xx - yy) / 2)^2 + xy^2). Returns the largest score, at least 0.
+float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int n, float* score);
+
 // out[i] = table[index[i]]
 void lookup(const std::uint8_t* index, const float* table, float* out, int n);
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "kernels/map_kernels.hpp"
+
 namespace trailswarm {
 namespace {
 
@@ -224,20 +226,13 @@ int MotionEstimator::detect_corners(const Pyramid& pyramid, std::vector<cv::Poin
   // Shi-Tomasi: the smaller eigenvalue of the structure tensor summed over a 3x3 block.
   float best = 0;
   for (int y = kCornerMargin; y < h - kCornerMargin; ++y) {
-    float* score = corner_score_.data() + y * w;
-    for (int x = kCornerMargin; x < w - kCornerMargin; ++x) {
-      float xx = 0, xy = 0, yy = 0;
-      for (int j = -1; j <= 1; ++j) {
-        const float *dx = level.dx.row(y + j) + x, *dy = level.dy.row(y + j) + x;
-        for (int i = -1; i <= 1; ++i) {
-          xx += dx[i] * dx[i];
-          xy += dx[i] * dy[i];
-          yy += dy[i] * dy[i];
-        }
-      }
-      score[x] = min_eigenvalue(xx, xy, yy);
-      best = std::max(best, score[x]);
-    }
+    const float* dx[3] = {level.dx.row(y - 1) + kCornerMargin, level.dx.row(y) + kCornerMargin,
+                          level.dx.row(y + 1) + kCornerMargin};
+    const float* dy[3] = {level.dy.row(y - 1) + kCornerMargin, level.dy.row(y) + kCornerMargin,
+                          level.dy.row(y + 1) + kCornerMargin};
+    best =
+        std::max(best, kernels::min_eigenvalue_row(dx, dy, w - 2 * kCornerMargin,
+                                                   corner_score_.data() + y * w + kCornerMargin));
   }
   // Candidates: 3x3 local maxima above the quality level, relative to the best corner.
   const float threshold = params_.corner_quality * best;

@@ -2,6 +2,8 @@
 // and end to end.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "kernels/field_kernels.hpp"
@@ -105,6 +107,41 @@ TEST(Simd, RectangleMaxEqualsAPlainScanOnEveryTarget) {
       maxima.push_back(simd);
     }
     return std::vector<cv::Mat>{cv::Mat(maxima, true)};
+  });
+}
+
+// Shi-Tomasi's response of a row: on every target, bit for bit the plain loops' (the sums in
+// row then column order, then the eigenvalue), and their largest value.
+TEST(Simd, MinEigenvalueRowEqualsPlainLoopsOnEveryTarget) {
+  const cv::Mat gx = testing_maps::noise(45, 3, 21), gy = testing_maps::noise(45, 3, 22);
+  expect_same_on_every_target([&] {
+    std::vector<cv::Mat> out;
+    for (int n : {1, 7, 16, 17, 43}) {
+      const float* dx[3] = {gx.ptr<float>(0) + 1, gx.ptr<float>(1) + 1, gx.ptr<float>(2) + 1};
+      const float* dy[3] = {gy.ptr<float>(0) + 1, gy.ptr<float>(1) + 1, gy.ptr<float>(2) + 1};
+      std::vector<float> score(n);
+      const float best = kernels::min_eigenvalue_row(dx, dy, n, score.data());
+      float plain_best = 0;
+      for (int i = 0; i < n; ++i) {
+        float xx = 0, xy = 0, yy = 0;
+        for (int j = 0; j < 3; ++j)
+          for (int k = -1; k <= 1; ++k) {
+            const float a = dx[j][i + k], b = dy[j][i + k];
+            xx += a * a;
+            xy += a * b;
+            yy += b * b;
+          }
+        const float half_difference = 0.5f * (xx - yy);
+        const float plain =
+            0.5f * (xx + yy) - std::sqrt(half_difference * half_difference + xy * xy);
+        EXPECT_EQ(score[i], plain)
+            << "n " << n << ", pixel " << i << ", " << simd::active_target().name;
+        plain_best = std::max(plain_best, plain);
+      }
+      EXPECT_EQ(best, plain_best) << "n " << n;
+      out.push_back(cv::Mat(score, true));
+    }
+    return out;
   });
 }
 
