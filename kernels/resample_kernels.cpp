@@ -262,6 +262,20 @@ HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* scr
   }
 }
 
+// The grey level (cv::COLOR_BGR2GRAY's weights) of each pixel of an interleaved BGR row, then
+// the x pass of a one-channel axis over the pixels.
+void ResampleGreyRow(const float* bgr, const ResampleAxis& x, float* grey, float* out) {
+  for_each_lane_block(0, x.in_size, [&](auto d, int q) {
+    hn::VFromD<decltype(d)> b, g, r;
+    hn::LoadInterleaved3(d, bgr + 3 * q, b, g, r);
+    const auto weighted =
+        hn::Add(hn::Add(hn::Mul(hn::Set(d, 0.114f), b), hn::Mul(hn::Set(d, 0.587f), g)),
+                hn::Mul(hn::Set(d, 0.299f), r));
+    hn::StoreU(weighted, d, grey + q);
+  });
+  ResampleRow(grey, x, nullptr, out);
+}
+
 void ResampleFloat(MapView in, const Resampling& r, float* row, MapSpan out) {
   ResampleT(in, r, row, out);
 }
@@ -280,6 +294,7 @@ HWY_EXPORT(PyrDownRow);
 HWY_EXPORT(PyrDownColumns);
 HWY_EXPORT(ResampleFloat);
 HWY_EXPORT(ResampleBytes);
+HWY_EXPORT(ResampleGreyRow);
 
 int reflect101(int i, int n) {
   if (n == 1) return 0;
@@ -380,6 +395,10 @@ ResampleAxis make_axis(int in, int out, int channels) {
 Resampling make_resampling(int in_width, int in_height, int out_width, int out_height,
                            int channels) {
   return {make_axis(in_width, out_width, channels), make_axis(in_height, out_height, 1)};
+}
+
+void resample_grey_row(const float* bgr, const ResampleAxis& x, float* grey, float* out) {
+  HWY_DYNAMIC_DISPATCH(ResampleGreyRow)(bgr, x, grey, out);
 }
 
 void resample(MapView in, const Resampling& r, float* scratch, MapSpan out) {

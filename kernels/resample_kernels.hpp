@@ -68,4 +68,9 @@ void resample(MapView in, const Resampling& r, float* scratch, MapSpan out);
 void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* scratch,
               PlaneView<std::uint8_t> out);
 
+// out = the x pass of the one-channel axis x over the grey levels 0.114 b + 0.587 g + 0.299 r
+// (cv::COLOR_BGR2GRAY's weights, summed in that order) of an interleaved BGR row of x.in_size
+// pixels; grey: x.in_size floats of scratch.
+void resample_grey_row(const float* bgr, const ResampleAxis& x, float* grey, float* out);
+
 }  // namespace trailswarm::kernels

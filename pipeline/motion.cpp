@@ -119,6 +119,7 @@ MotionEstimator::MotionEstimator(const Config& config) : params_(config.motion) 
   to_grey_ = kernels::make_resampling(processing_size_.width, processing_size_.height,
                                       grey_size_.width, grey_size_.height, 1);
   row_sum_.resize(3 * processing_size_.width);
+  grey_row_.resize(processing_size_.width);
   for (Pyramid& pyramid : pyramids_) pyramid = make_pyramid(grey_size_);
   pyramid_row_.resize(grey_size_.width);
   corner_score_.resize(grey_size_.area());
@@ -198,17 +199,8 @@ void MotionEstimator::build_pyramid(const cv::Mat& bgr, Pyramid& pyramid) {
       const std::uint8_t* source = bgr.ptr<std::uint8_t>(rows.index[tap]);
       for (int i = 0; i < channels; ++i) sum[i] += weight * source[i];
     }
-    // ... then along the row, converting to grey with cv::COLOR_BGR2GRAY's weights.
-    float* out = grey.row(y);
-    for (int x = 0; x < grey.width(); ++x) {
-      float acc = 0;
-      for (int k = 0; k < columns.taps; ++k) {
-        const std::size_t tap = static_cast<std::size_t>(k) * columns.out_size + x;
-        const float* p = sum + 3 * columns.index[tap];
-        acc += columns.weight[tap] * (0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2]);
-      }
-      out[x] = acc;
-    }
+    // ... then converted to grey with cv::COLOR_BGR2GRAY's weights and resampled along the row.
+    kernels::resample_grey_row(sum, columns, grey_row_.data(), grey.row(y));
   }
   grey.replicate_border();
   sobel(pyramid[0]);

@@ -106,6 +106,7 @@ class MotionEstimator {
   cv::Point2d to_processing_;          // grey pixels -> processing pixels, per axis
   kernels::Resampling to_grey_;        // area taps, processing -> grey size (channels = 1)
   AlignedVector<float> row_sum_;       // BGR, one processing row: the vertical area sum
+  AlignedVector<float> grey_row_;      // the grey levels of row_sum_
   AlignedVector<float> pyramid_row_;   // pyr_down's scratch row
   AlignedVector<float> corner_score_;  // min eigenvalue per level-0 pixel
   std::vector<Candidate> candidates_;  // corner candidates, sorted

@@ -192,6 +192,25 @@ TEST(Resample, GatherFreeRowsGiveTheGatherPathsBits) {
     }
 }
 
+// The motion stage's grey row: bit for bit the plain loop over each output's taps, with the grey
+// level of each tap's pixel, for an integer factor (no gathers) and another factor (gathers).
+TEST(Resample, GreyRowsEqualThePlainLoop) {
+  const cv::Mat bgr = testing_maps::noise(3 * 120, 1, 31);
+  for (int out : {30, 50}) {
+    const kernels::ResampleAxis x = kernels::make_resampling(120, 1, out, 1, 1).x;
+    std::vector<float> grey(120), ours(out);
+    kernels::resample_grey_row(bgr.ptr<float>(), x, grey.data(), ours.data());
+    for (int i = 0; i < out; ++i) {
+      float plain = 0;
+      for (int k = 0; k < x.taps; ++k) {
+        const float* p = bgr.ptr<float>() + 3 * x.index[k * out + i];
+        plain += x.weight[k * out + i] * (0.114f * p[0] + 0.587f * p[1] + 0.299f * p[2]);
+      }
+      EXPECT_EQ(ours[i], plain) << out << " outputs, " << i;
+    }
+  }
+}
+
 // Other factors keep the gathers.
 TEST(Resample, OtherFactorsKeepTheGathers) {
   for (const kernels::Resampling& r :
