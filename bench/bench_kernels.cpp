@@ -162,6 +162,26 @@ void BM_IttiWeight(benchmark::State& state) {
 }
 BENCHMARK(BM_IttiWeight)->Apply(map_sizes);
 
+// Shi-Tomasi's response of every interior pixel of a plane's Sobel derivatives (the motion
+// stage's corners at 160x120): two planes read, one written.
+void BM_MinEigenvalueRow(benchmark::State& state) {
+  const cv::Mat grey = plane_at(size_of(state));
+  cv::Mat dx, dy, score(grey.size(), CV_32F);
+  cv::Sobel(grey, dx, CV_32F, 1, 0);
+  cv::Sobel(grey, dy, CV_32F, 0, 1);
+  const int n = grey.cols - 2;
+  for (auto _ : state)
+    for (int y = 1; y < grey.rows - 1; ++y) {
+      const float* gx[3] = {dx.ptr<float>(y - 1) + 1, dx.ptr<float>(y) + 1,
+                            dx.ptr<float>(y + 1) + 1};
+      const float* gy[3] = {dy.ptr<float>(y - 1) + 1, dy.ptr<float>(y) + 1,
+                            dy.ptr<float>(y + 1) + 1};
+      benchmark::DoNotOptimize(kernels::min_eigenvalue_row(gx, gy, n, score.ptr<float>(y) + 1));
+    }
+  set_rates(state, 3.0 * 4 * grey.total(), grey.total());
+}
+BENCHMARK(BM_MinEigenvalueRow)->Apply(map_sizes);
+
 void BM_AccumulateScaled(benchmark::State& state) {
   const cv::Mat src = plane_at(size_of(state));
   cv::Mat dst = cv::Mat::zeros(src.size(), CV_32F);
@@ -313,6 +333,26 @@ BENCHMARK(BM_ResampleBytes)
     ->Args({640, 480, 80, 60})
     ->Args({640, 480, 160, 120})
     ->Args({640, 480, 320, 240});
+
+// The motion stage's grey row: the grey levels of a BGR float row (its processing rows' area
+// sums), then a quarter of its width (640 to 160, as by default) or another factor (gathers).
+void BM_ResampleGreyRow(benchmark::State& state) {
+  const int from = static_cast<int>(state.range(0)), to = static_cast<int>(state.range(1));
+  const kernels::ResampleAxis x = kernels::make_resampling(from, 1, to, 1, 1).x;
+  std::vector<float> bgr(3 * static_cast<std::size_t>(from)), grey(from), out(to);
+  for (std::size_t i = 0; i < bgr.size(); ++i) bgr[i] = static_cast<float>(i % 251);
+  for (auto _ : state) {
+    kernels::resample_grey_row(bgr.data(), x, grey.data(), out.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  set_rates(state, 4.0 * (bgr.size() + out.size()), out.size());
+}
+BENCHMARK(BM_ResampleGreyRow)
+    ->ArgNames({"w", "to_w"})
+    ->Args({320, 80})
+    ->Args({640, 160})
+    ->Args({1280, 320})
+    ->Args({640, 200});
 
 // ---- trail_kernels --------------------------------------------------------------------------
 
