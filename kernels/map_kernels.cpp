@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "kernels/map_kernels.hpp"
+#include "kernels/trail_kernels.hpp"
 
 HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
@@ -224,6 +225,41 @@ float MinEigenvalueRow(const float* const* dx, const float* const* dy, int n, fl
   return best;
 }
 
+// trail_cue_row (map_kernels.hpp) on vectors: the interior pixels, then the two edge pixels on
+// single lanes with their neighbour repeated.
+void TrailCueRow(const float* grey, const float* above, const float* below, const float* square,
+                 const std::uint8_t* bgr, const std::uint8_t* bins, int n, std::uint8_t* cues) {
+  auto body = [&](auto d, int x, auto left, auto right) {
+    const hn::Rebind<std::uint8_t, decltype(d)> d8;
+    const hn::Rebind<std::int32_t, decltype(d)> di;
+    auto level = [&](auto v) {  // log_level: the bounds at or below v, counted
+      auto count = hn::Zero(di);
+      for (const float bound : kLogLevelBounds)
+        count = hn::Add(count, hn::IfThenElseZero(hn::RebindMask(di, hn::Ge(v, hn::Set(d, bound))),
+                                                  hn::Set(di, 1)));
+      return hn::DemoteTo(d8, count);
+    };
+    const auto g = hn::LoadU(d, grey + x), half = hn::Set(d, 0.5f);
+    const auto variance = hn::Max(hn::Zero(d), hn::Sub(hn::LoadU(d, square + x), hn::Mul(g, g)));
+    const auto dx = hn::Mul(half, hn::Sub(right, left));
+    const auto dy = hn::Mul(half, hn::Sub(hn::LoadU(d, below + x), hn::LoadU(d, above + x)));
+    hn::VFromD<decltype(d8)> b, gr, r;
+    hn::LoadInterleaved3(d8, bgr + 3 * x, b, gr, r);
+    hn::StoreInterleaved4(hn::LoadU(d8, bins + x), hn::ShiftRight<5>(hn::Max(hn::Max(b, gr), r)),
+                          level(hn::Sqrt(variance)), level(hn::Add(hn::Abs(dx), hn::Abs(dy))), d8,
+                          cues + 4 * x);
+  };
+  for_each_lane_block(1, n - 1, [&](auto d, int x) {
+    body(d, x, hn::LoadU(d, grey + x - 1), hn::LoadU(d, grey + x + 1));
+  });
+  const hn::CappedTag<float, 1> d1;
+  auto edge = [&](int x) {
+    body(d1, x, hn::Set(d1, grey[std::max(0, x - 1)]), hn::Set(d1, grey[std::min(n - 1, x + 1)]));
+  };
+  if (n > 0) edge(0);
+  if (n > 1) edge(n - 1);
+}
+
 }  // namespace trailswarm::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -244,6 +280,7 @@ HWY_EXPORT(Clamp01Row);
 HWY_EXPORT(ScaleRow);
 HWY_EXPORT(AverageRow);
 HWY_EXPORT(MinEigenvalueRow);
+HWY_EXPORT(TrailCueRow);
 HWY_EXPORT(InteriorMaximaRow);
 
 int max_channel_sum(const std::uint8_t* bgr, int n) {
@@ -359,6 +396,11 @@ void average(MapView a, MapView b, MapSpan out) {
 
 float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int n, float* score) {
   return HWY_DYNAMIC_DISPATCH(MinEigenvalueRow)(dx, dy, n, score);
+}
+
+void trail_cue_row(const float* grey, const float* above, const float* below, const float* square,
+                   const std::uint8_t* bgr, const std::uint8_t* bins, int n, std::uint8_t* cues) {
+  HWY_DYNAMIC_DISPATCH(TrailCueRow)(grey, above, below, square, bgr, bins, n, cues);
 }
 
 void lookup(const std::uint8_t* index, const float* table, float* out, int n) {

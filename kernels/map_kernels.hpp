@@ -59,6 +59,14 @@ void average(MapView a, MapView b, MapSpan out);
 // (xx + yy) / 2 - sqrt(((xx - yy) / 2)^2 + xy^2). Returns the largest score, at least 0.
 float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int n, float* score);
 
+// The trail model's four cue bytes of a map row of n pixels, interleaved (4 a pixel): bins[x];
+// max(b, g, r) >> 5 of the row's BGR bytes; log_level of the grey level's local standard
+// deviation sqrt(max(0, square[x] - grey[x]^2)); log_level of |dx| + |dy|, the central
+// differences 0.5 (grey[x + 1] - grey[x - 1]) (the edge pixel repeated at either end) and
+// 0.5 (below[x] - above[x]).
+void trail_cue_row(const float* grey, const float* above, const float* below, const float* square,
+                   const std::uint8_t* bgr, const std::uint8_t* bins, int n, std::uint8_t* cues);
+
 // out[i] = table[index[i]]
 void lookup(const std::uint8_t* index, const float* table, float* out, int n);
 

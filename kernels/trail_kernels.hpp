@@ -13,10 +13,10 @@ namespace trailswarm::kernels {
 // levels): floor(4/3 log2(1 + v)), so the levels start at v = 0, 0.68, 1.8, 3.8, 7, 12, 22, 37.
 // The bounds increase, so the level is the number of bounds at or below v: counted without a
 // branch (a loop that stops at the first bound above v mispredicts on textured images).
+inline constexpr float kLogLevelBounds[7] = {0.68f, 1.83f, 3.76f, 7.0f, 12.45f, 21.63f, 37.05f};
 inline int log_level(float v) {
-  constexpr float kBounds[7] = {0.68f, 1.83f, 3.76f, 7.0f, 12.45f, 21.63f, 37.05f};
   int level = 0;
-  for (const float bound : kBounds) level += v >= bound;
+  for (const float bound : kLogLevelBounds) level += v >= bound;
   return level;
 }
 

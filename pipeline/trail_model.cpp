@@ -74,27 +74,13 @@ void TrailCues::compute(const cv::Mat& processing, const cv::Mat& map_bgr, const
                              square_.ptr<float>(y));
   kernels::resample(view(grey_), to_map_, scratch_.data(), span(grey_mean_));
   kernels::resample(view(square_), to_map_, scratch_.data(), span(square_mean_));
-  const int w = map_bgr.cols, h = map_bgr.rows;
+  const int h = map_bgr.rows;
   cues.create(map_bgr.size(), CV_8UC4);
-  for (int y = 0; y < h; ++y) {
-    const float* grey = grey_mean_.ptr<float>(y);
-    const float* above = grey_mean_.ptr<float>(std::max(0, y - 1));
-    const float* below = grey_mean_.ptr<float>(std::min(h - 1, y + 1));
-    const float* square = square_mean_.ptr<float>(y);
-    const std::uint8_t* bgr = map_bgr.ptr<std::uint8_t>(y);
-    const std::uint8_t* bins = map_bins.ptr<std::uint8_t>(y);
-    std::uint8_t* out = cues.ptr<std::uint8_t>(y);
-    for (int x = 0; x < w; ++x) {
-      const float variance = std::max(0.0f, square[x] - grey[x] * grey[x]);
-      const float dx = 0.5f * (grey[std::min(w - 1, x + 1)] - grey[std::max(0, x - 1)]);
-      const float dy = 0.5f * (below[x] - above[x]);
-      out[4 * x] = bins[x];
-      out[4 * x + 1] =
-          static_cast<std::uint8_t>(std::max({bgr[3 * x], bgr[3 * x + 1], bgr[3 * x + 2]}) >> 5);
-      out[4 * x + 2] = static_cast<std::uint8_t>(kernels::log_level(std::sqrt(variance)));
-      out[4 * x + 3] = static_cast<std::uint8_t>(kernels::log_level(std::fabs(dx) + std::fabs(dy)));
-    }
-  }
+  for (int y = 0; y < h; ++y)
+    kernels::trail_cue_row(grey_mean_.ptr<float>(y), grey_mean_.ptr<float>(std::max(0, y - 1)),
+                           grey_mean_.ptr<float>(std::min(h - 1, y + 1)),
+                           square_mean_.ptr<float>(y), map_bgr.ptr<std::uint8_t>(y),
+                           map_bins.ptr<std::uint8_t>(y), map_bgr.cols, cues.ptr<std::uint8_t>(y));
 }
 
 TrailModel::TrailModel(const Config& config, int map_width, int map_height)

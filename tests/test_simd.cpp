@@ -11,6 +11,7 @@
 #include "kernels/receptive_field.hpp"
 #include "kernels/resample_kernels.hpp"
 #include "kernels/simd.hpp"
+#include "kernels/trail_kernels.hpp"
 #include "pipeline/detector.hpp"
 #include "tests/test_maps.hpp"
 #include "tools/demo_sequence.hpp"
@@ -140,6 +141,49 @@ TEST(Simd, MinEigenvalueRowEqualsPlainLoopsOnEveryTarget) {
       }
       EXPECT_EQ(best, plain_best) << "n " << n;
       out.push_back(cv::Mat(score, true));
+    }
+    return out;
+  });
+}
+
+// The trail model's cue bytes of a row: on every target, bit for bit the plain loop it replaced
+// in TrailCues::compute, for rows of 1, 2 and more pixels (the edge pixels repeat).
+TEST(Simd, TrailCueRowEqualsThePlainLoopOnEveryTarget) {
+  const int w = 163;
+  // Grey levels 0-255 and squares either side of grey^2, so that variances are at every level
+  // and some are negative (clamped to 0).
+  const cv::Mat grey = testing_maps::noise(w, 3, 41) * 255.0f;
+  const cv::Mat spread = testing_maps::noise(w, 1, 42) * 3000.0f - 500.0f;
+  cv::Mat square(1, w, CV_32F);
+  for (int x = 0; x < w; ++x)
+    square.at<float>(x) = grey.at<float>(1, x) * grey.at<float>(1, x) + spread.at<float>(x);
+  const cv::Mat bgr = testing_maps::textured_bgr(w, 1, 43);
+  cv::Mat bins(1, w, CV_8U);
+  for (int x = 0; x < w; ++x) bins.at<std::uint8_t>(x) = static_cast<std::uint8_t>(x * 7);
+  expect_same_on_every_target([&] {
+    std::vector<cv::Mat> out;
+    for (int n : {1, 2, 3, 17, w}) {
+      const float *above = grey.ptr<float>(0), *row = grey.ptr<float>(1),
+                  *below = grey.ptr<float>(2), *sq = square.ptr<float>();
+      const std::uint8_t *colour = bgr.ptr<std::uint8_t>(), *bin = bins.ptr<std::uint8_t>();
+      cv::Mat cues(1, n, CV_8UC4);
+      kernels::trail_cue_row(row, above, below, sq, colour, bin, n, cues.ptr<std::uint8_t>());
+      for (int x = 0; x < n; ++x) {
+        const float variance = std::max(0.0f, sq[x] - row[x] * row[x]);
+        const float dx = 0.5f * (row[std::min(n - 1, x + 1)] - row[std::max(0, x - 1)]);
+        const float dy = 0.5f * (below[x] - above[x]);
+        const std::uint8_t plain[4] = {
+            bin[x],
+            static_cast<std::uint8_t>(
+                std::max({colour[3 * x], colour[3 * x + 1], colour[3 * x + 2]}) >> 5),
+            static_cast<std::uint8_t>(kernels::log_level(std::sqrt(variance))),
+            static_cast<std::uint8_t>(kernels::log_level(std::fabs(dx) + std::fabs(dy)))};
+        for (int c = 0; c < 4; ++c)
+          EXPECT_EQ(cues.ptr<std::uint8_t>()[4 * x + c], plain[c])
+              << "n " << n << ", pixel " << x << ", cue " << c << ", "
+              << simd::active_target().name;
+      }
+      out.push_back(cues);
     }
     return out;
   });
