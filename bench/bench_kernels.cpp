@@ -9,6 +9,7 @@
 // (80x60 .. 640x480: the engine's maps are 160x120, its processing frame 640x480).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -371,6 +372,27 @@ void BM_LogLevel(benchmark::State& state) {
   set_rates(state, values.total() * (4 + 1.0), values.total());
 }
 BENCHMARK(BM_LogLevel)->Apply(map_sizes);
+
+// The trail model's cue bytes of every pixel: the grey means and squares (three rows of each
+// read once), the BGR bytes and bins in, four bytes a pixel out.
+void BM_TrailCueRow(benchmark::State& state) {
+  const cv::Mat bgr = bgr_at(size_of(state));
+  cv::Mat grey(bgr.size(), CV_32F), square(bgr.size(), CV_32F), bins(bgr.size(), CV_8U),
+      cues(bgr.size(), CV_8UC4);
+  for (int y = 0; y < bgr.rows; ++y)
+    kernels::grey_and_square(bgr.ptr<std::uint8_t>(y), bgr.cols, grey.ptr<float>(y),
+                             square.ptr<float>(y));
+  for (int i = 0; i < static_cast<int>(bins.total()); ++i) bins.data[i] = bgr.data[3 * i] >> 2;
+  const int h = bgr.rows;
+  for (auto _ : state)
+    for (int y = 0; y < h; ++y)
+      kernels::trail_cue_row(grey.ptr<float>(y), grey.ptr<float>(std::max(0, y - 1)),
+                             grey.ptr<float>(std::min(h - 1, y + 1)), square.ptr<float>(y),
+                             bgr.ptr<std::uint8_t>(y), bins.ptr<std::uint8_t>(y), bgr.cols,
+                             cues.ptr<std::uint8_t>(y));
+  set_rates(state, bgr.total() * (4 + 4 + 3 + 1 + 4.0), bgr.total());
+}
+BENCHMARK(BM_TrailCueRow)->Apply(map_sizes);
 
 void BM_RowPrefixSums(benchmark::State& state) {
   const cv::Mat in = plane_at(size_of(state));
