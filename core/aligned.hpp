@@ -21,9 +21,8 @@ struct CacheLineAllocator {
   T* allocate(std::size_t n) {
     return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{kCacheLine}));
   }
-  void deallocate(T* p, std::size_t n) {
-    ::operator delete (p, n * sizeof(T), std::align_val_t{kCacheLine});
-  }
+  // (the unsized form: clang declares the sized one only with -fsized-deallocation)
+  void deallocate(T* p, std::size_t) { ::operator delete (p, std::align_val_t{kCacheLine}); }
   template <typename U>
   bool operator==(const CacheLineAllocator<U>&) const {
     return true;
