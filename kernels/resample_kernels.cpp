@@ -4,6 +4,7 @@
 #define HWY_TARGET_INCLUDE "kernels/resample_kernels.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include "kernels/lanes-inl.h"
@@ -79,17 +80,33 @@ HWY_INLINE void StoreFloat(D d, hn::VFromD<D> v, std::uint8_t* p) {
   hn::StoreU(hn::DemoteTo(d8, hn::ConvertTo(di, hn::Add(clamped, hn::Set(d, 0.5f)))), d8, p);
 }
 
+// Rows a pass reads next (none by default): prefetched column by column as this pass goes, so a
+// frame too large for the caches arrives before it is needed. Only a hint: no result changes.
+template <typename In>
+struct RowsAhead {
+  const In* first = nullptr;
+  std::ptrdiff_t stride = 0;
+  int count = 0;
+};
+
 // out[x] = sum over taps of weight * row(index)[x], in tap order (zero-weight taps skipped).
 template <typename In, typename Out>
 HWY_INLINE void ResampleColumns(const In* in, std::ptrdiff_t stride, const std::int32_t* index,
                                 const float* weight, std::ptrdiff_t tap_step, int taps, Out* out,
-                                int w) {
+                                int w, RowsAhead<In> ahead = {}) {
   // `count` (1 or 4) vectors from x: four at a time share each tap's set-up, and their sums,
   // independent, overlap.
   auto sums = [&](auto d, int x, auto count) {
     constexpr bool kFour = decltype(count)::value == 4;
     const int n = static_cast<int>(hn::Lanes(d));
     auto a0 = hn::Zero(d), a1 = a0, a2 = a0, a3 = a0;
+    if constexpr (kFour) {
+      constexpr int kLine = 64;
+      const int bytes = 4 * n * static_cast<int>(sizeof(In));
+      for (int r = 0; r < ahead.count; ++r)
+        for (int b = 0; b < bytes; b += kLine)
+          hwy::Prefetch(reinterpret_cast<const char*>(ahead.first + r * ahead.stride + x) + b);
+    }
     for (int k = 0; k < taps; ++k) {
       const float wk = weight[k * tap_step];
       if (wk == 0) continue;
@@ -255,9 +272,23 @@ HWY_INLINE void ResampleT(PlaneView<const T> in, const Resampling& r, float* scr
                       y.weight.data() + j, y.out_size, y.taps, out.row(j), x.out_size);
     return;
   }
+  // The source rows of output row j + 1 that row j does not read: rows (last(j), last(j + 1)].
+  auto last_row = [&](int j) {
+    int last = 0;
+    for (int k = 0; k < y.taps; ++k)
+      if (y.weight[k * y.out_size + j] != 0) last = std::max(last, y.index[k * y.out_size + j]);
+    return last;
+  };
+  int last = last_row(0);
   for (int j = 0; j < y.out_size; ++j) {
+    RowsAhead<T> ahead;
+    if (j + 1 < y.out_size) {
+      const int next = last_row(j + 1);
+      if (next > last) ahead = {in.row(last + 1), in.stride, next - last};
+      last = std::max(last, next);
+    }
     ResampleColumns(in.data, in.stride, y.index.data() + j, y.weight.data() + j, y.out_size, y.taps,
-                    scratch, in.width);
+                    scratch, in.width, ahead);
     ResampleRow(scratch, x, scratch + x.in_size, out.row(j));
   }
 }
