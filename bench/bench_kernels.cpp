@@ -357,22 +357,6 @@ BENCHMARK(BM_ResampleGreyRow)
 
 // ---- trail_kernels --------------------------------------------------------------------------
 
-// The trail cues' texture level of every pixel (a float in, a level byte out).
-void BM_LogLevel(benchmark::State& state) {
-  const cv::Mat values = plane_at(size_of(state)) * 40.0f;
-  cv::Mat levels(values.size(), CV_8U);
-  for (auto _ : state)
-    for (int y = 0; y < values.rows; ++y) {
-      const float* in = values.ptr<float>(y);
-      std::uint8_t* out = levels.ptr<std::uint8_t>(y);
-      for (int x = 0; x < values.cols; ++x)
-        out[x] = static_cast<std::uint8_t>(kernels::log_level(in[x]));
-      benchmark::DoNotOptimize(out);
-    }
-  set_rates(state, values.total() * (4 + 1.0), values.total());
-}
-BENCHMARK(BM_LogLevel)->Apply(map_sizes);
-
 // The trail model's cue bytes of every pixel: the grey means and squares (three rows of each
 // read once), the BGR bytes and bins in, four bytes a pixel out.
 void BM_TrailCueRow(benchmark::State& state) {
