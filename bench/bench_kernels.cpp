@@ -24,6 +24,7 @@
 #include "kernels/simd.hpp"
 #include "kernels/trail_kernels.hpp"
 #include "kernels/walk_kernels.hpp"
+#include "pipeline/appearance.hpp"
 #include "pipeline/detector.hpp"
 #include "tools/demo_sequence.hpp"
 
@@ -110,6 +111,18 @@ void BM_IttiChannels(benchmark::State& state) {
   set_rates(state, bgr.total() * (3 + 12.0), bgr.total());
 }
 BENCHMARK(BM_IttiChannels)->Apply(map_sizes);
+
+// The appearance model's hue-saturation bin of every pixel (BGR bytes in, one byte out).
+void BM_HsvBinRow(benchmark::State& state) {
+  const cv::Mat bgr = bgr_at(size_of(state));
+  cv::Mat bins(bgr.size(), CV_8U);
+  for (auto _ : state)
+    for (int y = 0; y < bgr.rows; ++y)
+      kernels::hsv_bin_row(bgr.ptr<std::uint8_t>(y), bgr.cols, AppearanceModel::kHueBins,
+                           AppearanceModel::kSaturationBins, bins.ptr<std::uint8_t>(y));
+  set_rates(state, bgr.total() * (3 + 1.0), bgr.total());
+}
+BENCHMARK(BM_HsvBinRow)->Apply(map_sizes);
 
 void BM_CentreSurround(benchmark::State& state) {
   const cv::Mat centre = plane_at(size_of(state));

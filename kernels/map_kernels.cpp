@@ -260,6 +260,42 @@ void TrailCueRow(const float* grey, const float* above, const float* below, cons
   if (n > 1) edge(n - 1);
 }
 
+// hsv_bin (map_kernels.hpp) of each pixel, with OpenCV's reciprocal tables (saturation: 255 / v,
+// hue: 180 / (6 diff), both with kHsvShift fractional bits).
+void HsvBinRow(const std::uint8_t* bgr, int n, const std::int32_t* saturation_table,
+               const std::int32_t* hue_table, int hue_bins, int saturation_bins,
+               std::uint8_t* bins) {
+  for_each_lane_block(0, n, [&](auto d, int x) {
+    const hn::Rebind<std::uint8_t, decltype(d)> d8;
+    const hn::Rebind<std::int32_t, decltype(d)> di;
+    hn::VFromD<decltype(d8)> b8, g8, r8;
+    hn::LoadInterleaved3(d8, bgr + 3 * x, b8, g8, r8);
+    const auto b = hn::PromoteTo(di, b8), g = hn::PromoteTo(di, g8), r = hn::PromoteTo(di, r8);
+    const auto v = hn::Max(hn::Max(b, g), r), diff = hn::Sub(v, hn::Min(hn::Min(b, g), r));
+    const auto half = hn::Set(di, 1 << (kHsvShift - 1));
+    auto fixed = [&](auto a, auto reciprocal) {  // (a * reciprocal + half) >> kHsvShift
+      return hn::ShiftRight<kHsvShift>(hn::Add(hn::Mul(a, reciprocal), half));
+    };
+    const auto s = fixed(diff, hn::GatherIndex(di, saturation_table, v));
+    // The hue's sector: v == r first, then v == g, else b.
+    const auto raw =
+        hn::IfThenElse(hn::Eq(v, r), hn::Sub(g, b),
+                       hn::IfThenElse(hn::Eq(v, g), hn::Add(hn::Sub(b, r), hn::Add(diff, diff)),
+                                      hn::Add(hn::Sub(r, g), hn::ShiftLeft<2>(diff))));
+    auto h = fixed(raw, hn::GatherIndex(di, hue_table, diff));
+    h = hn::IfThenElse(hn::Lt(h, hn::Zero(di)), hn::Add(h, hn::Set(di, 180)), h);
+    // h hue_bins / 180 by a float division: exact, as the quotient of integers below 2^24 lies
+    // at least 1/180 from the next integer.
+    const auto hue = hn::Min(
+        hn::Set(di, hue_bins - 1),
+        hn::ConvertTo(di, hn::Floor(hn::Div(hn::ConvertTo(d, hn::Mul(h, hn::Set(di, hue_bins))),
+                                            hn::Set(d, 180.0f)))));
+    const auto bin = hn::Add(hn::Mul(hue, hn::Set(di, saturation_bins)),
+                             hn::ShiftRight<8>(hn::Mul(s, hn::Set(di, saturation_bins))));
+    hn::StoreU(hn::DemoteTo(d8, bin), d8, bins + x);
+  });
+}
+
 }  // namespace trailswarm::kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -282,6 +318,38 @@ HWY_EXPORT(AverageRow);
 HWY_EXPORT(MinEigenvalueRow);
 HWY_EXPORT(TrailCueRow);
 HWY_EXPORT(InteriorMaximaRow);
+HWY_EXPORT(HsvBinRow);
+
+namespace {
+struct HsvTables {
+  alignas(64) std::int32_t saturation[256] = {}, hue[256] = {};
+  HsvTables() {
+    for (int i = 1; i < 256; ++i) {
+      saturation[i] = static_cast<std::int32_t>(std::lrint((255 << kHsvShift) / (1.0 * i)));
+      hue[i] = static_cast<std::int32_t>(std::lrint((180 << kHsvShift) / (6.0 * i)));
+    }
+  }
+};
+const HsvTables kHsvTables;
+}  // namespace
+
+int hsv_bin(const std::uint8_t* bgr, int hue_bins, int saturation_bins) {
+  constexpr int half = 1 << (kHsvShift - 1);
+  const int b = bgr[0], g = bgr[1], r = bgr[2];
+  const int v = std::max({b, g, r}), diff = v - std::min({b, g, r});
+  const int s = (diff * kHsvTables.saturation[v] + half) >> kHsvShift;
+  int h = v == r ? g - b : v == g ? b - r + 2 * diff : r - g + 4 * diff;
+  h = (h * kHsvTables.hue[diff] + half) >> kHsvShift;
+  if (h < 0) h += 180;
+  const int hue = std::min(hue_bins - 1, h * hue_bins / 180);
+  return hue * saturation_bins + s * saturation_bins / 256;
+}
+
+void hsv_bin_row(const std::uint8_t* bgr, int n, int hue_bins, int saturation_bins,
+                 std::uint8_t* bins) {
+  HWY_DYNAMIC_DISPATCH(HsvBinRow)
+  (bgr, n, kHsvTables.saturation, kHsvTables.hue, hue_bins, saturation_bins, bins);
+}
 
 int max_channel_sum(const std::uint8_t* bgr, int n) {
   return HWY_DYNAMIC_DISPATCH(MaxChannelSum)(bgr, n);

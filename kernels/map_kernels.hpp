@@ -67,6 +67,15 @@ float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int
 void trail_cue_row(const float* grey, const float* above, const float* below, const float* square,
                    const std::uint8_t* bgr, const std::uint8_t* bins, int n, std::uint8_t* cues);
 
+// OpenCV's 8-bit BGR -> HSV (RGB2HSV_b): saturation s = round(255 diff / v) and hue h in [0, 180)
+// from fixed-point reciprocals with 12 fractional bits (v = max(b, g, r), diff = v - min),
+// binned: bin = min(hue_bins - 1, h hue_bins / 180) saturation_bins + s saturation_bins / 256.
+inline constexpr int kHsvShift = 12;
+int hsv_bin(const std::uint8_t* bgr, int hue_bins, int saturation_bins);
+// hsv_bin of each of n BGR pixels.
+void hsv_bin_row(const std::uint8_t* bgr, int n, int hue_bins, int saturation_bins,
+                 std::uint8_t* bins);
+
 // out[i] = table[index[i]]
 void lookup(const std::uint8_t* index, const float* table, float* out, int n);
 

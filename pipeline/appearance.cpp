@@ -22,32 +22,6 @@ void AppearanceModel::reset() {
 
 namespace {
 
-// OpenCV's fixed-point reciprocals for 8-bit BGR -> HSV (RGB2HSV_b, 12 fractional bits).
-constexpr int kHsvShift = 12;
-struct HsvTables {
-  std::array<int, 256> saturation{}, hue{};  // 255 / v and 180 / (6 diff), scaled
-  HsvTables() {
-    for (int i = 1; i < 256; ++i) {
-      saturation[i] = static_cast<int>(std::lrint((255 << kHsvShift) / (1.0 * i)));
-      hue[i] = static_cast<int>(std::lrint((180 << kHsvShift) / (6.0 * i)));
-    }
-  }
-};
-const HsvTables kHsvTables;
-
-// The histogram bin of one BGR pixel (see bin_indices).
-inline int hsv_bin(const std::uint8_t* p) {
-  constexpr int half = 1 << (kHsvShift - 1);
-  const int b = p[0], g = p[1], r = p[2];
-  const int v = std::max({b, g, r}), diff = v - std::min({b, g, r});
-  const int s = (diff * kHsvTables.saturation[v] + half) >> kHsvShift;
-  int h = v == r ? g - b : v == g ? b - r + 2 * diff : r - g + 4 * diff;
-  h = (h * kHsvTables.hue[diff] + half) >> kHsvShift;
-  if (h < 0) h += 180;
-  const int hue = std::min(AppearanceModel::kHueBins - 1, h * AppearanceModel::kHueBins / 180);
-  return hue * AppearanceModel::kSaturationBins + s * AppearanceModel::kSaturationBins / 256;
-}
-
 // out = the min (erode) or max (dilate) of mask over a (2 r + 1)^2 square, clipped to the map;
 // separable: rows into scratch, then columns.
 void square_filter(const cv::Mat& mask, int r, bool erode, cv::Mat& out, cv::Mat& scratch) {
@@ -86,7 +60,7 @@ void AppearanceModel::bin_indices(const cv::Mat& bgr, cv::Mat& bins) {
   for (int y = 0; y < bgr.rows; ++y) {
     const std::uint8_t* p = bgr.ptr<std::uint8_t>(y);
     std::uint8_t* out = bins.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; ++x) out[x] = static_cast<std::uint8_t>(hsv_bin(p + 3 * x));
+    kernels::hsv_bin_row(p, bgr.cols, kHueBins, kSaturationBins, out);
   }
 }
 
@@ -123,7 +97,8 @@ void AppearanceModel::learn(const cv::Mat& bgr_processing, const cv::Mat& blob_m
     const std::uint8_t* p = bgr_processing.ptr<std::uint8_t>(y);
     for (int c = 0; c < w; ++c) {
       if (!m[c]) continue;
-      for (int x = column_start_[c]; x < column_start_[c + 1]; ++x) ++counts[hsv_bin(p + 3 * x)];
+      for (int x = column_start_[c]; x < column_start_[c + 1]; ++x)
+        ++counts[kernels::hsv_bin(p + 3 * x, kHueBins, kSaturationBins)];
       total += column_start_[c + 1] - column_start_[c];
     }
   }

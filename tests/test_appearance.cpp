@@ -8,6 +8,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "kernels/map_kernels.hpp"
+#include "kernels/simd.hpp"
 #include "pipeline/appearance.hpp"
 #include "pipeline/blob.hpp"
 
@@ -50,23 +52,34 @@ TEST(AppearanceBins, EveryPixelGetsAValidBin) {
   EXPECT_LT(hi, AppearanceModel::kBins);
 }
 
-// bin_indices reproduces cv::cvtColor(COLOR_BGR2HSV) exactly, for every 8-bit colour.
-TEST(AppearanceBins, EqualOpenCvHsvForEveryColour) {
+// bin_indices reproduces cv::cvtColor(COLOR_BGR2HSV) exactly, for every 8-bit colour, on every
+// SIMD target (its row kernel gathers OpenCV's reciprocal tables).
+TEST(AppearanceBins, EqualOpenCvHsvForEveryColourOnEveryTarget) {
   cv::Mat image(4096, 4096, CV_8UC3);
   for (int i = 0; i < 1 << 24; ++i)
     image.at<cv::Vec3b>(i >> 12, i & 4095) = {static_cast<std::uint8_t>(i & 255),
                                               static_cast<std::uint8_t>(i >> 8 & 255),
                                               static_cast<std::uint8_t>(i >> 16)};
-  cv::Mat hsv, bins;
+  cv::Mat hsv;
   cv::cvtColor(image, hsv, cv::COLOR_BGR2HSV);
-  AppearanceModel::bin_indices(image, bins);
-  int different = 0;
+  cv::Mat expected(image.size(), CV_8U);
+  int different_pixel_bins = 0;  // kernels::hsv_bin, one pixel at a time
   for (int i = 0; i < 1 << 24; ++i) {
     const cv::Vec3b p = hsv.at<cv::Vec3b>(i >> 12, i & 4095);
     const int hue = std::min(AppearanceModel::kHueBins - 1, p[0] * AppearanceModel::kHueBins / 180);
-    different += bins.at<std::uint8_t>(i >> 12, i & 4095) != hue * kSatBins + p[1] * kSatBins / 256;
+    const int bin = hue * kSatBins + p[1] * kSatBins / 256;
+    expected.at<std::uint8_t>(i >> 12, i & 4095) = static_cast<std::uint8_t>(bin);
+    const std::uint8_t* pixel = image.ptr<std::uint8_t>(i >> 12) + 3 * (i & 4095);
+    different_pixel_bins += kernels::hsv_bin(pixel, AppearanceModel::kHueBins, kSatBins) != bin;
   }
-  EXPECT_EQ(different, 0);
+  EXPECT_EQ(different_pixel_bins, 0);
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    cv::Mat bins;
+    AppearanceModel::bin_indices(image, bins);
+    EXPECT_EQ(cv::countNonZero(bins != expected), 0) << target.name;
+  }
+  simd::force_target(0);
 }
 
 const cv::Scalar kRed(0, 0, 255), kBlue(255, 0, 0), kGreen(0, 255, 0);
