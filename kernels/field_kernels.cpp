@@ -82,6 +82,46 @@ void ProjectRow(const double* h, int y, int w, double* sx, double* sy) {
   for (; x < w; ++x) block(d1, x);
 }
 
+// out[i] = the bilinear sample of src at (sx[i], sy[i]), taps outside src reading 0, and 0 where
+// the point lies outside (-1, w) x (-1, h); the interpolation in float, as the plain loop of
+// warp_bilinear_row (field_kernels.hpp).
+void WarpBilinearRow(const float* src, std::ptrdiff_t stride, int w, int h, const double* sx,
+                     const double* sy, int n, float* out) {
+  auto block = [&](auto dd, int i) {
+    const hn::Rebind<float, decltype(dd)> df;
+    const hn::Rebind<std::int32_t, decltype(dd)> di;
+    auto x = hn::LoadU(dd, sx + i), y = hn::LoadU(dd, sy + i);
+    const auto inside = hn::And(hn::And(hn::Gt(x, hn::Set(dd, -1.0)), hn::Lt(x, hn::Set(dd, w))),
+                                hn::And(hn::Gt(y, hn::Set(dd, -1.0)), hn::Lt(y, hn::Set(dd, h))));
+    // A point outside (or NaN) moves to (-2, -2), whose four taps all read 0: the sample is 0.
+    x = hn::IfThenElse(inside, x, hn::Set(dd, -2.0));
+    y = hn::IfThenElse(inside, y, hn::Set(dd, -2.0));
+    const auto x0 = hn::Floor(x), y0 = hn::Floor(y);
+    const auto fx = hn::DemoteTo(df, hn::Sub(x, x0)), fy = hn::DemoteTo(df, hn::Sub(y, y0));
+    const auto ix = hn::DemoteTo(di, x0), iy = hn::DemoteTo(di, y0);
+    const auto one = hn::Set(di, 1), zero = hn::Zero(di);
+    auto tap = [&](auto tx, auto ty) {
+      const auto minus_one = hn::Set(di, -1);  // (integer Gt only: x86 lacks Ge before AVX3)
+      const auto valid = hn::And(hn::And(hn::Gt(tx, minus_one), hn::Gt(hn::Set(di, w), tx)),
+                                 hn::And(hn::Gt(ty, minus_one), hn::Gt(hn::Set(di, h), ty)));
+      const auto cx = hn::Min(hn::Max(tx, zero), hn::Set(di, w - 1));
+      const auto cy = hn::Min(hn::Max(ty, zero), hn::Set(di, h - 1));
+      const auto index = hn::Add(hn::Mul(cy, hn::Set(di, static_cast<std::int32_t>(stride))), cx);
+      return hn::IfThenElseZero(hn::RebindMask(df, valid), hn::GatherIndex(df, src, index));
+    };
+    const auto a = tap(ix, iy), b = tap(hn::Add(ix, one), iy);
+    const auto c = tap(ix, hn::Add(iy, one)), e = tap(hn::Add(ix, one), hn::Add(iy, one));
+    const auto top = hn::Add(a, hn::Mul(fx, hn::Sub(b, a)));
+    const auto bottom = hn::Add(c, hn::Mul(fx, hn::Sub(e, c)));
+    hn::StoreU(hn::Add(top, hn::Mul(fy, hn::Sub(bottom, top))), df, out + i);
+  };
+  const hn::ScalableTag<double> dd;
+  const int lanes = static_cast<int>(hn::Lanes(dd));
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) block(dd, i);
+  for (; i < n; ++i) block(hn::CappedTag<double, 1>(), i);
+}
+
 void EulerRow(float* u, const float* e, const float* inh, const float* s, int w,
               const EulerCoefficients& k) {
   for_each_lane_block(0, w, [&](auto d, int x) {
@@ -106,6 +146,7 @@ namespace trailswarm::kernels {
 HWY_EXPORT(ConvolveSymmetric);
 HWY_EXPORT(ProjectRow);
 HWY_EXPORT(EulerRow);
+HWY_EXPORT(WarpBilinearRow);
 
 std::vector<float> gaussian_taps(float sigma) {
   const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
@@ -150,6 +191,11 @@ void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionS
 
 void project_row(const cv::Matx33d& h, int y, int w, double* sx, double* sy) {
   HWY_DYNAMIC_DISPATCH(ProjectRow)(h.val, y, w, sx, sy);
+}
+
+void warp_bilinear_row(MapView src, const double* sx, const double* sy, int n, float* out) {
+  HWY_DYNAMIC_DISPATCH(WarpBilinearRow)
+  (src.data, src.stride, src.width, src.height, sx, sy, n, out);
 }
 
 void euler_step(MapSpan u, MapView excitation, MapView inhibition, MapView s,

@@ -32,6 +32,11 @@ void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionS
 // x' = (h00 x + h01 y + h02) / (h20 x + h21 y + h22), in double, summed left to right.
 void project_row(const cv::Matx33d& h, int y, int w, double* sx, double* sy);
 
+// out[i] = src bilinearly sampled at (sx[i], sy[i]) (pixel centres at integers), 0 where the
+// point is not inside (-1, w) x (-1, h); taps outside src read 0. As the plain loop: x0 =
+// floor(sx), fx = float(sx - x0), top = a + fx (b - a), bottom likewise, top + fy (bottom - top).
+void warp_bilinear_row(MapView src, const double* sx, const double* sy, int n, float* out);
+
 // u += dt * (-u + coupling * (ke * excitation - ki * inhibition) + g * s + h_rest)
 struct EulerCoefficients {
   float dt, coupling, gain_excitation, gain_inhibition, input_gain, resting_level;

@@ -35,25 +35,11 @@ void NeuralField::warp(const cv::Matx33d& h) {
   // Bilinear resampling of U at H^-1 (x, y); samples outside the map read 0. Written out (not
   // cv::warpPerspective) so the hot path allocates nothing and uses full float weights.
   const cv::Matx33d inv = h.inv();
-  const int w = u_.cols, rows = u_.rows;
-  auto at = [&](int x, int y) {
-    return x >= 0 && x < w && y >= 0 && y < rows ? u_.at<float>(y, x) : 0.0f;
-  };
-  for (int y = 0; y < rows; ++y) {
-    float* out = warped_.ptr<float>(y);
+  const int w = u_.cols;
+  for (int y = 0; y < u_.rows; ++y) {
     kernels::project_row(inv, y, w, source_x_.data(), source_y_.data());
-    for (int x = 0; x < w; ++x) {
-      const double sx = source_x_[x], sy = source_y_[x];
-      if (!(sx > -1 && sx < w && sy > -1 && sy < rows)) {
-        out[x] = 0;
-        continue;
-      }
-      const int x0 = static_cast<int>(std::floor(sx)), y0 = static_cast<int>(std::floor(sy));
-      const float fx = static_cast<float>(sx - x0), fy = static_cast<float>(sy - y0);
-      const float top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
-      const float bottom = at(x0, y0 + 1) + fx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
-      out[x] = top + fy * (bottom - top);
-    }
+    kernels::warp_bilinear_row(view(u_), source_x_.data(), source_y_.data(), w,
+                               warped_.ptr<float>(y));
   }
   cv::swap(u_, warped_);
 }

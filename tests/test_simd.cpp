@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <vector>
 
 #include "kernels/field_kernels.hpp"
 #include "kernels/map_kernels.hpp"
@@ -184,6 +186,53 @@ TEST(Simd, TrailCueRowEqualsThePlainLoopOnEveryTarget) {
               << simd::active_target().name;
       }
       out.push_back(cues);
+    }
+    return out;
+  });
+}
+
+// The field's warp of a row: on every target, bit for bit the plain loop it replaced in
+// NeuralField::warp, for points inside, on and outside the map's (-1, w) x (-1, h), and NaN.
+TEST(Simd, WarpBilinearRowEqualsThePlainLoopOnEveryTarget) {
+  const int w = 23, h = 17, n = 301;
+  const cv::Mat src = testing_maps::noise(w, h, 51) * 2.0f - 0.5f;
+  const cv::Mat spread = testing_maps::noise(n, 2, 52);
+  std::vector<double> sx(n), sy(n);
+  for (int i = 0; i < n; ++i) {
+    sx[i] = -3 + (w + 6) * static_cast<double>(spread.at<float>(0, i));
+    sy[i] = -3 + (h + 6) * static_cast<double>(spread.at<float>(1, i));
+  }
+  const double edges[] = {-1, -0.999, -0.5, 0, w - 1, w - 0.001, w, w + 0.5};
+  for (int k = 0; k < 8; ++k) {
+    sx[k] = edges[k];
+    sy[8 + k] = edges[k] * h / w;
+  }
+  sx[20] = std::nan("");
+  sy[21] = std::nan("");
+  auto at = [&](int x, int y) {
+    return x >= 0 && x < w && y >= 0 && y < h ? src.at<float>(y, x) : 0.0f;
+  };
+  expect_same_on_every_target([&] {
+    std::vector<cv::Mat> out;
+    for (int count : {1, 3, 17, n}) {
+      cv::Mat warped(1, count, CV_32F);
+      kernels::warp_bilinear_row(view(src), sx.data(), sy.data(), count, warped.ptr<float>());
+      for (int i = 0; i < count; ++i) {
+        float plain = 0;
+        if (sx[i] > -1 && sx[i] < w && sy[i] > -1 && sy[i] < h) {
+          const int x0 = static_cast<int>(std::floor(sx[i])),
+                    y0 = static_cast<int>(std::floor(sy[i]));
+          const float fx = static_cast<float>(sx[i] - x0), fy = static_cast<float>(sy[i] - y0);
+          const float top = at(x0, y0) + fx * (at(x0 + 1, y0) - at(x0, y0));
+          const float bottom = at(x0, y0 + 1) + fx * (at(x0 + 1, y0 + 1) - at(x0, y0 + 1));
+          plain = top + fy * (bottom - top);
+        }
+        EXPECT_EQ(std::memcmp(&warped.ptr<float>()[i], &plain, sizeof plain), 0)
+            << "count " << count << ", point " << i << " (" << sx[i] << ", " << sy[i]
+            << "): " << warped.ptr<float>()[i] << " against " << plain << ", "
+            << simd::active_target().name;
+      }
+      out.push_back(warped);
     }
     return out;
   });
