@@ -284,6 +284,23 @@ void BM_ProjectRow(benchmark::State& state) {
 }
 BENCHMARK(BM_ProjectRow)->Apply(map_sizes);
 
+// The field's warp: every row of the map projected as above, then sampled bilinearly (16 bytes
+// of coordinates and four gathered floats read, one float written a pixel).
+void BM_WarpBilinearRow(benchmark::State& state) {
+  const cv::Size size = size_of(state);
+  const cv::Mat u = plane_at(size);
+  cv::Mat warped(size, CV_32F);
+  const cv::Matx33d h(1.01, 0.002, -1.5, -0.003, 0.99, 0.8, 1e-5, 2e-5, 1.0);
+  std::vector<double> sx(size.width), sy(size.width);
+  for (auto _ : state)
+    for (int y = 0; y < size.height; ++y) {
+      kernels::project_row(h, y, size.width, sx.data(), sy.data());
+      kernels::warp_bilinear_row(view(u), sx.data(), sy.data(), size.width, warped.ptr<float>(y));
+    }
+  set_rates(state, (16.0 + 16 + 4) * size.area(), size.area());
+}
+BENCHMARK(BM_WarpBilinearRow)->Apply(map_sizes);
+
 // One explicit Euler step: reads u, excitation, inhibition and s, writes u (11 flops a pixel).
 void BM_EulerStep(benchmark::State& state) {
   const cv::Mat s = plane_at(size_of(state));
