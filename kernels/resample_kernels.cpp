@@ -307,6 +307,11 @@ void ResampleGreyRow(const float* bgr, const ResampleAxis& x, float* grey, float
   ResampleRow(grey, x, nullptr, out);
 }
 
+void ResampleRowsBytes(PlaneView<const std::uint8_t> in, const ResampleAxis& y, int j, float* out) {
+  ResampleColumns(in.data, in.stride, y.index.data() + j, y.weight.data() + j, y.out_size, y.taps,
+                  out, in.width);
+}
+
 void ResampleFloat(MapView in, const Resampling& r, float* row, MapSpan out) {
   ResampleT(in, r, row, out);
 }
@@ -326,6 +331,7 @@ HWY_EXPORT(PyrDownColumns);
 HWY_EXPORT(ResampleFloat);
 HWY_EXPORT(ResampleBytes);
 HWY_EXPORT(ResampleGreyRow);
+HWY_EXPORT(ResampleRowsBytes);
 
 int reflect101(int i, int n) {
   if (n == 1) return 0;
@@ -426,6 +432,10 @@ ResampleAxis make_axis(int in, int out, int channels) {
 Resampling make_resampling(int in_width, int in_height, int out_width, int out_height,
                            int channels) {
   return {make_axis(in_width, out_width, channels), make_axis(in_height, out_height, 1)};
+}
+
+void resample_rows(PlaneView<const std::uint8_t> in, const ResampleAxis& y, int j, float* out) {
+  HWY_DYNAMIC_DISPATCH(ResampleRowsBytes)(in, y, j, out);
 }
 
 void resample_grey_row(const float* bgr, const ResampleAxis& x, float* grey, float* out) {

@@ -68,6 +68,10 @@ void resample(MapView in, const Resampling& r, float* scratch, MapSpan out);
 void resample(PlaneView<const std::uint8_t> in, const Resampling& r, float* scratch,
               PlaneView<std::uint8_t> out);
 
+// out = output row j of the y pass of axis y over the 8-bit rows of in (in.width elements),
+// as floats: out[i] = sum over taps k, in order, of weight * row(index)[i] (unused taps skipped).
+void resample_rows(PlaneView<const std::uint8_t> in, const ResampleAxis& y, int j, float* out);
+
 // out = the x pass of the one-channel axis x over the grey levels 0.114 b + 0.587 g + 0.299 r
 // (cv::COLOR_BGR2GRAY's weights, summed in that order) of an interleaved BGR row of x.in_size
 // pixels; grey: x.in_size floats of scratch.

@@ -187,20 +187,12 @@ void MotionEstimator::build_pyramid(const cv::Mat& bgr, Pyramid& pyramid) {
             pyramid[0].image.height() == grey_size_.height);
   PaddedPlane& grey = pyramid[0].image;
   float* sum = row_sum_.data();
-  const int channels = 3 * processing_size_.width;
-  const kernels::ResampleAxis &rows = to_grey_.y, &columns = to_grey_.x;
+  const PlaneView<const std::uint8_t> source = byte_view(bgr);
   for (int y = 0; y < grey.height(); ++y) {
-    // The area sum of the BGR rows under grey row y first (contiguous, vectorises) ...
-    std::fill(sum, sum + channels, 0.0f);
-    for (int k = 0; k < rows.taps; ++k) {
-      const std::size_t tap = static_cast<std::size_t>(k) * rows.out_size + y;
-      const float weight = rows.weight[tap];
-      if (weight == 0) continue;  // an unused tap
-      const std::uint8_t* source = bgr.ptr<std::uint8_t>(rows.index[tap]);
-      for (int i = 0; i < channels; ++i) sum[i] += weight * source[i];
-    }
+    // The area sum of the BGR rows under grey row y first (contiguous) ...
+    kernels::resample_rows(source, to_grey_.y, y, sum);
     // ... then converted to grey with cv::COLOR_BGR2GRAY's weights and resampled along the row.
-    kernels::resample_grey_row(sum, columns, grey_row_.data(), grey.row(y));
+    kernels::resample_grey_row(sum, to_grey_.x, grey_row_.data(), grey.row(y));
   }
   grey.replicate_border();
   sobel(pyramid[0]);

@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "kernels/resample_kernels.hpp"
+#include "kernels/simd.hpp"
 #include "tests/test_maps.hpp"
 
 namespace trailswarm {
@@ -208,6 +210,35 @@ TEST(Resample, GreyRowsEqualThePlainLoop) {
       }
       EXPECT_EQ(ours[i], plain) << out << " outputs, " << i;
     }
+  }
+}
+
+// The y pass of 8-bit rows to floats (the motion stage's grey pyramid base): on every target,
+// bit for bit the plain loop it replaced, for whole factors, fractional ones (unused taps) and
+// widths with vector tails.
+TEST(Resample, ByteRowsEqualThePlainLoopOnEveryTarget) {
+  for (const auto [width, in, out] :
+       {std::array{3 * 37, 480, 240}, std::array{3 * 64, 1080, 480}, std::array{5, 7, 3}}) {
+    cv::Mat bytes(in, width, CV_8U);
+    cv::randu(bytes, 0, 256);
+    const kernels::ResampleAxis y = kernels::make_resampling(1, in, 1, out, 1).y;
+    for (const simd::Target& target : simd::available_targets()) {
+      simd::force_target(target.bits);
+      std::vector<float> ours(width);
+      for (int j = 0; j < out; ++j) {
+        kernels::resample_rows(byte_view(bytes), y, j, ours.data());
+        for (int i = 0; i < width; ++i) {
+          float plain = 0;
+          for (int k = 0; k < y.taps; ++k) {
+            const float weight = y.weight[k * out + j];
+            if (weight != 0) plain += weight * bytes.at<std::uint8_t>(y.index[k * out + j], i);
+          }
+          ASSERT_EQ(ours[i], plain) << target.name << ", " << in << " to " << out << " rows, row "
+                                    << j << ", element " << i;
+        }
+      }
+    }
+    simd::force_target(0);
   }
 }
 
