@@ -196,6 +196,21 @@ void BM_MinEigenvalueRow(benchmark::State& state) {
 }
 BENCHMARK(BM_MinEigenvalueRow)->Apply(map_sizes);
 
+// Lucas-Kanade's per-iteration sums over one 15x15 window (225 floats, padded to 240): four
+// floats read a pixel, two sums.
+void BM_PartialMismatchDots(benchmark::State& state) {
+  const cv::Mat values = plane_at(cv::Size(240, 4));
+  float x = 0, y = 0;
+  for (auto _ : state) {
+    kernels::partial_mismatch_dots(values.ptr<float>(0), values.ptr<float>(1), values.ptr<float>(2),
+                                   values.ptr<float>(3), 240, x, y);
+    benchmark::DoNotOptimize(x);
+    benchmark::DoNotOptimize(y);
+  }
+  set_rates(state, 240 * 16.0, 240);
+}
+BENCHMARK(BM_PartialMismatchDots);
+
 void BM_AccumulateScaled(benchmark::State& state) {
   const cv::Mat src = plane_at(size_of(state));
   cv::Mat dst = cv::Mat::zeros(src.size(), CV_32F);

@@ -260,6 +260,43 @@ void TrailCueRow(const float* grey, const float* above, const float* below, cons
   if (n > 1) edge(n - 1);
 }
 
+// partial_dot's blocks (map_kernels.hpp): add(d, k, v) adds the products of elements k .. k +
+// Lanes(d) to partials v .. v + Lanes(d). The partials live in memory, so every vector width adds
+// the same products to the same partials in the same order.
+template <class Add>
+HWY_INLINE void ForEachPartialBlock(int n, const Add& add) {
+  const hn::CappedTag<float, kPartialSums> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  for (int k = 0; k < n; k += kPartialSums)
+    for (int v = 0; v < kPartialSums; v += lanes) add(d, k + v, v);
+}
+
+float PartialDot(const float* a, const float* b, int n) {
+  HWY_ALIGN float partials[kPartialSums] = {};
+  ForEachPartialBlock(n, [&](auto d, int k, int v) {
+    const auto product = hn::Mul(hn::LoadU(d, a + k), hn::LoadU(d, b + k));
+    hn::Store(hn::Add(hn::Load(d, partials + v), product), d, partials + v);
+  });
+  float sum = 0;
+  for (const float p : partials) sum += p;
+  return sum;
+}
+
+void PartialMismatchDots(const float* t, const float* u, const float* dx, const float* dy, int n,
+                         float& along_x, float& along_y) {
+  HWY_ALIGN float px[kPartialSums] = {}, py[kPartialSums] = {};
+  ForEachPartialBlock(n, [&](auto d, int k, int v) {
+    const auto e = hn::Sub(hn::LoadU(d, t + k), hn::LoadU(d, u + k));
+    hn::Store(hn::Add(hn::Load(d, px + v), hn::Mul(e, hn::LoadU(d, dx + k))), d, px + v);
+    hn::Store(hn::Add(hn::Load(d, py + v), hn::Mul(e, hn::LoadU(d, dy + k))), d, py + v);
+  });
+  along_x = along_y = 0;
+  for (int i = 0; i < kPartialSums; ++i) {
+    along_x += px[i];
+    along_y += py[i];
+  }
+}
+
 // hsv_bin (map_kernels.hpp) of each pixel, with OpenCV's reciprocal tables (saturation: 255 / v,
 // hue: 180 / (6 diff), both with kHsvShift fractional bits).
 void HsvBinRow(const std::uint8_t* bgr, int n, const std::int32_t* saturation_table,
@@ -319,6 +356,8 @@ HWY_EXPORT(MinEigenvalueRow);
 HWY_EXPORT(TrailCueRow);
 HWY_EXPORT(InteriorMaximaRow);
 HWY_EXPORT(HsvBinRow);
+HWY_EXPORT(PartialDot);
+HWY_EXPORT(PartialMismatchDots);
 
 namespace {
 struct HsvTables {
@@ -332,6 +371,15 @@ struct HsvTables {
 };
 const HsvTables kHsvTables;
 }  // namespace
+
+float partial_dot(const float* a, const float* b, int n) {
+  return HWY_DYNAMIC_DISPATCH(PartialDot)(a, b, n);
+}
+
+void partial_mismatch_dots(const float* t, const float* u, const float* dx, const float* dy, int n,
+                           float& along_x, float& along_y) {
+  HWY_DYNAMIC_DISPATCH(PartialMismatchDots)(t, u, dx, dy, n, along_x, along_y);
+}
 
 int hsv_bin(const std::uint8_t* bgr, int hue_bins, int saturation_bins) {
   constexpr int half = 1 << (kHsvShift - 1);

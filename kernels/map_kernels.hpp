@@ -67,6 +67,16 @@ float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int
 void trail_cue_row(const float* grey, const float* above, const float* below, const float* square,
                    const std::uint8_t* bgr, const std::uint8_t* bins, int n, std::uint8_t* cues);
 
+// Dot products kept as kPartialSums partial sums, element k into partial k mod kPartialSums,
+// then the partials added in order: the same operations on every target, whatever its vector
+// width. n is a multiple of kPartialSums.
+inline constexpr int kPartialSums = 16;
+// a . b
+float partial_dot(const float* a, const float* b, int n);
+// (t - u) . dx and (t - u) . dy, in one pass.
+void partial_mismatch_dots(const float* t, const float* u, const float* dx, const float* dy, int n,
+                           float& along_x, float& along_y);
+
 // OpenCV's 8-bit BGR -> HSV (RGB2HSV_b): saturation s = round(255 diff / v) and hue h in [0, 180)
 // from fixed-point reciprocals with 12 fractional bits (v = max(b, g, r), diff = v - min),
 // binned: bin = min(hue_bins - 1, h hue_bins / 180) saturation_bins + s saturation_bins / 256.

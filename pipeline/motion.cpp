@@ -273,20 +273,14 @@ bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Po
     const PaddedPlane& target = to[l].image;
     // The template window and its gradients: fixed for the level.
     const Bilinear at_p(p);
-    float xx = 0, xy = 0, yy = 0;
     for (int j = -r; j <= r; ++j) {
-      float* t = window_.data() + (j + r) * side;
-      float* tx = window_dx_.data() + (j + r) * side;
-      float* ty = window_dy_.data() + (j + r) * side;
-      at_p.sample_row(template_level.image, j, t);
-      at_p.sample_row(template_level.dx, j, tx);
-      at_p.sample_row(template_level.dy, j, ty);
-      for (int i = 0; i < side; ++i) {
-        xx += tx[i] * tx[i];
-        xy += tx[i] * ty[i];
-        yy += ty[i] * ty[i];
-      }
+      at_p.sample_row(template_level.image, j, window_.data() + (j + r) * side);
+      at_p.sample_row(template_level.dx, j, window_dx_.data() + (j + r) * side);
+      at_p.sample_row(template_level.dy, j, window_dy_.data() + (j + r) * side);
     }
+    const float xx = kernels::partial_dot(window_dx_.data(), window_dx_.data(), kWindowFloats);
+    const float xy = kernels::partial_dot(window_dx_.data(), window_dy_.data(), kWindowFloats);
+    const float yy = kernels::partial_dot(window_dy_.data(), window_dy_.data(), kWindowFloats);
     const float det = xx * yy - xy * xy;
     // Too little structure to fix both directions: coarse levels keep the guess, the finest
     // loses the point.
@@ -296,7 +290,6 @@ bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Po
     }
     bool converged = false;
     cv::Point2f previous_step(0, 0);
-    std::array<float, side> row;
     for (int iteration = 0; iteration < kMaxIterations && !converged; ++iteration) {
       const cv::Point2f q = p + d;
       if (!inside(q, target)) {
@@ -304,16 +297,10 @@ bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Po
         break;
       }
       const Bilinear at_q(q);
-      float bx = 0, by = 0;
-      for (int j = -r; j <= r; ++j) {
-        at_q.sample_row(target, j, row.data());
-        const int k = (j + r) * side;
-        for (int i = 0; i < side; ++i) {
-          const float e = window_[k + i] - row[i];
-          bx += e * window_dx_[k + i];
-          by += e * window_dy_[k + i];
-        }
-      }
+      for (int j = -r; j <= r; ++j) at_q.sample_row(target, j, target_.data() + (j + r) * side);
+      float bx, by;
+      kernels::partial_mismatch_dots(window_.data(), target_.data(), window_dx_.data(),
+                                     window_dy_.data(), kWindowFloats, bx, by);
       const cv::Point2f step((yy * bx - xy * by) / det, (xx * by - xy * bx) / det);
       d += step;
       converged = step.dot(step) < kConvergence * kConvergence;

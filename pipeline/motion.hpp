@@ -16,6 +16,7 @@
 
 #include "core/aligned.hpp"
 #include "core/map.hpp"
+#include "kernels/map_kernels.hpp"
 #include "kernels/resample_kernels.hpp"
 
 namespace trailswarm {
@@ -117,7 +118,10 @@ class MotionEstimator {
   std::vector<cv::Point2f> corners_, tracked_, from_, to_;
   std::vector<cv::Point2d> normalised_from_, normalised_to_;  // RANSAC works on these
   std::vector<std::uint8_t> found_, inlier_, best_inlier_;
-  std::array<float, kWindowSide * kWindowSide> window_, window_dx_, window_dy_;
+  // The window's samples row after row, zero after them to a whole number of partial sums.
+  static constexpr int kWindowFloats = (kWindowSide * kWindowSide + kernels::kPartialSums - 1) /
+                                       kernels::kPartialSums * kernels::kPartialSums;
+  alignas(64) std::array<float, kWindowFloats> window_{}, window_dx_{}, window_dy_{}, target_{};
 };
 
 // H expressed in map coordinates (pixel centres aligned): S H S^-1 with S the scaling from

@@ -238,6 +238,33 @@ TEST(Simd, WarpBilinearRowEqualsThePlainLoopOnEveryTarget) {
   });
 }
 
+// Lucas-Kanade's window sums: on every target, the definition's 16 partial sums (element k into
+// partial k mod 16, the partials then in order), bit for bit.
+TEST(Simd, PartialDotsEqualTheirDefinitionOnEveryTarget) {
+  const int n = 240;
+  const cv::Mat values = testing_maps::noise(n, 4, 61) * 40.0f - 20.0f;
+  const float *t = values.ptr<float>(0), *u = values.ptr<float>(1), *dx = values.ptr<float>(2),
+              *dy = values.ptr<float>(3);
+  auto definition = [&](auto term) {
+    float partials[kernels::kPartialSums] = {}, sum = 0;
+    for (int k = 0; k < n; ++k) partials[k % kernels::kPartialSums] += term(k);
+    for (const float p : partials) sum += p;
+    return sum;
+  };
+  const float dot = definition([&](int k) { return dx[k] * dy[k]; });
+  const float along_x = definition([&](int k) { return (t[k] - u[k]) * dx[k]; });
+  const float along_y = definition([&](int k) { return (t[k] - u[k]) * dy[k]; });
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    EXPECT_EQ(kernels::partial_dot(dx, dy, n), dot) << target.name;
+    float x = 0, y = 0;
+    kernels::partial_mismatch_dots(t, u, dx, dy, n, x, y);
+    EXPECT_EQ(x, along_x) << target.name;
+    EXPECT_EQ(y, along_y) << target.name;
+  }
+  simd::force_target(0);
+}
+
 // The creation-window means v_k of a whole row at once: bit-identical on every target to
 // window_mean of each clipped window, for windows narrower and wider than the map.
 TEST(Simd, WindowMeansEqualThePlainWindowMeanOnEveryTarget) {
