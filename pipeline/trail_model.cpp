@@ -224,17 +224,23 @@ TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
 }
 
 int TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
-  for (auto& bins : h) std::fill(bins.begin(), bins.end(), 0.0f);
+  // Integer counts, exact as the float histogram's own are (below 2^24), in two copies taking
+  // alternate pixels: a run of pixels in one bin then does not wait on each increment in turn.
+  std::array<std::array<std::array<std::uint32_t, 256>, 4>, 2> counts{};
   int pixels = 0;
   for (int y = 0; y < cues.rows; ++y) {
     const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
     const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < cues.cols; ++x) {
       if (!m[x]) continue;
+      auto& copy = counts[pixels & 1];
       ++pixels;
-      for (int f = 0; f < 4; ++f) h[f][c[4 * x + f]] += 1;
+      for (int f = 0; f < 4; ++f) ++copy[f][c[4 * x + f]];
     }
   }
+  for (int f = 0; f < 4; ++f)
+    for (std::size_t b = 0; b < h[f].size(); ++b)
+      h[f][b] = static_cast<float>(counts[0][f][b] + counts[1][f][b]);
   normalise(h);
   return pixels;
 }
