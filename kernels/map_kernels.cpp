@@ -175,23 +175,23 @@ void AverageRow(const float* a, const float* b, float* dst, int n) {
   });
 }
 
-// The i, in increasing order, where row[i] (interior: row[-1], row[n], above and below exist)
-// is above the threshold and a local maximum in Itti's sense: strictly above the neighbours
-// before it in raster order, at least equal to those after it (a plateau counts once). Writes
-// them to found (n + the lanes of a vector ints) and returns how many: maxima are few, so the
-// caller visits them instead of every pixel.
-int InteriorMaximaRow(const float* above, const float* row, const float* below, int n,
-                      float threshold, std::int32_t* found) {
+// local_maxima_row (map_kernels.hpp).
+int LocalMaximaRow(const float* above, const float* row, const float* below, int n, float threshold,
+                   bool strict_before, std::int32_t* found) {
   int count = 0;
   for_each_lane_block(0, n, [&](auto d, int i) {
     const hn::RebindToSigned<decltype(d)> di;
     const auto v = hn::LoadU(d, row + i);
+    // Above the neighbours before it in raster order (strictly, or at least equal to them) ...
+    auto before = [&](auto neighbour) {
+      return strict_before ? hn::Gt(v, neighbour) : hn::Ge(v, neighbour);
+    };
     auto is_max = hn::Gt(v, hn::Set(d, threshold));
     for (int dx = -1; dx <= 1; ++dx) {
-      is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, above + i + dx)));
-      is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, below + i + dx)));
+      is_max = hn::And(is_max, before(hn::LoadU(d, above + i + dx)));
+      is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, below + i + dx)));  // ... and after it
     }
-    is_max = hn::And(is_max, hn::Gt(v, hn::LoadU(d, row + i - 1)));
+    is_max = hn::And(is_max, before(hn::LoadU(d, row + i - 1)));
     is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, row + i + 1)));
     // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores)
     const auto mask = hn::RebindMask(di, is_max);
@@ -354,7 +354,7 @@ HWY_EXPORT(ScaleRow);
 HWY_EXPORT(AverageRow);
 HWY_EXPORT(MinEigenvalueRow);
 HWY_EXPORT(TrailCueRow);
-HWY_EXPORT(InteriorMaximaRow);
+HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(HsvBinRow);
 HWY_EXPORT(PartialDot);
 HWY_EXPORT(PartialMismatchDots);
@@ -371,6 +371,14 @@ struct HsvTables {
 };
 const HsvTables kHsvTables;
 }  // namespace
+
+static_assert(HWY_MAX_BYTES / sizeof(std::int32_t) <= kMaximaSlack);
+
+int local_maxima_row(const float* above, const float* row, const float* below, int n,
+                     float threshold, bool strict_before, std::int32_t* found) {
+  return HWY_DYNAMIC_DISPATCH(LocalMaximaRow)(above, row, below, n, threshold, strict_before,
+                                              found);
+}
 
 float partial_dot(const float* a, const float* b, int n) {
   return HWY_DYNAMIC_DISPATCH(PartialDot)(a, b, n);
@@ -454,7 +462,7 @@ float itti_weight(MapView map, float threshold) {
     return true;
   };
   constexpr int kChunk = 256;
-  std::int32_t found[kChunk + HWY_MAX_BYTES / sizeof(std::int32_t)];  // a vector's slack
+  std::int32_t found[kChunk + kMaximaSlack];
   int gx = 0, gy = 0;
   float global = -1;
   double sum = 0;
@@ -479,8 +487,8 @@ float itti_weight(MapView map, float threshold) {
     if (border_maximum(0, y)) add(0, y);
     for (int x0 = 1; x0 < map.width - 1; x0 += kChunk) {
       const int n = std::min(kChunk, map.width - 1 - x0);
-      const int maxima = HWY_DYNAMIC_DISPATCH(InteriorMaximaRow)(
-          map.row(y - 1) + x0, map.row(y) + x0, map.row(y + 1) + x0, n, threshold, found);
+      const int maxima = local_maxima_row(map.row(y - 1) + x0, map.row(y) + x0, map.row(y + 1) + x0,
+                                          n, threshold, true, found);
       for (int k = 0; k < maxima; ++k) add(x0 + found[k], y);
     }
     if (border_maximum(map.width - 1, y)) add(map.width - 1, y);

@@ -67,6 +67,14 @@ float min_eigenvalue_row(const float* const dx[3], const float* const dy[3], int
 void trail_cue_row(const float* grey, const float* above, const float* below, const float* square,
                    const std::uint8_t* bgr, const std::uint8_t* bins, int n, std::uint8_t* cues);
 
+// The i, in increasing order, where row[i] is above threshold and a local maximum of its 3x3
+// neighbourhood (row[-1], row[n], above and below must be readable): at least equal to every
+// neighbour, and with strict_before strictly above the four before it in raster order (Itti's:
+// a plateau counts once). Writes them to found (n + kMaximaSlack ints) and returns how many.
+inline constexpr int kMaximaSlack = 64;
+int local_maxima_row(const float* above, const float* row, const float* below, int n,
+                     float threshold, bool strict_before, std::int32_t* found);
+
 // Dot products kept as kPartialSums partial sums, element k into partial k mod kPartialSums,
 // then the partials added in order: the same operations on every target, whatever its vector
 // width. n is a multiple of kPartialSums.

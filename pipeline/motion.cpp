@@ -124,6 +124,7 @@ MotionEstimator::MotionEstimator(const Config& config) : params_(config.motion) 
   pyramid_row_.resize(grey_size_.width);
   corner_score_.resize(grey_size_.area());
   candidates_.resize(grey_size_.area());
+  maxima_.resize(grey_size_.width + kernels::kMaximaSlack);
   const std::size_t n = params_.max_corners;
   for (auto* points : {&corners_, &tracked_, &from_, &to_}) points->resize(n);
   for (auto* points : {&normalised_from_, &normalised_to_}) points->resize(n);
@@ -220,17 +221,16 @@ int MotionEstimator::detect_corners(const Pyramid& pyramid, std::vector<cv::Poin
   }
   // Candidates: 3x3 local maxima above the quality level, relative to the best corner.
   const float threshold = params_.corner_quality * best;
+  // (The margin's scores stay 0 from construction: they never beat a candidate.)
   int n = 0;
-  for (int y = kCornerMargin; y < h - kCornerMargin; ++y)
-    for (int x = kCornerMargin; x < w - kCornerMargin; ++x) {
-      const float* s = corner_score_.data() + y * w + x;
-      if (!(*s > threshold)) continue;
-      // The margin's scores stay 0 (from construction): they never beat a candidate.
-      bool maximum = true;
-      for (int j = -1; j <= 1; ++j)
-        for (int i = -1; i <= 1; ++i) maximum = maximum && !(s[j * w + i] > *s);
-      if (maximum) candidates_[n++] = {*s, y * w + x};
-    }
+  const int inner = w - 2 * kCornerMargin;
+  for (int y = kCornerMargin; y < h - kCornerMargin; ++y) {
+    const float* row = corner_score_.data() + y * w + kCornerMargin;
+    const int maxima =
+        kernels::local_maxima_row(row - w, row, row + w, inner, threshold, false, maxima_.data());
+    for (int k = 0; k < maxima; ++k)
+      candidates_[n++] = {row[maxima_[k]], y * w + kCornerMargin + maxima_[k]};
+  }
   // Strongest first; equal scores in raster order, so the selection is deterministic.
   std::sort(candidates_.begin(), candidates_.begin() + n,
             [](const Candidate& a, const Candidate& b) {

@@ -111,6 +111,7 @@ class MotionEstimator {
   AlignedVector<float> pyramid_row_;   // pyr_down's scratch row
   AlignedVector<float> corner_score_;  // min eigenvalue per level-0 pixel
   std::vector<Candidate> candidates_;  // corner candidates, sorted
+  std::vector<std::int32_t> maxima_;   // one row's candidates (kernels::local_maxima_row)
   std::array<Pyramid, 2> pyramids_;    // the previous frame's and the current one
   int previous_ = 0;                   // which pyramid holds the previous frame
   bool has_previous_ = false;
