@@ -84,12 +84,24 @@ void CentreSurround(const float* centre, const float* surround, float sign, floa
   });
 }
 
+// The row's extremes folded into *lo and *hi: lane-wise over the row, then across the lanes once
+// (min and max are exact, so any grouping gives the same values).
 void MinMaxRow(const float* row, int n, float* lo, float* hi) {
-  for_each_lane_block(0, n, [&](auto d, int i) {
+  const hn::ScalableTag<float> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  auto low = hn::Set(d, *lo), high = hn::Set(d, *hi);
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) {
     const auto v = hn::LoadU(d, row + i);
-    *lo = std::min(*lo, hn::GetLane(hn::MinOfLanes(d, v)));
-    *hi = std::max(*hi, hn::GetLane(hn::MaxOfLanes(d, v)));
-  });
+    low = hn::Min(low, v);
+    high = hn::Max(high, v);
+  }
+  *lo = hn::GetLane(hn::MinOfLanes(d, low));
+  *hi = hn::GetLane(hn::MaxOfLanes(d, high));
+  for (; i < n; ++i) {
+    *lo = std::min(*lo, row[i]);
+    *hi = std::max(*hi, row[i]);
+  }
 }
 
 // max(0, every value in rows [y0, y1] and columns [x0, x1]), rows `stride` floats apart.
