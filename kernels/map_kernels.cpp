@@ -30,14 +30,17 @@ hn::VFromD<hn::Rebind<std::int32_t, D>> ChannelSum(D, const std::uint8_t* bgr) {
   return hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
 }
 
+// Lane-wise over the row, then across the lanes once.
 int MaxChannelSum(const std::uint8_t* bgr, int n) {
-  int best = 0;
-  for_each_lane_block(0, n, [&](auto d, int i) {
-    const hn::Rebind<std::int32_t, decltype(d)> di;
-    const auto sum = ChannelSum(d, bgr + 3 * i);
-    best = std::max(best, static_cast<int>(hn::GetLane(hn::MaxOfLanes(di, sum))));
-  });
-  return best;
+  const hn::ScalableTag<float> d;
+  const hn::Rebind<std::int32_t, decltype(d)> di;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  auto best = hn::Zero(di);
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) best = hn::Max(best, ChannelSum(d, bgr + 3 * i));
+  int result = static_cast<int>(hn::GetLane(hn::MaxOfLanes(di, best)));
+  for (; i < n; ++i) result = std::max(result, bgr[3 * i] + bgr[3 * i + 1] + bgr[3 * i + 2]);
+  return result;
 }
 
 void GreyAndSquare(const std::uint8_t* bgr, int n, float* grey, float* square) {
