@@ -208,6 +208,7 @@ int LocalMaximaRow(const float* above, const float* row, const float* below, int
     }
     is_max = hn::And(is_max, before(hn::LoadU(d, row + i - 1)));
     is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, row + i + 1)));
+    if (hn::AllFalse(d, is_max)) return;  // most vectors: maxima are few
     // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores)
     const auto mask = hn::RebindMask(di, is_max);
     hn::StoreU(hn::Compress(hn::Iota(di, i), mask), di, found + count);
