@@ -287,6 +287,26 @@ HWY_INLINE void ForEachPartialBlock(int n, const Add& add) {
     for (int v = 0; v < kPartialSums; v += lanes) add(d, k + v, v);
 }
 
+void BilinearWindow(const float* top_left, std::ptrdiff_t stride, int side, const float* w,
+                    float* out) {
+  const hn::CappedTag<float, kPartialSums> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const auto w00 = hn::Set(d, w[0]), w10 = hn::Set(d, w[1]), w01 = hn::Set(d, w[2]),
+             w11 = hn::Set(d, w[3]);
+  for (int j = 0; j < side; ++j) {
+    const float* a = top_left + j * stride;
+    const float* b = a + stride;
+    for (int v = 0; v < kPartialSums; v += lanes) {
+      const auto sample = hn::Add(
+          hn::Add(hn::Mul(w00, hn::LoadU(d, a + v)), hn::Mul(w10, hn::LoadU(d, a + v + 1))),
+          hn::Add(hn::Mul(w01, hn::LoadU(d, b + v)), hn::Mul(w11, hn::LoadU(d, b + v + 1))));
+      const auto in_window = hn::RebindMask(d, hn::Lt(hn::Iota(di, v), hn::Set(di, side)));
+      hn::Store(hn::IfThenElseZero(in_window, sample), d, out + j * kPartialSums + v);
+    }
+  }
+}
+
 float PartialDot(const float* a, const float* b, int n) {
   HWY_ALIGN float partials[kPartialSums] = {};
   ForEachPartialBlock(n, [&](auto d, int k, int v) {
@@ -372,6 +392,7 @@ HWY_EXPORT(MinEigenvalueRow);
 HWY_EXPORT(TrailCueRow);
 HWY_EXPORT(LocalMaximaRow);
 HWY_EXPORT(HsvBinRow);
+HWY_EXPORT(BilinearWindow);
 HWY_EXPORT(PartialDot);
 HWY_EXPORT(PartialMismatchDots);
 
@@ -394,6 +415,11 @@ int local_maxima_row(const float* above, const float* row, const float* below, i
                      float threshold, bool strict_before, std::int32_t* found) {
   return HWY_DYNAMIC_DISPATCH(LocalMaximaRow)(above, row, below, n, threshold, strict_before,
                                               found);
+}
+
+void bilinear_window(const float* top_left, std::ptrdiff_t stride, int side, const float w[4],
+                     float* out) {
+  HWY_DYNAMIC_DISPATCH(BilinearWindow)(top_left, stride, side, w, out);
 }
 
 float partial_dot(const float* a, const float* b, int n) {

@@ -2,6 +2,7 @@
 // each has one obvious scalar meaning so SIMD versions can be checked bit-exactly against it.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 #include "core/map.hpp"
@@ -81,6 +82,12 @@ int local_maxima_row(const float* above, const float* row, const float* below, i
 inline constexpr int kPartialSums = 16;
 // a . b
 float partial_dot(const float* a, const float* b, int n);
+// A side x side window (side <= kPartialSums) of a plane sampled bilinearly, into `side` rows of
+// kPartialSums floats, the lanes from side on 0: out[j kPartialSums + i] = (w[0] a[i] + w[1]
+// a[i + 1]) + (w[2] b[i] + w[3] b[i + 1]), a = top_left + j stride, b = a + stride. Reads
+// kPartialSums + 1 floats of side + 1 rows.
+void bilinear_window(const float* top_left, std::ptrdiff_t stride, int side, const float w[4],
+                     float* out);
 // (t - u) . dx and (t - u) . dy, in one pass.
 void partial_mismatch_dots(const float* t, const float* u, const float* dx, const float* dy, int n,
                            float& along_x, float& along_y);

@@ -58,22 +58,20 @@ void sobel(MotionEstimator::Level& level) {
 // the point shares them.
 struct Bilinear {
   int x, y;
-  float w00, w10, w01, w11;
+  float weights[4];  // of (x, y), (x + 1, y), (x, y + 1), (x + 1, y + 1)
   explicit Bilinear(cv::Point2f p)
       : x(static_cast<int>(std::floor(p.x))), y(static_cast<int>(std::floor(p.y))) {
     const float fx = p.x - x, fy = p.y - y;
-    w00 = (1 - fx) * (1 - fy);
-    w10 = fx * (1 - fy);
-    w01 = (1 - fx) * fy;
-    w11 = fx * fy;
+    weights[0] = (1 - fx) * (1 - fy);
+    weights[1] = fx * (1 - fy);
+    weights[2] = (1 - fx) * fy;
+    weights[3] = fx * fy;
   }
-  // The window row j (offsets -r..r) of `plane` around the point, into out[0, 2r + 1).
-  void sample_row(const PaddedPlane& plane, int j, float* out) const {
+  // The window (offsets -r..r) of `plane` around the point (kernels::bilinear_window).
+  void sample_window(const PaddedPlane& plane, float* out) const {
     constexpr int r = MotionEstimator::kWindowRadius;
-    const float* a = plane.row(y + j) + x - r;
-    const float* b = plane.row(y + j + 1) + x - r;
-    for (int i = 0; i < MotionEstimator::kWindowSide; ++i)
-      out[i] = (w00 * a[i] + w10 * a[i + 1]) + (w01 * b[i] + w11 * b[i + 1]);
+    kernels::bilinear_window(plane.row(y - r) + x - r, plane.stride(), MotionEstimator::kWindowSide,
+                             weights, out);
   }
 };
 
@@ -273,11 +271,9 @@ bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Po
     const PaddedPlane& target = to[l].image;
     // The template window and its gradients: fixed for the level.
     const Bilinear at_p(p);
-    for (int j = -r; j <= r; ++j) {
-      at_p.sample_row(template_level.image, j, window_.data() + (j + r) * side);
-      at_p.sample_row(template_level.dx, j, window_dx_.data() + (j + r) * side);
-      at_p.sample_row(template_level.dy, j, window_dy_.data() + (j + r) * side);
-    }
+    at_p.sample_window(template_level.image, window_.data());
+    at_p.sample_window(template_level.dx, window_dx_.data());
+    at_p.sample_window(template_level.dy, window_dy_.data());
     const float xx = kernels::partial_dot(window_dx_.data(), window_dx_.data(), kWindowFloats);
     const float xy = kernels::partial_dot(window_dx_.data(), window_dy_.data(), kWindowFloats);
     const float yy = kernels::partial_dot(window_dy_.data(), window_dy_.data(), kWindowFloats);
@@ -297,7 +293,7 @@ bool MotionEstimator::track_point(const Pyramid& from, const Pyramid& to, cv::Po
         break;
       }
       const Bilinear at_q(q);
-      for (int j = -r; j <= r; ++j) at_q.sample_row(target, j, target_.data() + (j + r) * side);
+      at_q.sample_window(target, target_.data());
       float bx, by;
       kernels::partial_mismatch_dots(window_.data(), target_.data(), window_dx_.data(),
                                      window_dy_.data(), kWindowFloats, bx, by);

@@ -119,9 +119,9 @@ class MotionEstimator {
   std::vector<cv::Point2f> corners_, tracked_, from_, to_;
   std::vector<cv::Point2d> normalised_from_, normalised_to_;  // RANSAC works on these
   std::vector<std::uint8_t> found_, inlier_, best_inlier_;
-  // The window's samples row after row, zero after them to a whole number of partial sums.
-  static constexpr int kWindowFloats = (kWindowSide * kWindowSide + kernels::kPartialSums - 1) /
-                                       kernels::kPartialSums * kernels::kPartialSums;
+  // The window's samples (kernels::bilinear_window): kWindowSide rows of kPartialSums floats.
+  static_assert(kWindowSide <= kernels::kPartialSums);
+  static constexpr int kWindowFloats = kWindowSide * kernels::kPartialSums;
   alignas(64) std::array<float, kWindowFloats> window_{}, window_dx_{}, window_dy_{}, target_{};
 };
 

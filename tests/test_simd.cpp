@@ -297,6 +297,27 @@ TEST(Simd, LocalMaximaRowFindsThePlainDefinitionsMaximaOnEveryTarget) {
   simd::force_target(0);
 }
 
+// Lucas-Kanade's window samples: on every target, the plain bilinear formula for the window's
+// lanes and 0 for the rest of each row.
+TEST(Simd, BilinearWindowEqualsThePlainFormulaOnEveryTarget) {
+  const int side = 15, stride = 40;
+  const cv::Mat plane = testing_maps::noise(stride, side + 2, 81) * 255.0f;
+  const float w[4] = {0.42f, 0.18f, 0.28f, 0.12f};
+  cv::Mat plain(side, kernels::kPartialSums, CV_32F, cv::Scalar(0));
+  for (int j = 0; j < side; ++j)
+    for (int i = 0; i < side; ++i) {
+      const float *a = plane.ptr<float>(j) + 3, *b = plane.ptr<float>(j + 1) + 3;
+      plain.at<float>(j, i) = (w[0] * a[i] + w[1] * a[i + 1]) + (w[2] * b[i] + w[3] * b[i + 1]);
+    }
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    cv::Mat window(side, kernels::kPartialSums, CV_32F, cv::Scalar(-1));
+    kernels::bilinear_window(plane.ptr<float>() + 3, stride, side, w, window.ptr<float>());
+    EXPECT_EQ(testing_maps::count_different_bits(window, plain), 0) << target.name;
+  }
+  simd::force_target(0);
+}
+
 // The creation-window means v_k of a whole row at once: bit-identical on every target to
 // window_mean of each clipped window, for windows narrower and wider than the map.
 TEST(Simd, WindowMeansEqualThePlainWindowMeanOnEveryTarget) {
