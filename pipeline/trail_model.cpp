@@ -10,8 +10,8 @@
 namespace trailswarm {
 namespace {
 
-constexpr float kHistogramFloor = 1e-3f;  // of a normalised histogram: unseen bins are rare
-constexpr float kMaxCueRatio = 3.0f;      // |log ratio| per cue, so one bin cannot dominate
+constexpr float kHistogramFloor = 1e-4f;  // of a normalised histogram: unseen bins are rare
+constexpr float kMaxCueRatio = 5.0f;      // |log ratio| per cue, so one bin cannot dominate
 constexpr float kMaxLogOdds = 8.0f;       // of the presence filter
 
 float lerp(float a, float b, float t) {
@@ -51,6 +51,14 @@ bool is_vegetation_bin(int bin) {
   return hue >= 2 && hue <= 4 && saturation >= 1;
 }
 
+// A pixel's bin in each learned histogram (TrailModel::kHistogramBins), numbered across all
+// three in turn, as the evidence's look-up table and the counts hold them.
+std::array<int, 3> all_bins(const std::uint8_t* cue) {
+  constexpr int kFine = TrailCues::kColourBins * TrailCues::kLevels;
+  return {cue[0] * TrailCues::kLevels + cue[1], kFine + cue[2],
+          kFine + TrailCues::kLevels + cue[3]};
+}
+
 float sigmoid(float z) {
   return 1 / (1 + std::exp(-z));
 }
@@ -85,10 +93,10 @@ void TrailCues::compute(const cv::Mat& processing, const cv::Mat& map_bgr, const
 
 TrailModel::TrailModel(const Config& config, int map_width, int map_height)
     : params_(config.trail), w_(map_width), h_(map_height) {
-  for (std::size_t f = 0; f < TrailCues::kBins.size(); ++f)
+  for (std::size_t f = 0; f < kHistogramBins.size(); ++f)
     for (Histograms* hist : {&trail_, &background_, &frame_trail_, &frame_background_})
-      (*hist)[f].assign(TrailCues::kBins[f], 0.0f);
-  lut_.resize(4 * 256);
+      (*hist)[f].assign(kHistogramBins[f], 0.0f);
+  lut_.resize(kAllBins);
   prefix_.resize(static_cast<std::size_t>(w_ + 1) * h_);
   evidence_.create(h_, w_, CV_32F);
   region_.create(h_, w_, CV_8U);
@@ -226,7 +234,7 @@ TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
 int TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
   // Integer counts, exact as the float histogram's own are (below 2^24), in two copies taking
   // alternate pixels: a run of pixels in one bin then does not wait on each increment in turn.
-  std::array<std::array<std::array<std::uint32_t, 256>, 4>, 2> counts{};
+  std::array<std::array<std::uint32_t, kAllBins>, 2> counts{};
   int pixels = 0;
   for (int y = 0; y < cues.rows; ++y) {
     const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
@@ -235,12 +243,15 @@ int TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
       if (!m[x]) continue;
       auto& copy = counts[pixels & 1];
       ++pixels;
-      for (int f = 0; f < 4; ++f) ++copy[f][c[4 * x + f]];
+      for (int b : all_bins(c + 4 * x)) ++copy[b];
     }
   }
-  for (int f = 0; f < 4; ++f)
-    for (std::size_t b = 0; b < h[f].size(); ++b)
-      h[f][b] = static_cast<float>(counts[0][f][b] + counts[1][f][b]);
+  int first = 0;
+  for (auto& bins : h) {
+    for (std::size_t b = 0; b < bins.size(); ++b)
+      bins[b] = static_cast<float>(counts[0][first + b] + counts[1][first + b]);
+    first += static_cast<int>(bins.size());
+  }
   normalise(h);
   return pixels;
 }
@@ -256,9 +267,10 @@ void TrailModel::normalise(Histograms& h) {
 
 void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
                                 const Histograms& background) {
-  for (int f = 0; f < 4; ++f)
-    for (int b = 0; b < TrailCues::kBins[f]; ++b)
-      lut_[f * 256 + b] = std::clamp(
+  float* ratio = lut_.data();
+  for (std::size_t f = 0; f < trail.size(); ++f)
+    for (std::size_t b = 0; b < trail[f].size(); ++b)
+      *ratio++ = std::clamp(
           std::log((trail[f][b] + kHistogramFloor) / (background[f][b] + kHistogramFloor)),
           -kMaxCueRatio, kMaxCueRatio);
   double peak = 0;
@@ -273,8 +285,8 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
     float* e = evidence_.ptr<float>(y);
     const float* above = y > 0 ? evidence_.ptr<float>(y - 1) : nullptr;
     for (int x = 0; x < w_; ++x) {
-      const std::uint8_t* p = c + 4 * x;
-      const float ratio = lut_[p[0]] + lut_[256 + p[1]] + lut_[512 + p[2]] + lut_[768 + p[3]];
+      const std::array<int, 3> b = all_bins(c + 4 * x);
+      const float ratio = lut_[b[0]] + lut_[b[1]] + lut_[b[2]];
       // Under the vehicle the trail is taken to continue as it enters it: each masked pixel
       // repeats the evidence above it, so the shape's width there follows the visible rows.
       e[x] = v && v[x]
@@ -398,7 +410,11 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   for (int b = 0; b < TrailCues::kColourBins && inside_n > 0; ++b) {
     const float share = colours[b] / static_cast<float>(inside_n);
     const float flank_share = flank_n > 0 ? flank_colours[b] / static_cast<float>(flank_n) : 0.0f;
-    if (learned_) agreement += std::sqrt(share * trail_[0][b]);
+    if (learned_) {
+      float learned = 0;  // the learned trail's share of colour b, at any brightness
+      for (int l = 0; l < TrailCues::kLevels; ++l) learned += trail_[0][b * TrailCues::kLevels + l];
+      agreement += std::sqrt(share * learned);
+    }
     similarity += std::sqrt(share * flank_share);
     if (is_vegetation_bin(b)) {
       vegetation += share;
@@ -522,7 +538,7 @@ float TrailModel::judge(const Inputs& in, const TrailShape& predicted) {
                   p.presence_interior * c[6] + p.presence_learned * c[7] +
                   p.presence_similarity * c[8] + p.presence_vegetation * c[9] +
                   p.presence_greener_flanks * c[10];
-  return std::clamp(p.presence_memory * presence_log_odds_ + z, -kMaxLogOdds, kMaxLogOdds);
+  return p.presence_memory * presence_log_odds_ + z;
 }
 
 const TrailEstimate& TrailModel::update(const Inputs& in) {
@@ -559,7 +575,7 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     }
     if (best + 1 < samples) restore_fit();  // the last fit is not the one kept
   }
-  presence_log_odds_ = log_odds;
+  presence_log_odds_ = std::clamp(log_odds, -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
   // A model learned from what is no longer in view (or was never a trail) is forgotten after a
@@ -591,8 +607,8 @@ void TrailModel::learn(const cv::Mat& cues, const EgoMask& vehicle) {
   if (count(cues, region_, frame_trail_) == 0 || count(cues, outside_, frame_background_) == 0)
     return;
   const float rate = learned_ ? params_.learning_rate : 1.0f;
-  for (int f = 0; f < 4; ++f)
-    for (int b = 0; b < TrailCues::kBins[f]; ++b) {
+  for (std::size_t f = 0; f < trail_.size(); ++f)
+    for (std::size_t b = 0; b < trail_[f].size(); ++b) {
       trail_[f][b] = lerp(trail_[f][b], frame_trail_[f][b], rate);
       background_[f][b] = lerp(background_[f][b], frame_background_[f][b], rate);
     }

@@ -31,7 +31,6 @@ namespace trailswarm {
 class TrailCues {
  public:
   static constexpr int kColourBins = 96, kLevels = 8;
-  static constexpr std::array<int, 4> kBins = {kColourBins, kLevels, kLevels, kLevels};
 
   TrailCues(cv::Size processing, cv::Size map);
   // processing: CV_8UC3 at processing size; map_bgr and map_bins its map-size image and bins.
@@ -108,7 +107,14 @@ class TrailModel {
   void learn(const cv::Mat& cues, const EgoMask& vehicle);
 
  private:
-  using Histograms = std::array<std::vector<float>, 4>;  // one per cue, bins of TrailCues
+  // The learned histograms: of the joint colour-brightness bin (colour * kLevels + brightness:
+  // a shaded trail and dark vegetation share a brightness, a bright trail and the sky a colour,
+  // and a product of the two separate ratios counted that twice), then of the fine and of the
+  // coarse texture level.
+  static constexpr std::array<int, 3> kHistogramBins = {TrailCues::kColourBins * TrailCues::kLevels,
+                                                        TrailCues::kLevels, TrailCues::kLevels};
+  static constexpr int kAllBins = kHistogramBins[0] + kHistogramBins[1] + kHistogramBins[2];
+  using Histograms = std::array<std::vector<float>, kHistogramBins.size()>;
 
   float score(const TrailShape& s) const;
   TrailShape refine(TrailShape s, float& best) const;
@@ -130,7 +136,8 @@ class TrailModel {
   // more from the interior and surroundings of the shape that these find.
   void fit_own_appearance(const Inputs& in, float centre);
   // Refines the edges of estimate_.shape, fills the region, measures the cues; returns the
-  // presence log-odds this frame would carry.
+  // presence log-odds this frame would carry, before they are clipped (so that two fits whose
+  // odds both reach the clip can still be told apart).
   float judge(const Inputs& in, const TrailShape& predicted);
   // Keep and restore one fit (estimate, tracked shapes, region, evidence), to compare several.
   void keep_fit();

@@ -373,6 +373,49 @@ TEST(TrailModel, FitsAClearTrailBeforeAndAfterLearning) {
 }
 
 // Without a trail (grass everywhere, no pheromone) nothing is present and nothing is learned.
+// A trail whose colours and brightnesses, each on its own, are those of its background: 16 px
+// blocks of dark brown and bright green on the trail, of bright brown and dark green beside it
+// (each brown and each green one hue and saturation, so one colour bin). Only the pair of colour
+// and brightness tells them apart. Block interiors have no texture at all, on the trail or off
+// it, so there the evidence is the colour-brightness ratio alone.
+TEST(TrailModel, EvidenceTellsColoursByTheirBrightness) {
+  constexpr testing_maps::Trapezoid kTrail{320, 170, 200, 320, 40};
+  const cv::Vec3b dark_brown(40, 60, 80), bright_brown(100, 150, 200), dark_green(36, 88, 48),
+      bright_green(90, 220, 120);
+  cv::Mat frame(kFrame, CV_8UC3);
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x) {
+      const bool brown = ((x / 16 + y / 16) & 1) != 0;
+      frame.at<cv::Vec3b>(y, x) = kTrail.contains(x + 0.5, y + 0.5, frame.rows)
+                                      ? (brown ? dark_brown : bright_green)
+                                      : (brown ? bright_brown : dark_green);
+    }
+  const cv::Mat truth = kTrail.map_mask(kMap, kScale);
+  Config config;
+  config.trail.cue_weight = 1;  // E's contrast below is then that of the log ratios
+  ModelRun run(config);
+  for (int i = 0; i < 6; ++i) {
+    const TrailEstimate& e = run.update(frame);
+    // The mean evidence of the block interiors (map pixels 1 and 2 of each 4) whose 3x3
+    // neighbourhood lies wholly on the trail, or wholly beside it.
+    double sum[2] = {0, 0};
+    int n[2] = {0, 0};
+    for (int y = 1; y + 1 < kMap.height; ++y)
+      for (int x = 1; x + 1 < kMap.width; ++x) {
+        if (x % 4 == 0 || x % 4 == 3 || y % 4 == 0 || y % 4 == 3) continue;
+        const int inside = cv::countNonZero(truth(cv::Rect(x - 1, y - 1, 3, 3)));
+        if (inside != 0 && inside != 9) continue;
+        sum[inside / 9] += run.model().evidence().at<float>(y, x);
+        ++n[inside / 9];
+      }
+    ASSERT_GT(n[0], 100);
+    ASSERT_GT(n[1], 100);
+    EXPECT_GT(sum[1] / n[1] - sum[0] / n[0], 5.0)
+        << "frame " << i << ": on the trail " << sum[1] / n[1] << ", beside it " << sum[0] / n[0]
+        << ", " << describe(e);
+  }
+}
+
 TEST(TrailModel, UniformGrassShowsNoTrailAndTeachesNothing) {
   ModelRun run;
   const cv::Mat grass = testing_maps::grass_scene(kFrame, 2);

@@ -158,7 +158,7 @@ struct TrailConfig {
   bool enabled = true;
   // The per-pixel evidence E = cue_weight * (sum of the cues' log ratios) + pheromone_weight *
   // S / max S + bias.
-  float cue_weight = 0.5f;
+  float cue_weight = 1.0f;
   float pheromone_weight = 1.0f;
   float field_weight = 1.0f;  // E += field_weight * F~
   float bias = -0.2f;
