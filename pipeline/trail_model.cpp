@@ -51,12 +51,11 @@ bool is_vegetation_bin(int bin) {
   return hue >= 2 && hue <= 4 && saturation >= 1;
 }
 
-// A pixel's bin in each learned histogram (TrailModel::kHistogramBins), numbered across all
-// three in turn, as the evidence's look-up table and the counts hold them.
-std::array<int, 3> all_bins(const std::uint8_t* cue) {
-  constexpr int kFine = TrailCues::kColourBins * TrailCues::kLevels;
-  return {cue[0] * TrailCues::kLevels + cue[1], kFine + cue[2],
-          kFine + TrailCues::kLevels + cue[3]};
+// A pixel's bin in each learned histogram (TrailModel::kHistogramBins), numbered across both
+// in turn, as the evidence's look-up table and the counts hold them.
+std::array<int, 2> all_bins(const std::uint8_t* cue) {
+  constexpr int kTexture = TrailCues::kColourBins * TrailCues::kLevels;
+  return {cue[0] * TrailCues::kLevels + cue[1], kTexture + cue[2] * TrailCues::kLevels + cue[3]};
 }
 
 float sigmoid(float z) {
@@ -285,8 +284,8 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
     float* e = evidence_.ptr<float>(y);
     const float* above = y > 0 ? evidence_.ptr<float>(y - 1) : nullptr;
     for (int x = 0; x < w_; ++x) {
-      const std::array<int, 3> b = all_bins(c + 4 * x);
-      const float ratio = lut_[b[0]] + lut_[b[1]] + lut_[b[2]];
+      const std::array<int, 2> b = all_bins(c + 4 * x);
+      const float ratio = lut_[b[0]] + lut_[b[1]];
       // Under the vehicle the trail is taken to continue as it enters it: each masked pixel
       // repeats the evidence above it, so the shape's width there follows the visible rows.
       e[x] = v && v[x]

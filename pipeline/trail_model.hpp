@@ -107,13 +107,13 @@ class TrailModel {
   void learn(const cv::Mat& cues, const EgoMask& vehicle);
 
  private:
-  // The learned histograms: of the joint colour-brightness bin (colour * kLevels + brightness:
-  // a shaded trail and dark vegetation share a brightness, a bright trail and the sky a colour,
-  // and a product of the two separate ratios counted that twice), then of the fine and of the
-  // coarse texture level.
-  static constexpr std::array<int, 3> kHistogramBins = {TrailCues::kColourBins * TrailCues::kLevels,
-                                                        TrailCues::kLevels, TrailCues::kLevels};
-  static constexpr int kAllBins = kHistogramBins[0] + kHistogramBins[1] + kHistogramBins[2];
+  // The learned histograms, each of two cues together: the colour-brightness bin (colour *
+  // kLevels + brightness) and the texture bin (fine * kLevels + coarse level). The cues of a pair
+  // are not independent (a shaded trail and dark vegetation share a brightness, a bright trail
+  // and the sky a colour), and a ratio for each cue counted what they share twice.
+  static constexpr std::array<int, 2> kHistogramBins = {TrailCues::kColourBins * TrailCues::kLevels,
+                                                        TrailCues::kLevels* TrailCues::kLevels};
+  static constexpr int kAllBins = kHistogramBins[0] + kHistogramBins[1];
   using Histograms = std::array<std::vector<float>, kHistogramBins.size()>;
 
   float score(const TrailShape& s) const;
@@ -147,7 +147,7 @@ class TrailModel {
   TrailConfig params_;
   int w_, h_;
   bool learned_ = false;
-  Histograms trail_, background_;              // learned (normalised per cue)
+  Histograms trail_, background_;              // learned (each normalised)
   Histograms frame_trail_, frame_background_;  // scratch: one frame's
   std::vector<TrailShape> tracked_;            // best shapes of the previous frame
   std::vector<TrailShape> warped_;             // the same, moved to this frame
