@@ -162,7 +162,7 @@ struct TrailConfig {
   float pheromone_weight = 1.0f;
   float field_weight = 1.0f;  // E += field_weight * F~
   float bias = -0.2f;
-  float learning_rate = 0.1f;  // of the trail and background histograms, per frame
+  float learning_rate = 0.2f;  // of the trail and background histograms, per frame
   int learning_margin = 2;     // background: beyond this many map pixels from the region
   int tracked = 4;             // shapes kept from frame to frame (and refined)
   bool tracking = true;        // false: the previous shapes do not seed the search
