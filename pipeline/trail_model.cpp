@@ -51,13 +51,6 @@ bool is_vegetation_bin(int bin) {
   return hue >= 2 && hue <= 4 && saturation >= 1;
 }
 
-// A pixel's bin in each learned histogram (TrailModel::kHistogramBins), numbered across both
-// in turn, as the evidence's look-up table and the counts hold them.
-std::array<int, 2> all_bins(const std::uint8_t* cue) {
-  constexpr int kTexture = TrailCues::kColourBins * TrailCues::kLevels;
-  return {cue[0] * TrailCues::kLevels + cue[1], kTexture + cue[2] * TrailCues::kLevels + cue[3]};
-}
-
 float sigmoid(float z) {
   return 1 / (1 + std::exp(-z));
 }

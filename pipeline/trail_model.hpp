@@ -111,10 +111,17 @@ class TrailModel {
   // kLevels + brightness) and the texture bin (fine * kLevels + coarse level). The cues of a pair
   // are not independent (a shaded trail and dark vegetation share a brightness, a bright trail
   // and the sky a colour), and a ratio for each cue counted what they share twice.
-  static constexpr std::array<int, 2> kHistogramBins = {TrailCues::kColourBins * TrailCues::kLevels,
-                                                        TrailCues::kLevels* TrailCues::kLevels};
-  static constexpr int kAllBins = kHistogramBins[0] + kHistogramBins[1];
+  static constexpr int kColourBrightnessBins = TrailCues::kColourBins * TrailCues::kLevels;
+  static constexpr int kTextureBins = TrailCues::kLevels * TrailCues::kLevels;
+  static constexpr std::array<int, 2> kHistogramBins = {kColourBrightnessBins, kTextureBins};
+  static constexpr int kAllBins = kColourBrightnessBins + kTextureBins;
   using Histograms = std::array<std::vector<float>, kHistogramBins.size()>;
+  // A pixel's bin in each histogram, numbered across both in turn (kAllBins), as the evidence's
+  // look-up table and the counts hold them.
+  static std::array<int, 2> all_bins(const std::uint8_t* cue) {
+    return {cue[0] * TrailCues::kLevels + cue[1],
+            kColourBrightnessBins + cue[2] * TrailCues::kLevels + cue[3]};
+  }
 
   float score(const TrailShape& s) const;
   TrailShape refine(TrailShape s, float& best) const;

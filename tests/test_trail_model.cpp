@@ -372,7 +372,6 @@ TEST(TrailModel, FitsAClearTrailBeforeAndAfterLearning) {
   EXPECT_TRUE(run.model().learned());
 }
 
-// Without a trail (grass everywhere, no pheromone) nothing is present and nothing is learned.
 // A trail whose colours and brightnesses, each on its own, are those of its background: 16 px
 // blocks of dark brown and bright green on the trail, of bright brown and dark green beside it
 // (each brown and each green one hue and saturation, so one colour bin). Only the pair of colour
@@ -416,6 +415,7 @@ TEST(TrailModel, EvidenceTellsColoursByTheirBrightness) {
   }
 }
 
+// Without a trail (grass everywhere, no pheromone) nothing is present and nothing is learned.
 TEST(TrailModel, UniformGrassShowsNoTrailAndTeachesNothing) {
   ModelRun run;
   const cv::Mat grass = testing_maps::grass_scene(kFrame, 2);
