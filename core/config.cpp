@@ -480,6 +480,11 @@ const std::vector<Row>& rows() {
                               "edge refinement: cost of a pixel of offset change per row"));
     t.push_back(number<float>("trail.edge_offset_cost", TS_FIELD(trail.edge_offset_cost), 0.0f,
                               100.0f, kEngine, "edge refinement: cost per pixel of offset"));
+    t.push_back(boolean("trail.median", TS_FIELD(trail.median), kEngine,
+                        "cut a two-track trail's grass median out of the region"));
+    t.push_back(number<float>("trail.median_contrast", TS_FIELD(trail.median_contrast), 0.0f,
+                              100.0f, kEngine,
+                              "a median is cut out when its mean evidence is below minus this"));
     t.push_back(number<float>("trail.creation_share", TS_FIELD(trail.creation_share), 0.0f, 1.0f,
                               kEngine,
                               "p-ants start on this middle share of the trail's bottom span "

@@ -311,6 +311,8 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
   out.centre.clear();
   out.left.clear();
   out.right.clear();
+  out.median_left.clear();
+  out.median_right.clear();
   out.curvature = 0;
   r.confidence = trail.presence;
   creation_band_ = {0, 0};
@@ -334,6 +336,9 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
     out.left.push_back(l);
     out.right.push_back(rt);
     out.centre.push_back(0.5f * (l + rt));
+    if (trail.median_left.empty()) continue;
+    out.median_left.push_back(to_input(trail.median_left[k], row));
+    out.median_right.push_back(to_input(trail.median_right[k], row));
   }
   out.curvature = centreline_curvature(out.centre);
   // P-ants of the next frame start on the middle of the trail's bottom span, as the frame

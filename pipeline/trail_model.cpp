@@ -51,6 +51,10 @@ bool is_vegetation_bin(int bin) {
   return hue >= 2 && hue <= 4 && saturation >= 1;
 }
 
+// The median's edges move at most this far from its strip (map pixels): it is narrower than
+// the trail.
+constexpr int kMedianEdgeRadius = 3;
+
 float sigmoid(float z) {
   return 1 / (1 + std::exp(-z));
 }
@@ -94,9 +98,10 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   region_.create(h_, w_, CV_8U);
   outside_.create(h_, w_, CV_8U);
   scratch_.create(h_, w_, CV_8U);
-  estimate_.left.reserve(h_);
-  estimate_.right.reserve(h_);
-  initial_.resize(2 * static_cast<std::size_t>(h_));
+  for (auto* edge :
+       {&estimate_.left, &estimate_.right, &estimate_.median_left, &estimate_.median_right})
+    edge->reserve(h_);
+  initial_.resize(4 * static_cast<std::size_t>(h_));
   const int states = 2 * params_.edge_radius + 1;
   dp_value_.resize(static_cast<std::size_t>(h_) * states);
   dp_choice_.resize(static_cast<std::size_t>(h_) * states);
@@ -111,8 +116,9 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   ranked_.reserve(candidates_.capacity());
   tracked_.reserve(params_.tracked);
   kept_fit_.tracked.reserve(params_.tracked);
-  kept_fit_.estimate.left.reserve(h_);
-  kept_fit_.estimate.right.reserve(h_);
+  for (auto* edge : {&kept_fit_.estimate.left, &kept_fit_.estimate.right,
+                     &kept_fit_.estimate.median_left, &kept_fit_.estimate.median_right})
+    edge->reserve(h_);
   kept_fit_.region.create(h_, w_, CV_8U);
   kept_fit_.evidence.create(h_, w_, CV_32F);
   warped_.reserve(params_.tracked);
@@ -133,8 +139,9 @@ void TrailModel::reset() {
   presence_log_odds_ = 0;
   tracked_.clear();
   estimate_ = TrailEstimate{};
-  estimate_.left.reserve(h_);
-  estimate_.right.reserve(h_);
+  for (auto* edge :
+       {&estimate_.left, &estimate_.right, &estimate_.median_left, &estimate_.median_right})
+    edge->reserve(h_);
   region_.setTo(0);
   evidence_.setTo(0);
 }
@@ -339,6 +346,66 @@ void TrailModel::refine_edges() {
     if (e.left[k] > e.right[k]) e.left[k] = e.right[k] = 0.5f * (e.left[k] + e.right[k]);
 }
 
+void TrailModel::find_median() {
+  TrailEstimate& e = estimate_;
+  e.median_left.clear();
+  e.median_right.clear();
+  const int n = static_cast<int>(e.left.size());
+  if (!params_.median || n == 0) return;
+  const float* prefix = prefix_.data() + static_cast<std::ptrdiff_t>(e.top_row) * (w_ + 1);
+  auto row_prefix = [&](int k) { return prefix + static_cast<std::ptrdiff_t>(k) * (w_ + 1); };
+  // A strip at a fixed share of each row's span: its centre offset and half-width as shares of
+  // the row's half-width, the one whose pixels hold the least evidence.
+  float best_sum = INFINITY, best_offset = 0, best_width = 0;
+  for (const float offset : {-0.3f, -0.15f, 0.0f, 0.15f, 0.3f})
+    for (const float width : {0.1f, 0.15f, 0.2f, 0.3f, 0.4f}) {
+      float sum = 0;
+      for (int k = 0; k < n; ++k) {
+        const float half = 0.5f * (e.right[k] - e.left[k]), centre = e.left[k] + half;
+        const float middle = centre + offset * half;
+        sum += kernels::span_sum(row_prefix(k), w_, middle - width * half, middle + width * half);
+      }
+      if (sum < best_sum) {
+        best_sum = sum;
+        best_offset = offset;
+        best_width = width;
+      }
+    }
+  // Its two edges refined row by row like the trail's: left of the median's left edge and right
+  // of its right edge is trail, so they take the signs of the trail's right and left edges.
+  float* left = initial_.data() + 2 * static_cast<std::ptrdiff_t>(h_);
+  float* right = left + h_;
+  for (int k = 0; k < n; ++k) {
+    const float half = 0.5f * (e.right[k] - e.left[k]);
+    const float middle = e.left[k] + half * (1 + best_offset);
+    left[k] = middle - best_width * half;
+    right[k] = middle + best_width * half;
+  }
+  e.median_left.resize(n);
+  e.median_right.resize(n);
+  const int radius = std::min(params_.edge_radius, kMedianEdgeRadius);
+  kernels::refine_edge(prefix, w_, n, left, radius, 1, params_.edge_step_cost,
+                       params_.edge_offset_cost, 1, dp_value_.data(), dp_choice_.data(),
+                       e.median_left.data());
+  kernels::refine_edge(prefix, w_, n, right, radius, 1, params_.edge_step_cost,
+                       params_.edge_offset_cost, -1, dp_value_.data(), dp_choice_.data(),
+                       e.median_right.data());
+  double sum = 0, area = 0;
+  for (int k = 0; k < n; ++k) {
+    float& l = e.median_left[k];
+    float& r = e.median_right[k];
+    l = std::max(l, e.left[k]);
+    r = std::max(l, std::min(r, e.right[k]));
+    sum += kernels::span_sum(row_prefix(k), w_, l, r);
+    area += r - l;
+  }
+  // Kept only when it looks like the background: a median of trail-coloured pixels is trail.
+  if (area < 1 || sum > -params_.median_contrast * area) {
+    e.median_left.clear();
+    e.median_right.clear();
+  }
+}
+
 void TrailModel::make_region(const EgoMask& vehicle) {
   fill_bytes(region_, 0);
   const TrailEstimate& e = estimate_;
@@ -346,6 +413,9 @@ void TrailModel::make_region(const EgoMask& vehicle) {
     const Columns c = columns(e.left[k], e.right[k], w_);
     std::uint8_t* row = region_.ptr<std::uint8_t>(e.top_row + k);
     std::fill(row + c.first, row + c.end, 255);
+    if (e.median_left.empty()) continue;
+    const Columns m = columns(e.median_left[k], e.median_right[k], w_);
+    std::fill(row + m.first, row + m.end, 0);
   }
   vehicle.clear(region_);
 }
@@ -486,6 +556,13 @@ void TrailModel::surroundings(const EgoMask& vehicle) {
       std::fill(out + c.first, out + c.end, 0);
     }
   }
+  // A median is background too, away from its edges.
+  for (int k = 0; k < static_cast<int>(e.median_left.size()); ++k) {
+    const Columns c = columns(e.median_left[k] + static_cast<float>(m),
+                              e.median_right[k] - static_cast<float>(m), w_);
+    std::uint8_t* out = outside_.ptr<std::uint8_t>(e.top_row + k);
+    std::fill(out + c.first, out + c.end, 255);
+  }
   vehicle.clear(outside_);
 }
 
@@ -494,6 +571,7 @@ void TrailModel::fit_own_appearance(const Inputs& in, float centre) {
   build_evidence(in, frame_trail_, frame_background_);
   estimate_.shape = search(warped_);
   refine_edges();
+  find_median();
   make_region(in.vehicle);
   surroundings(in.vehicle);
   count(in.cues, region_, frame_trail_);
@@ -518,6 +596,7 @@ void TrailModel::restore_fit() {
 
 float TrailModel::judge(const Inputs& in, const TrailShape& predicted) {
   refine_edges();
+  find_median();
   make_region(in.vehicle);
   const int interior = measure_cues(in.cues, in.saliency, predicted);
   // A frame without any structure, or whose best shape holds no pixel, shows no trail.

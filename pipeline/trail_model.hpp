@@ -69,7 +69,10 @@ struct TrailEstimate {
   TrailShape shape;
   int top_row = 0;                 // first row of the trail (map rows top_row .. h - 1)
   std::vector<float> left, right;  // refined edges of rows top_row .. h - 1 (unclipped)
-  float presence = 0;              // probability that a trail is in view
+  // The grass median of a two-track trail, left to right edges of the same rows, not part of
+  // the region; empty when the trail has none.
+  std::vector<float> median_left, median_right;
+  float presence = 0;  // probability that a trail is in view
   bool present = false;
   PresenceCues cues{};  // the frame's presence cues (kPresenceCues, docs/model.md "Presence")
 };
@@ -130,6 +133,8 @@ class TrailModel {
   void build_evidence(const Inputs& in, const Histograms& trail, const Histograms& background);
   TrailShape search(const std::vector<TrailShape>& seeds);
   void refine_edges();
+  // Looks for a median inside the refined edges (estimate_.median_*).
+  void find_median();
   void make_region(const EgoMask& vehicle);
   // predicted: the previous frame's shape moved with the camera. Returns the interior's pixels.
   int measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);

@@ -65,7 +65,8 @@ struct Trail {
   bool present;
   float probability;
   double curvature;
-  py::array_t<float> centre, left, right;  // (n, 2): (x, y), bottom row first
+  py::array_t<float> centre, left, right;        // (n, 2): (x, y), bottom row first
+  py::array_t<float> median_left, median_right;  // (m, 2), m = n or 0: a two-track's median
 };
 
 // What process() returns: a copy of the FrameResult and of the debug maps, as Python values.
@@ -107,7 +108,8 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
              r.heading_deg ? py::object(py::float_(*r.heading_deg)) : py::object(py::none()),
              r.confidence,
              {r.trail.present, r.trail.probability, r.trail.curvature, to_numpy(r.trail.centre),
-              to_numpy(r.trail.left), to_numpy(r.trail.right)},
+              to_numpy(r.trail.left), to_numpy(r.trail.right), to_numpy(r.trail.median_left),
+              to_numpy(r.trail.median_right)},
              to_numpy<double>(cv::Mat(r.homography)),
              {},
              {}};
@@ -317,6 +319,11 @@ PYBIND11_MODULE(trailswarm, m) {
                     "a trail")
       .def_readonly("left", &Trail::left, "float32 (n, 2): the left edge, as centre")
       .def_readonly("right", &Trail::right, "float32 (n, 2): the right edge, as centre")
+      .def_readonly("median_left", &Trail::median_left,
+                    "float32 (n, 2): the left edge of a two-track trail's grass median, which "
+                    "is not part of the region, on the rows of centre; (0, 2) without a median")
+      .def_readonly("median_right", &Trail::median_right,
+                    "float32 (n, 2): the right edge of the median, as median_left")
       .def("__repr__", [](const Trail& t) {
         return "<trailswarm.TrailOutline " + std::string(t.present ? "present" : "absent") +
                ", probability " + cv::format("%.2f", t.probability) + ", " +

@@ -582,6 +582,8 @@ void expect_outline_valid(const FrameResult& r) {
   const TrailOutline& t = r.trail;
   ASSERT_EQ(t.left.size(), t.centre.size());
   ASSERT_EQ(t.right.size(), t.centre.size());
+  ASSERT_EQ(t.median_right.size(), t.median_left.size());
+  if (!t.median_left.empty()) ASSERT_EQ(t.median_left.size(), t.centre.size());
   if (!t.present) {
     EXPECT_TRUE(t.centre.empty());
     EXPECT_EQ(t.curvature, 0);
@@ -664,14 +666,17 @@ void expect_rows_match(const FrameResult& r) {
   EXPECT_EQ(trail.at("probability").get<double>(), std::stod(c["trail_probability"]));
   EXPECT_EQ(trail.at("curvature").get<double>(), std::stod(c["curvature"]));
   EXPECT_EQ(object.at("ms").at("trail").get<double>(), std::stod(c["ms_trail"]));
-  for (int side = 0; side < 3; ++side) {
-    const std::vector<cv::Point2f>& points = *outline[side];
-    const nlohmann::json& list = trail.at(sides[side]);
-    ASSERT_EQ(list.size(), points.size()) << sides[side];
+  const std::vector<cv::Point2f>* lists[] = {&t.centre, &t.left, &t.right, &t.median_left,
+                                             &t.median_right};
+  const char* names[] = {"centre", "left", "right", "median_left", "median_right"};
+  for (int side = 0; side < 5; ++side) {
+    const std::vector<cv::Point2f>& points = *lists[side];
+    const nlohmann::json& list = trail.at(names[side]);
+    ASSERT_EQ(list.size(), points.size()) << names[side];
     for (std::size_t k = 0; k < points.size(); ++k) {
       ASSERT_EQ(list[k].size(), 2u);
-      EXPECT_NEAR(list[k][0].get<double>(), points[k].x, kThreeDecimals) << sides[side] << " " << k;
-      EXPECT_NEAR(list[k][1].get<double>(), points[k].y, kThreeDecimals) << sides[side] << " " << k;
+      EXPECT_NEAR(list[k][0].get<double>(), points[k].x, kThreeDecimals) << names[side] << " " << k;
+      EXPECT_NEAR(list[k][1].get<double>(), points[k].y, kThreeDecimals) << names[side] << " " << k;
     }
   }
 }

@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include <tbb/global_control.h>
+#include <nlohmann/json.hpp>
 #include <trailswarm/threads.hpp>
 
 #include "kernels/simd.hpp"
@@ -623,6 +624,38 @@ TEST(TrailPresence, AClearTrailIsPresentAndOutlined) {
     EXPECT_GT(cv::countNonZero(r.mask_map & r.region_map), r.area_map_px / 2) << at;
   }
   EXPECT_TRUE(DetectorAccess::stages(detector).trail_model().learned());
+}
+
+// A two-track trail through the whole engine: its median is in the outline, between the trail's
+// edges on the same rows, and not in the region; the JSON line holds it.
+TEST(TrailPresence, ATwoTrackTrailsMedianIsOutlinedAndLeftOutOfTheRegion) {
+  constexpr testing_maps::Trapezoid kTrail{320, 200, 180, 320, 30};
+  constexpr testing_maps::Trapezoid kMedian{320, 70, 180, 320, 0};
+  const cv::Mat frame = testing_maps::two_track_scene(kFrameSize, 3, kTrail, kMedian);
+  const cv::Mat median = kMedian.map_mask(kMapSize, 4);
+  const cv::Mat tracks = kTrail.map_mask(kMapSize, 4) & ~median;
+  Detector detector{Config{}};
+  for (int i = 0; i < 8; ++i) detector.process(frame);
+  const FrameResult& r = detector.process(frame);
+  const TrailOutline& t = r.trail;
+  ASSERT_TRUE(t.present);
+  ASSERT_FALSE(t.median_left.empty());
+  ASSERT_EQ(t.median_left.size(), t.left.size());
+  ASSERT_EQ(t.median_right.size(), t.left.size());
+  for (std::size_t k = 0; k < t.left.size(); ++k) {
+    SCOPED_TRACE("point " + std::to_string(k));
+    EXPECT_EQ(t.median_left[k].y, t.left[k].y);
+    EXPECT_EQ(t.median_right[k].y, t.left[k].y);
+    EXPECT_LE(t.left[k].x, t.median_left[k].x);
+    EXPECT_LE(t.median_left[k].x, t.median_right[k].x);
+    EXPECT_LE(t.median_right[k].x, t.right[k].x);
+  }
+  EXPECT_GT(testing_maps::iou(r.region_map, tracks), 0.85);
+  // (its pixels at its edges, and near the far end where it is under a pixel wide, may be in)
+  EXPECT_LT(cv::countNonZero(r.region_map & median), cv::countNonZero(median) / 5);
+  const nlohmann::json trail = nlohmann::json::parse(json_row(r)).at("trail");
+  EXPECT_EQ(trail.at("median_left").size(), t.median_left.size());
+  EXPECT_EQ(trail.at("median_right").size(), t.median_right.size());
 }
 
 // A featureless frame (one colour: no structure at all) from a cold start: no trail, and

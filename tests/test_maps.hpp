@@ -131,6 +131,19 @@ inline cv::Mat grass_scene(cv::Size size, std::uint32_t seed, const Trapezoid* t
   return canvas(cv::Rect(kPad - shift_x, 0, size.width, size.height)).clone();
 }
 
+// A two-track trail: grass_scene's trail with the grass left in its median (a second trapezoid
+// inside it): the two wheel tracks of a forest road.
+inline cv::Mat two_track_scene(cv::Size size, std::uint32_t seed, const Trapezoid& trail,
+                               const Trapezoid& median) {
+  cv::Mat frame = grass_scene(size, seed, &trail);
+  const cv::Mat grass = grass_scene(size, seed);
+  for (int y = 0; y < frame.rows; ++y)
+    for (int x = 0; x < frame.cols; ++x)
+      if (median.contains(x + 0.5, y + 0.5, frame.rows))
+        frame.at<cv::Vec3b>(y, x) = grass.at<cv::Vec3b>(y, x);
+  return frame;
+}
+
 // Intersection over union of two CV_8U masks (0 when both are empty).
 inline double iou(const cv::Mat& a, const cv::Mat& b) {
   const int joint = cv::countNonZero(a | b);

@@ -125,11 +125,9 @@ TEST(RobustnessScenes, StreakOfDegenerateFramesThenTrailRecovers) {
       // A streak with structure may have been taken for a trail and its appearance learned: the
       // trail model keeps that appearance until it has seen no trail for trail.forget_after
       // frames, then looks afresh (docs/robustness.md).
-      const int bound =
-          kRecoveryFrames + (scene.featureless ? 0 : Config{}.trail.forget_after);
+      const int bound = kRecoveryFrames + (scene.featureless ? 0 : Config{}.trail.forget_after);
       const int recovered = frames_to_recover(detector, demo_sequence(), warm_up, bound);
-      EXPECT_GE(recovered, 0) << "no trail inside the ground truth within " << bound
-                              << " frames";
+      EXPECT_GE(recovered, 0) << "no trail inside the ground truth within " << bound << " frames";
     }
   }
 }

@@ -372,6 +372,42 @@ TEST(TrailModel, FitsAClearTrailBeforeAndAfterLearning) {
   EXPECT_TRUE(run.model().learned());
 }
 
+// A two-track trail: two tan tracks with the grass between them, a median that narrows to a
+// point at the trail's far end. The median is found once the tracks' appearance is learned and
+// is left out of the region, which then fits the tracks, not the whole trapezoid; with
+// trail.median off the region is the whole trapezoid. A single-track trail has no median.
+TEST(TrailModel, LeavesATwoTrackTrailsGrassMedianOutOfTheRegion) {
+  constexpr testing_maps::Trapezoid kTrail{320, 200, 180, 320, 30};
+  constexpr testing_maps::Trapezoid kMedian{320, 70, 180, 320, 0};
+  const cv::Mat frame = testing_maps::two_track_scene(kFrame, 3, kTrail, kMedian);
+  const cv::Mat trapezoid = kTrail.map_mask(kMap, kScale);
+  const cv::Mat truth = trapezoid & ~kMedian.map_mask(kMap, kScale);
+  for (const bool median : {true, false}) {
+    Config config;
+    config.trail.median = median;
+    ModelRun run(config);
+    for (int i = 0; i < 8; ++i) run.update(frame);
+    const TrailEstimate& e = run.model().estimate();
+    const std::string at = median ? "median on: " : "median off: ";
+    ASSERT_TRUE(e.present) << at << describe(e);
+    if (median) {
+      ASSERT_EQ(e.median_left.size(), e.left.size()) << at;
+      ASSERT_EQ(e.median_right.size(), e.left.size()) << at;
+      EXPECT_GT(testing_maps::iou(run.model().region(), truth), 0.85) << at << describe(e);
+      // On the bottom row the median's edges are within 1.5 map pixels of the truth's.
+      EXPECT_NEAR(e.median_left.back(), (kMedian.bottom_x - kMedian.bottom_half) / kScale, 1.5);
+      EXPECT_NEAR(e.median_right.back(), (kMedian.bottom_x + kMedian.bottom_half) / kScale, 1.5);
+    } else {
+      EXPECT_TRUE(e.median_left.empty()) << at;
+      EXPECT_GT(testing_maps::iou(run.model().region(), trapezoid), 0.9) << at << describe(e);
+    }
+  }
+  ModelRun single;
+  const cv::Mat one_track = testing_maps::grass_scene(kFrame, 3, &kLeaningTrail);
+  for (int i = 0; i < 8; ++i) single.update(one_track);
+  EXPECT_TRUE(single.model().estimate().median_left.empty()) << describe(single.model().estimate());
+}
+
 // A trail whose colours and brightnesses, each on its own, are those of its background: 16 px
 // blocks of dark brown and bright green on the trail, of bright brown and dark green beside it
 // (each brown and each green one hue and saturation, so one colour bin). Only the pair of colour

@@ -163,7 +163,9 @@ std::string json_row(const FrameResult& r) {
         {"curvature", written(r.trail.curvature, "%.6g")},
         {"centre", points(r.trail.centre)},
         {"left", points(r.trail.left)},
-        {"right", points(r.trail.right)}}}};
+        {"right", points(r.trail.right)},
+        {"median_left", points(r.trail.median_left)},
+        {"median_right", points(r.trail.median_right)}}}};
   return row.dump();
 }
 

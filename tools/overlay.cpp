@@ -43,10 +43,11 @@ void draw_overlay(const cv::Mat& frame, const FrameResult& result, cv::Mat& out)
     cv::line(out, c - axis, c + axis, cv::Scalar(255, 255, 0), thickness, cv::LINE_AA);
     cv::circle(out, c, 2 * thickness + 1, cv::Scalar(255, 255, 255), cv::FILLED, cv::LINE_AA);
   }
-  // The trail's two edges in yellow (the trail model), else the region's outline; the heading
-  // as a green arrow from the bottom centre.
+  // The trail's two edges in yellow (the trail model; a two-track trail's median too), else the
+  // region's outline; the heading as a green arrow from the bottom centre.
   if (!result.trail.left.empty()) {
-    for (const auto* edge : {&result.trail.left, &result.trail.right}) {
+    for (const auto* edge : {&result.trail.left, &result.trail.right, &result.trail.median_left,
+                             &result.trail.median_right}) {
       std::vector<cv::Point> points(edge->begin(), edge->end());
       cv::polylines(out, points, false, cv::Scalar(0, 255, 255), 2 * thickness, cv::LINE_AA);
     }

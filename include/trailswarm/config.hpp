@@ -175,10 +175,14 @@ struct TrailConfig {
   int refine_passes = 3;  // pattern-search passes, each halving the steps
   int edge_radius = 6;    // row-by-row edge refinement: largest offset, map pixels
   float edge_step_cost = 0.5f, edge_offset_cost = 0.05f;
+  // A two-track trail's grass median is cut out of the region when its pixels' mean evidence is
+  // below -median_contrast (docs/model.md, "Medians"); median false: never.
+  bool median = true;
+  float median_contrast = 0.5f;
   // P-ants are created on this middle share of the trail's bottom span (0: the bootstrap band).
   float creation_share = 0.5f;
   // The field's input S is weighted by this outside the trail region (1: not at all).
-  float field_outside = 1.0f;
+  float field_outside = 0.5f;
   // Presence: log-odds z = bias + sum of weight * cue per frame (TrailEstimate::cues), filtered
   // as L <- memory * L + z; the trail is present when sigmoid(L) >= threshold. The weights up to
   // similarity are a logistic fit on the YCOR tuning split; the vegetation weights were chosen

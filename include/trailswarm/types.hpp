@@ -29,6 +29,9 @@ struct TrailOutline {
   // One point per map row of the trail, from the bottom of the frame upwards: the centre and the
   // left and right edges of the row, clipped to the frame. Empty when no trail is present.
   std::vector<cv::Point2f> centre, left, right;
+  // The grass median of a two-track trail, which is not part of the region: its left and right
+  // edges on the same rows as `left` and `right`. Empty when the trail has none.
+  std::vector<cv::Point2f> median_left, median_right;
   // The centreline's curvature at the bottom of the frame, 1 / input pixel: positive when the
   // trail bends to the right as it goes up, 0 for a straight one (or none).
   double curvature = 0;

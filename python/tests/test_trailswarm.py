@@ -123,6 +123,10 @@ class DetectorTest(unittest.TestCase):
         for points in (trail.centre, trail.left, trail.right):
             self.assertEqual(points.dtype, np.float32)
             self.assertEqual(points.shape, (len(trail.centre), 2))
+        for points in (trail.median_left, trail.median_right):  # a two-track trail's, or none
+            self.assertEqual(points.dtype, np.float32)
+            self.assertIn(points.shape, ((0, 2), (len(trail.centre), 2)))
+        self.assertEqual(trail.median_left.shape, trail.median_right.shape)
         self.assertEqual(result.confidence, trail.probability)
         if not trail.present:
             self.assertEqual(len(trail.centre), 0)
@@ -139,6 +143,10 @@ class DetectorTest(unittest.TestCase):
         np.testing.assert_array_equal(trail.right[:, 1], trail.centre[:, 1])
         self.assertTrue(np.all(trail.left[:, 0] <= trail.centre[:, 0]))
         self.assertTrue(np.all(trail.centre[:, 0] <= trail.right[:, 0]))
+        if len(trail.median_left):
+            self.assertTrue(np.all(trail.left[:, 0] <= trail.median_left[:, 0]))
+            self.assertTrue(np.all(trail.median_left[:, 0] <= trail.median_right[:, 0]))
+            self.assertTrue(np.all(trail.median_right[:, 0] <= trail.right[:, 0]))
         self.assertGreaterEqual(trail.left[:, 0].min(), -0.5)  # pixel centres: -0.5 .. W - 0.5
         self.assertLessEqual(trail.right[:, 0].max(), width - 0.5)
         self.assertGreaterEqual(trail.centre[:, 1].min(), -0.5)
