@@ -661,11 +661,15 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
 
 void TrailModel::weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) const {
   out.create(map.size(), CV_32F);
+  if (!estimate_.present) {
+    map.copyTo(out);
+    return;
+  }
   for (int y = 0; y < h_; ++y) {
     const float* in = map.ptr<float>(y);
     const std::uint8_t* inside = region_.ptr<std::uint8_t>(y);
     float* o = out.ptr<float>(y);
-    for (int x = 0; x < w_; ++x) o[x] = inside[x] || !estimate_.present ? in[x] : weight * in[x];
+    for (int x = 0; x < w_; ++x) o[x] = in[x] * (inside[x] ? 1.0f : weight);
   }
 }
 
