@@ -58,25 +58,27 @@ void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* int
     const hn::Rebind<std::int32_t, decltype(d)> di;
     hn::VFromD<decltype(d8)> b8, g8, r8;
     hn::LoadInterleaved3(d8, bgr + 3 * i, b8, g8, r8);
-    const auto inv255 = hn::Set(d, 1.0f / 255.0f);
-    const auto b = hn::Mul(hn::ConvertTo(d, hn::PromoteTo(di, b8)), inv255);
-    const auto g = hn::Mul(hn::ConvertTo(d, hn::PromoteTo(di, g8)), inv255);
-    const auto r = hn::Mul(hn::ConvertTo(d, hn::PromoteTo(di, r8)), inv255);
-    const auto I = hn::Div(hn::Add(hn::Add(r, g), b), hn::Set(d, 3.0f));
+    // In 8-bit levels, where every sum and half below is exact: R, G, B and Y of r, g, b
+    // normalised by I are those of the levels times 3 / (r + g + b), so two divisions a pixel
+    // (I and that scale) instead of one per channel and one for I.
+    const auto b = hn::ConvertTo(d, hn::PromoteTo(di, b8));
+    const auto g = hn::ConvertTo(d, hn::PromoteTo(di, g8));
+    const auto r = hn::ConvertTo(d, hn::PromoteTo(di, r8));
+    const auto sum = hn::Add(hn::Add(r, g), b);
+    const auto I = hn::Div(sum, hn::Set(d, 765.0f));
     hn::StoreU(I, d, intensity + i);
     // Where I > floor, normalise by I; elsewhere the chromatic channels are 0.
     const auto coloured = hn::Gt(I, hn::Set(d, colour_floor));
-    const auto safe_i = hn::IfThenElse(coloured, I, hn::Set(d, 1.0f));
-    const auto rn = hn::Div(r, safe_i), gn = hn::Div(g, safe_i), bn = hn::Div(b, safe_i);
+    const auto scale = hn::Div(hn::Set(d, 3.0f), hn::IfThenElse(coloured, sum, hn::Set(d, 1.0f)));
     const auto half = hn::Set(d, 0.5f), zero = hn::Zero(d);
-    const auto R = hn::Max(zero, hn::Sub(rn, hn::Mul(hn::Add(gn, bn), half)));
-    const auto G = hn::Max(zero, hn::Sub(gn, hn::Mul(hn::Add(rn, bn), half)));
-    const auto B = hn::Max(zero, hn::Sub(bn, hn::Mul(hn::Add(rn, gn), half)));
-    const auto Y = hn::Max(zero, hn::Sub(hn::Sub(hn::Mul(hn::Add(rn, gn), half),
-                                                 hn::Mul(hn::Abs(hn::Sub(rn, gn)), half)),
-                                         bn));
-    hn::StoreU(hn::IfThenElseZero(coloured, hn::Sub(R, G)), d, rg + i);
-    hn::StoreU(hn::IfThenElseZero(coloured, hn::Sub(B, Y)), d, by + i);
+    const auto R = hn::Max(zero, hn::Sub(r, hn::Mul(hn::Add(g, b), half)));
+    const auto G = hn::Max(zero, hn::Sub(g, hn::Mul(hn::Add(r, b), half)));
+    const auto B = hn::Max(zero, hn::Sub(b, hn::Mul(hn::Add(r, g), half)));
+    const auto Y = hn::Max(
+        zero,
+        hn::Sub(hn::Sub(hn::Mul(hn::Add(r, g), half), hn::Mul(hn::Abs(hn::Sub(r, g)), half)), b));
+    hn::StoreU(hn::IfThenElseZero(coloured, hn::Mul(hn::Sub(R, G), scale)), d, rg + i);
+    hn::StoreU(hn::IfThenElseZero(coloured, hn::Mul(hn::Sub(B, Y), scale)), d, by + i);
   });
 }
 
