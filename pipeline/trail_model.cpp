@@ -55,6 +55,11 @@ bool is_vegetation_bin(int bin) {
 // the trail.
 constexpr int kMedianEdgeRadius = 3;
 
+// Room for every edge of a trail of h rows, so that no frame allocates.
+void reserve_rows(TrailEstimate& e, int h) {
+  for (auto* edge : {&e.left, &e.right, &e.median_left, &e.median_right}) edge->reserve(h);
+}
+
 float sigmoid(float z) {
   return 1 / (1 + std::exp(-z));
 }
@@ -98,9 +103,6 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   region_.create(h_, w_, CV_8U);
   outside_.create(h_, w_, CV_8U);
   scratch_.create(h_, w_, CV_8U);
-  for (auto* edge :
-       {&estimate_.left, &estimate_.right, &estimate_.median_left, &estimate_.median_right})
-    edge->reserve(h_);
   initial_.resize(4 * static_cast<std::size_t>(h_));
   const int states = 2 * params_.edge_radius + 1;
   dp_value_.resize(static_cast<std::size_t>(h_) * states);
@@ -116,9 +118,7 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   ranked_.reserve(candidates_.capacity());
   tracked_.reserve(params_.tracked);
   kept_fit_.tracked.reserve(params_.tracked);
-  for (auto* edge : {&kept_fit_.estimate.left, &kept_fit_.estimate.right,
-                     &kept_fit_.estimate.median_left, &kept_fit_.estimate.median_right})
-    edge->reserve(h_);
+  reserve_rows(kept_fit_.estimate, h_);
   kept_fit_.region.create(h_, w_, CV_8U);
   kept_fit_.evidence.create(h_, w_, CV_32F);
   warped_.reserve(params_.tracked);
@@ -138,10 +138,8 @@ void TrailModel::reset() {
   previous_shape_ = TrailShape{};
   presence_log_odds_ = 0;
   tracked_.clear();
-  estimate_ = TrailEstimate{};
-  for (auto* edge :
-       {&estimate_.left, &estimate_.right, &estimate_.median_left, &estimate_.median_right})
-    edge->reserve(h_);
+  estimate_ = TrailEstimate{};  // (reset() is also the constructor's last step)
+  reserve_rows(estimate_, h_);
   region_.setTo(0);
   evidence_.setTo(0);
 }
@@ -355,15 +353,21 @@ void TrailModel::find_median() {
   const float* prefix = prefix_.data() + static_cast<std::ptrdiff_t>(e.top_row) * (w_ + 1);
   auto row_prefix = [&](int k) { return prefix + static_cast<std::ptrdiff_t>(k) * (w_ + 1); };
   // A strip at a fixed share of each row's span: its centre offset and half-width as shares of
-  // the row's half-width, the one whose pixels hold the least evidence.
+  // the row's half-width; the one whose pixels hold the least evidence.
+  struct Span {
+    float l, r;
+  };
+  auto strip = [&](int k, float offset, float width) {
+    const float half = 0.5f * (e.right[k] - e.left[k]), middle = e.left[k] + half * (1 + offset);
+    return Span{middle - width * half, middle + width * half};
+  };
   float best_sum = INFINITY, best_offset = 0, best_width = 0;
   for (const float offset : {-0.3f, -0.15f, 0.0f, 0.15f, 0.3f})
     for (const float width : {0.1f, 0.15f, 0.2f, 0.3f, 0.4f}) {
       float sum = 0;
       for (int k = 0; k < n; ++k) {
-        const float half = 0.5f * (e.right[k] - e.left[k]), centre = e.left[k] + half;
-        const float middle = centre + offset * half;
-        sum += kernels::span_sum(row_prefix(k), w_, middle - width * half, middle + width * half);
+        const Span s = strip(k, offset, width);
+        sum += kernels::span_sum(row_prefix(k), w_, s.l, s.r);
       }
       if (sum < best_sum) {
         best_sum = sum;
@@ -376,10 +380,9 @@ void TrailModel::find_median() {
   float* left = initial_.data() + 2 * static_cast<std::ptrdiff_t>(h_);
   float* right = left + h_;
   for (int k = 0; k < n; ++k) {
-    const float half = 0.5f * (e.right[k] - e.left[k]);
-    const float middle = e.left[k] + half * (1 + best_offset);
-    left[k] = middle - best_width * half;
-    right[k] = middle + best_width * half;
+    const Span s = strip(k, best_offset, best_width);
+    left[k] = s.l;
+    right[k] = s.r;
   }
   e.median_left.resize(n);
   e.median_right.resize(n);
