@@ -261,12 +261,21 @@ BENCHMARK(BM_Lookup)->Apply(map_sizes);
 
 // ---- field_kernels --------------------------------------------------------------------------
 
-// The field's two lateral kernels at the default sigmas scaled to the map width. flops counts
-// the operations the symmetric sum does: per pixel and pass, a multiply and three operations per
+// The field's two lateral kernels at the default sigmas scaled to the map width, on a dense map
+// and on one that is zero but for a centred blob of a twentieth of it (the field's F is about
+// that; the kernel computes only around the non-zero box). flops counts the operations the
+// symmetric sum does on the whole map: per pixel and pass, a multiply and three operations per
 // pair of taps around the centre (3 radius + 1).
-template <float FieldConfig::*kSigma>
+template <float FieldConfig::*kSigma, bool kSparse>
 void BM_SeparableConvolve(benchmark::State& state) {
-  const cv::Mat in = plane_at(size_of(state));
+  const cv::Mat dense = plane_at(size_of(state));
+  cv::Mat in = dense;
+  if (kSparse) {
+    const cv::Rect blob((dense.cols * 7) / 18, (dense.rows * 7) / 18, (dense.cols * 2) / 9,
+                        (dense.rows * 2) / 9);
+    in = cv::Mat(dense.size(), CV_32F, cv::Scalar(0));  // (not into dense's buffer)
+    dense(blob).copyTo(in(blob));
+  }
   const std::vector<float> taps =
       kernels::gaussian_taps(Config{}.field.*kSigma * static_cast<float>(in.cols));
   const int radius = static_cast<int>(taps.size() / 2);
@@ -277,11 +286,17 @@ void BM_SeparableConvolve(benchmark::State& state) {
   set_flops(state, in.total() * 2.0 * (3 * radius + 1));
   state.counters["taps"] = static_cast<double>(taps.size());
 }
-BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_excitation>)
+BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_excitation, false>)
     ->Name("BM_SeparableConvolve/excitation")
     ->Apply(map_sizes);
-BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_inhibition>)
+BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_inhibition, false>)
     ->Name("BM_SeparableConvolve/inhibition")
+    ->Apply(map_sizes);
+BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_excitation, true>)
+    ->Name("BM_SeparableConvolve/excitation_sparse")
+    ->Apply(map_sizes);
+BENCHMARK(BM_SeparableConvolve<&FieldConfig::sigma_inhibition, true>)
+    ->Name("BM_SeparableConvolve/inhibition_sparse")
     ->Apply(map_sizes);
 
 // Every row of the map through a homography like a frame's ego-motion; the source coordinates

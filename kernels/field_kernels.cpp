@@ -8,7 +8,9 @@
 #include "kernels/lanes-inl.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "kernels/field_kernels.hpp"
@@ -165,28 +167,97 @@ ConvolutionScratch::ConvolutionScratch(int width, int height, int max_radius)
       row(static_cast<std::size_t>(width + 2 * max_radius)),
       rows(static_cast<std::size_t>(height + 2 * max_radius) * width) {}
 
+namespace {
+
+// The half-open box [x0, x1) x [y0, y1) holding every pixel whose bits are not all zero (so -0
+// and NaN count); y0 == y1 when there is none.
+struct Box {
+  int x0, x1, y0, y1;
+};
+Box nonzero_box(MapView in) {
+  Box box{in.width, 0, 0, 0};
+  bool any_row = false;
+  auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
+  for (int y = 0; y < in.height; ++y) {
+    const float* row = in.row(y);
+    std::uint32_t any = 0;
+    for (int x = 0; x < in.width; ++x) any |= bits(row[x]);
+    if (any == 0) continue;
+    int first = 0, end = in.width;
+    while (bits(row[first]) == 0) ++first;
+    while (bits(row[end - 1]) == 0) --end;
+    box.x0 = std::min(box.x0, first);
+    box.x1 = std::max(box.x1, end);
+    if (!any_row) box.y0 = y;
+    box.y1 = y + 1;
+    any_row = true;
+  }
+  if (!any_row) box = {0, 0, 0, 0};
+  return box;
+}
+
+void fill_zero(float* p, int n) {
+  std::fill(p, p + n, 0.0f);
+}
+
+}  // namespace
+
 void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
                         MapSpan out) {
   const int radius = static_cast<int>(taps.size() / 2);
   const int w = in.width, h = in.height;
   if (w > scratch.width || h > scratch.height || radius > scratch.max_radius)
     throw std::invalid_argument("separable_convolve: scratch too small for the map or taps");
+  if (std::any_of(taps.begin(), taps.end(), [](float t) { return !(t >= 0); }))
+    throw std::invalid_argument("separable_convolve: taps must be non-negative");
   const float* centre_tap = taps.data() + radius;
+  // With non-negative taps, an output whose window holds only +0 inputs is exactly +0, as the
+  // full sums would make it: only the box of non-zero inputs grown by the radius is computed
+  // (the field's F is zero on most of the map), with the same sums per pixel as everywhere.
+  const Box box = nonzero_box(in);
+  int x0 = std::max(0, box.x0 - radius), x1 = std::min(w, box.x1 + radius);
+  // Widened to a multiple of 16 columns (the widest x86 vector's lanes): a column left to the
+  // kernel's single-lane tail costs as much as a whole vector.
+  if (const int width = (x1 - x0 + 15) / 16 * 16; width >= w) {
+    x0 = 0;
+    x1 = w;
+  } else {
+    x1 = std::min(w, x0 + width);
+    x0 = x1 - width;
+  }
+  const int y0 = std::max(0, box.y0 - radius), y1 = std::min(h, box.y1 + radius);
+  const int span_width = box.y1 > box.y0 ? x1 - x0 : 0;
   // The input row between `radius` zeros on either side.
   float* row = scratch.row.data();
-  std::fill(row, row + radius, 0.0f);
-  std::fill(row + radius + w, row + 2 * radius + w, 0.0f);
-  // The row pass's output, dense rows of w, between `radius` zero rows above and below.
+  fill_zero(row, radius);
+  fill_zero(row + radius + w, radius);
+  // The row pass's output, rows of w, between `radius` zero rows above and below; of each row
+  // only [x0, x1) is written and read, and of the map's rows those the column pass reads:
+  // computed on the box's rows, zero on up to 2 radius rows either side.
   float* rows = scratch.rows.data();
-  std::fill(rows, rows + std::size_t(radius) * w, 0.0f);
-  std::fill(rows + std::size_t(radius + h) * w, rows + std::size_t(2 * radius + h) * w, 0.0f);
-  for (int y = 0; y < h; ++y) {
+  auto pass_row = [&](int y) { return rows + std::size_t(radius + y) * w; };
+  fill_zero(rows, radius * w);
+  fill_zero(pass_row(h), radius * w);
+  for (int y = std::max(0, box.y0 - 2 * radius); y < box.y0; ++y)
+    fill_zero(pass_row(y) + x0, span_width);
+  for (int y = box.y0; y < box.y1; ++y) {
     std::copy_n(in.row(y), w, row + radius);
     HWY_DYNAMIC_DISPATCH(ConvolveSymmetric)
-    (row + radius, 1, centre_tap, radius, rows + std::size_t(radius + y) * w, w);
+    (row + radius + x0, 1, centre_tap, radius, pass_row(y) + x0, span_width);
   }
-  for (int y = 0; y < h; ++y) HWY_DYNAMIC_DISPATCH(ConvolveSymmetric)
-  (rows + std::size_t(radius + y) * w, w, centre_tap, radius, out.row(y), w);
+  for (int y = box.y1; y < std::min(h, box.y1 + 2 * radius); ++y)
+    fill_zero(pass_row(y) + x0, span_width);
+  for (int y = 0; y < h; ++y) {
+    float* dst = out.row(y);
+    if (y < y0 || y >= y1 || span_width == 0) {
+      fill_zero(dst, w);
+      continue;
+    }
+    fill_zero(dst, x0);
+    HWY_DYNAMIC_DISPATCH(ConvolveSymmetric)
+    (pass_row(y) + x0, w, centre_tap, radius, dst + x0, span_width);
+    fill_zero(dst + x1, w - x1);
+  }
 }
 
 void project_row(const cv::Matx33d& h, int y, int w, double* sx, double* sy) {

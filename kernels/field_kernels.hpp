@@ -23,8 +23,10 @@ struct ConvolutionScratch {
   AlignedVector<float> row, rows;
 };
 
-// out = taps (x) taps * in with symmetric taps, zero outside the map. Throws
-// std::invalid_argument if the scratch is too small.
+// out = taps (x) taps * in with symmetric, non-negative taps, zero outside the map. Only the
+// box of non-zero inputs grown by the radius is computed (elsewhere every output is +0, as the
+// full sums give): the same results, faster on sparse maps such as the field's F. Throws
+// std::invalid_argument if the scratch is too small or a tap is negative.
 void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
                         MapSpan out);
 

@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "kernels/field_kernels.hpp"
+#include "kernels/simd.hpp"
 #include "pipeline/field.hpp"
 #include "tests/test_maps.hpp"
 
@@ -68,6 +69,73 @@ TEST(SeparableConvolve, MatchesDirectConvolutionWithZeroPadding) {
     kernels::separable_convolve(view(ones), taps, scratch, span(out));
     EXPECT_LT(out.at<float>(0, 0), 0.6f) << sigma;
   }
+}
+
+// The two passes as plain loops in the kernel's order of operations (t_0 x_0, then + t_i (x_-i +
+// x_+i) for i = 1..r; rows first), zero outside the map: what every output pixel must equal bit
+// for bit, whether or not the kernel computed it.
+cv::Mat plain_separable(const cv::Mat& in, const std::vector<float>& taps) {
+  const int r = static_cast<int>(taps.size() / 2);
+  const float* t = taps.data() + r;
+  auto pass = [&](const cv::Mat& src, int dx, int dy) {
+    auto at = [&](int x, int y) {
+      return x < 0 || y < 0 || x >= src.cols || y >= src.rows ? 0.0f : src.at<float>(y, x);
+    };
+    cv::Mat dst(src.size(), CV_32F);
+    for (int y = 0; y < src.rows; ++y)
+      for (int x = 0; x < src.cols; ++x) {
+        float acc = t[0] * at(x, y);
+        for (int i = 1; i <= r; ++i)
+          acc = acc + t[i] * (at(x - i * dx, y - i * dy) + at(x + i * dx, y + i * dy));
+        dst.at<float>(y, x) = acc;
+      }
+    return dst;
+  };
+  return pass(pass(in, 1, 0), 0, 1);
+}
+
+// Only the box of non-zero inputs grown by the radius is computed: on sparse maps (a blob in the
+// middle, at a corner, two far apart, a single -0, nothing) every pixel still has the plain
+// sums' bits, on every SIMD target, and a scratch left from a dense map changes nothing.
+TEST(SeparableConvolve, SparseMapsGiveThePlainSumsBitForBitOnEveryTarget) {
+  const cv::Mat noise = testing_maps::noise(133, 90, 5);
+  auto sparse = [&](std::vector<cv::Rect> blobs) {
+    cv::Mat m = cv::Mat::zeros(noise.size(), CV_32F);
+    for (const cv::Rect& b : blobs) noise(b).copyTo(m(b));
+    return m;
+  };
+  cv::Mat negative_zero = cv::Mat::zeros(noise.size(), CV_32F);
+  negative_zero.at<float>(40, 70) = -0.0f;
+  const std::vector<cv::Mat> maps = {sparse({{60, 40, 9, 7}}),
+                                     sparse({{0, 0, 5, 4}}),
+                                     sparse({{126, 83, 7, 7}}),
+                                     sparse({{3, 70, 4, 3}, {120, 2, 6, 5}}),
+                                     sparse({{50, 44, 1, 1}}),
+                                     negative_zero,
+                                     cv::Mat::zeros(noise.size(), CV_32F),
+                                     noise};
+  const std::vector<simd::Target> targets = simd::available_targets();
+  ASSERT_GE(targets.size(), 2u);
+  for (float sigma : {2.0f, 9.6f}) {  // radius 6 and 29 (wider than a blob's distance to a border)
+    const std::vector<float> taps = kernels::gaussian_taps(sigma);
+    for (const simd::Target& target : targets) {
+      simd::force_target(target.bits);
+      kernels::ConvolutionScratch scratch(133, 90, 29);
+      cv::Mat out(noise.size(), CV_32F, cv::Scalar(7));
+      kernels::separable_convolve(view(noise), taps, scratch, span(out));  // dense first
+      for (std::size_t i = 0; i < maps.size(); ++i) {
+        kernels::separable_convolve(view(maps[i]), taps, scratch, span(out));
+        EXPECT_EQ(testing_maps::count_different_bits(out, plain_separable(maps[i], taps)), 0)
+            << "map " << i << ", sigma " << sigma << ", " << target.name;
+      }
+    }
+  }
+  simd::force_target(0);
+  // Why only non-negative taps: with a negative one, +0 inputs could sum to -0.
+  kernels::ConvolutionScratch scratch(133, 90, 1);
+  cv::Mat out(noise.size(), CV_32F);
+  EXPECT_THROW(kernels::separable_convolve(view(noise), {-0.25f, 1.5f, -0.25f}, scratch, span(out)),
+               std::invalid_argument);
 }
 
 TEST(SeparableConvolve, RefusesAScratchTooSmallForTheMapOrTaps) {
