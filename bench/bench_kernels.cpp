@@ -128,10 +128,13 @@ void BM_CentreSurround(benchmark::State& state) {
   const cv::Mat centre = plane_at(size_of(state));
   cv::Mat surround, out(centre.size(), CV_32F);
   cv::blur(centre, surround, {9, 9});
-  for (auto _ : state)
+  for (auto _ : state) {
+    float lo = INFINITY, hi = -INFINITY;
     for (int y = 0; y < centre.rows; ++y)
       kernels::centre_surround(centre.ptr<float>(y), surround.ptr<float>(y), -1.0f,
-                               out.ptr<float>(y), centre.cols);
+                               out.ptr<float>(y), centre.cols, lo, hi);
+    benchmark::DoNotOptimize(lo + hi);
+  }
   set_rates(state, centre.total() * 12.0, centre.total());
 }
 BENCHMARK(BM_CentreSurround)->Apply(map_sizes);

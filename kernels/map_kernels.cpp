@@ -82,11 +82,32 @@ void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* int
   });
 }
 
-void CentreSurround(const float* centre, const float* surround, float sign, float* out, int n) {
-  for_each_lane_block(0, n, [&](auto d, int i) {
+// out = |centre + sign surround|, its extremes folded into *lo and *hi as MinMaxRow folds them.
+void CentreSurround(const float* centre, const float* surround, float sign, float* out, int n,
+                    float* lo, float* hi) {
+  auto difference = [&](auto d, int i) {
     const auto c = hn::LoadU(d, centre + i), s = hn::LoadU(d, surround + i);
-    hn::StoreU(hn::Abs(hn::Add(c, hn::Mul(hn::Set(d, sign), s))), d, out + i);
-  });
+    const auto v = hn::Abs(hn::Add(c, hn::Mul(hn::Set(d, sign), s)));
+    hn::StoreU(v, d, out + i);
+    return v;
+  };
+  const hn::ScalableTag<float> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  auto low = hn::Set(d, *lo), high = hn::Set(d, *hi);
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) {
+    const auto v = difference(d, i);
+    low = hn::Min(low, v);
+    high = hn::Max(high, v);
+  }
+  *lo = hn::GetLane(hn::MinOfLanes(d, low));
+  *hi = hn::GetLane(hn::MaxOfLanes(d, high));
+  const hn::CappedTag<float, 1> d1;
+  for (; i < n; ++i) {
+    const float v = hn::GetLane(difference(d1, i));
+    *lo = std::min(*lo, v);
+    *hi = std::max(*hi, v);
+  }
 }
 
 // The row's extremes folded into *lo and *hi: lane-wise over the row, then across the lanes once
@@ -464,14 +485,19 @@ void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* in
   HWY_DYNAMIC_DISPATCH(IttiChannels)(bgr, n, colour_floor, intensity, rg, by);
 }
 
-void centre_surround(const float* centre, const float* surround, float sign, float* out, int n) {
-  HWY_DYNAMIC_DISPATCH(CentreSurround)(centre, surround, sign, out, n);
+void centre_surround(const float* centre, const float* surround, float sign, float* out, int n,
+                     float& lo, float& hi) {
+  HWY_DYNAMIC_DISPATCH(CentreSurround)(centre, surround, sign, out, n, &lo, &hi);
 }
 
 void minmax_normalise(MapSpan map) {
   float lo = map.at(0, 0), hi = lo;
   for (int y = 0; y < map.height; ++y)
     HWY_DYNAMIC_DISPATCH(MinMaxRow)(map.row(y), map.width, &lo, &hi);
+  rescale_to_unit(map, lo, hi);
+}
+
+void rescale_to_unit(MapSpan map, float lo, float hi) {
   // Maps are O(1); a smaller spread is rounding noise (pyrDown of a constant is not exactly
   // constant), which must not be blown up to a full-range map.
   constexpr float kNoiseRange = 1e-5f;

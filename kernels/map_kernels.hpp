@@ -22,11 +22,15 @@ void itti_channels(const std::uint8_t* bgr, int n, float colour_floor, float* in
                    float* by);
 
 // out = |centre + sign * surround| (sign -1 for intensity, +1 for the opponent pairs, since
-// (R-G)(c) - (G-R)(s) = RG(c) + RG(s)).
-void centre_surround(const float* centre, const float* surround, float sign, float* out, int n);
+// (R-G)(c) - (G-R)(s) = RG(c) + RG(s)); lo and hi become the least and greatest of themselves
+// and out, so that a map's rows give its extremes without a pass of their own.
+void centre_surround(const float* centre, const float* surround, float sign, float* out, int n,
+                     float& lo, float& hi);
 
 // Scales the map to [0,1] in place; a constant map (spread under 1e-5) becomes all zeros.
 void minmax_normalise(MapSpan map);
+// The same, for a map whose least and greatest values lo and hi are known.
+void rescale_to_unit(MapSpan map, float lo, float hi);
 
 // max(0, max of map over columns [x0, x1] and rows [y0, y1]), inclusive and inside the map.
 // Equal to a plain scan in any order, as max is exact (only the sign of a zero may differ).

@@ -1,6 +1,7 @@
 #include "pipeline/conspicuity.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/map.hpp"
 #include "kernels/map_kernels.hpp"
@@ -107,10 +108,11 @@ void ConspicuityStage::centre_surround_sum(const std::vector<cv::Mat>& pyramid, 
     for (int delta : params_.surround_deltas) {
       kernels::resample(view(pyramid[c + delta]), *plan++, scratch_.data(), span(upsampled_[c]));
       cv::Mat& diff = difference_[c];
+      float lo = INFINITY, hi = -INFINITY;
       for (int y = 0; y < diff.rows; ++y)
         kernels::centre_surround(pyramid[c].ptr<float>(y), upsampled_[c].ptr<float>(y), sign,
-                                 diff.ptr<float>(y), diff.cols);
-      kernels::minmax_normalise(span(diff));
+                                 diff.ptr<float>(y), diff.cols, lo, hi);
+      kernels::rescale_to_unit(span(diff), lo, hi);
       const float weight = params_.normalisation == Normalisation::kItti
                                ? kernels::itti_weight(view(diff), params_.local_max_threshold)
                                : 1.0f;

@@ -232,14 +232,43 @@ TEST(MapKernels, CentreSurround) {
   const std::array<float, 3> centre = {0.5f, 0.2f, 0.0f};
   const std::array<float, 3> surround = {0.3f, 0.6f, -0.4f};
   std::array<float, 3> out{};
-  kernels::centre_surround(centre.data(), surround.data(), -1.0f, out.data(), 3);
+  float lo = INFINITY, hi = -INFINITY;
+  kernels::centre_surround(centre.data(), surround.data(), -1.0f, out.data(), 3, lo, hi);
   EXPECT_NEAR(out[0], 0.2f, 1e-6);
   EXPECT_NEAR(out[1], 0.4f, 1e-6);
   EXPECT_NEAR(out[2], 0.4f, 1e-6);
-  kernels::centre_surround(centre.data(), surround.data(), +1.0f, out.data(), 3);
+  EXPECT_EQ(lo, out[0]);  // the extremes of what it wrote
+  EXPECT_EQ(hi, std::max(out[1], out[2]));
+  const float first_lo = lo;
+  kernels::centre_surround(centre.data(), surround.data(), +1.0f, out.data(), 3, lo, hi);
   EXPECT_NEAR(out[0], 0.8f, 1e-6);
   EXPECT_NEAR(out[1], 0.8f, 1e-6);
   EXPECT_NEAR(out[2], 0.4f, 1e-6);
+  EXPECT_EQ(lo, std::min(first_lo, out[2]));  // folded with the first call's
+  EXPECT_EQ(hi, std::max(out[0], out[1]));
+}
+
+// A map's extremes folded row by row while its differences are written equal a scan of the map
+// (every width below, at and above the vector widths), and rescaling with them is
+// minmax_normalise.
+TEST(MapKernels, CentreSurroundFoldsTheExtremesOfWhatItWrites) {
+  for (int width : {1, 3, 7, 15, 16, 17, 33, 53}) {
+    const cv::Mat centre = testing_maps::noise(width, 9, 3),
+                  surround = testing_maps::noise(width, 9, 4);
+    cv::Mat out(9, width, CV_32F);
+    float lo = INFINITY, hi = -INFINITY;
+    for (int y = 0; y < 9; ++y)
+      kernels::centre_surround(centre.ptr<float>(y), surround.ptr<float>(y), -1.0f,
+                               out.ptr<float>(y), width, lo, hi);
+    double scan_lo = 0, scan_hi = 0;
+    cv::minMaxLoc(out, &scan_lo, &scan_hi);
+    EXPECT_EQ(lo, static_cast<float>(scan_lo)) << width;
+    EXPECT_EQ(hi, static_cast<float>(scan_hi)) << width;
+    cv::Mat normalised = out.clone();
+    kernels::minmax_normalise(span(normalised));
+    kernels::rescale_to_unit(span(out), lo, hi);
+    EXPECT_EQ(testing_maps::count_different_bits(out, normalised), 0) << width;
+  }
 }
 
 struct Channels {

@@ -57,8 +57,14 @@ TEST(Simd, MapKernelsAreBitIdenticalAcrossTargets) {
     for (int y = 0; y < 37; ++y)
       kernels::itti_channels(bgr.ptr<std::uint8_t>(y), 53, 0.05f, i.ptr<float>(y), rg.ptr<float>(y),
                              by.ptr<float>(y));
+    cv::Mat extremes(1, 2, CV_32F, cv::Scalar(0));
+    float& lo = extremes.at<float>(0);
+    float& hi = extremes.at<float>(1);
+    lo = INFINITY;
+    hi = -INFINITY;
     for (int y = 0; y < 37; ++y)
-      kernels::centre_surround(a.ptr<float>(y), b.ptr<float>(y), -1.0f, cs.ptr<float>(y), 53);
+      kernels::centre_surround(a.ptr<float>(y), b.ptr<float>(y), -1.0f, cs.ptr<float>(y), 53, lo,
+                               hi);
     cv::Mat norm = b.clone(), acc = a.clone(), clamp(37, 53, CV_32F), avg(37, 53, CV_32F);
     kernels::minmax_normalise(span(norm));
     kernels::accumulate_scaled(view(b), 0.7f, span(acc));
@@ -71,7 +77,8 @@ TEST(Simd, MapKernelsAreBitIdenticalAcrossTargets) {
     cv::Mat sums(1, 1, CV_32F,
                  cv::Scalar(kernels::max_channel_sum(bgr.ptr<std::uint8_t>(), 37 * 53)));
     cv::Mat weight(1, 1, CV_32F, cv::Scalar(kernels::itti_weight(view(norm), 0.1f)));
-    return std::vector<cv::Mat>{i, rg, by, cs, norm, acc, clamp, avg, grey, square, sums, weight};
+    return std::vector<cv::Mat>{i,     rg,  by,   cs,     extremes, norm,  acc,
+                                clamp, avg, grey, square, sums,     weight};
   });
 }
 
