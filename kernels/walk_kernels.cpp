@@ -134,7 +134,8 @@ HWY_INLINE void walk(const WalkParams& params, const WalkMaps& maps, AntState& a
   for (int iteration = 0; iteration < params.iterations; ++iteration) {
     const int x = ant.x, y = ant.y, prev = ant.prev_action;
     // Field sums (means near the map's edges), divided by count in the lanes below.
-    float c_field[kActions], p_field[kActions], b_field[kActions];
+    // (b_field zeroed: read only with appearance, which GCC cannot see through the lambda.)
+    float c_field[kActions], p_field[kActions], b_field[kActions] = {};
     const bool inside = fields_inside(c, x, y, params.field_step);
     const float* const count = inside ? kInteriorCount : kMeanCount;
     const bool segments = segments_fit && inside && params.field_step == 1;  // summed below

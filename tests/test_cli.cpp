@@ -331,7 +331,7 @@ TEST_F(CliTest, VersionIsTheReleaseOfCMakeListsAndTheCommandLinePrintsIt) {
   ASSERT_EQ(version.rfind(release, 0), 0u) << version;
   EXPECT_TRUE(std::regex_match(version.substr(release.size()), std::regex("(\\+g[0-9a-f]{12})?")))
       << version;
-  for (const std::string& ask : {"--version", "version"}) {
+  for (const char* ask : {"--version", "version"}) {
     const CliResult r = cli(ask);
     EXPECT_EQ(r.exit_code, 0) << ask;
     EXPECT_EQ(r.output, "trailswarm " + version + "\n") << ask;
@@ -583,7 +583,9 @@ void expect_outline_valid(const FrameResult& r) {
   ASSERT_EQ(t.left.size(), t.centre.size());
   ASSERT_EQ(t.right.size(), t.centre.size());
   ASSERT_EQ(t.median_right.size(), t.median_left.size());
-  if (!t.median_left.empty()) ASSERT_EQ(t.median_left.size(), t.centre.size());
+  if (!t.median_left.empty()) {
+    ASSERT_EQ(t.median_left.size(), t.centre.size());
+  }
   if (!t.present) {
     EXPECT_TRUE(t.centre.empty());
     EXPECT_EQ(t.curvature, 0);
