@@ -30,6 +30,9 @@ set(TRAILSWARM_TESTS
 foreach(name IN LISTS TRAILSWARM_TESTS)
   add_executable(${name} ${name}.cpp opencv_serial_under_tsan.cpp)
   target_link_libraries(${name} PRIVATE trailswarm_tools GTest::gtest_main)
+  # Options and frames are built from partial and designated aggregate initialisers here, which
+  # GCC 12 warns about (the members left out take their defaults, as intended).
+  target_compile_options(${name} PRIVATE -Wno-missing-field-initializers)
   target_compile_definitions(${name} PRIVATE
     TRAILSWARM_DATA_DIR="${TRAILSWARM_DATA_DIR}"
     TRAILSWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

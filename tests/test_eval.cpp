@@ -1193,14 +1193,42 @@ TEST(EvalRealData, AutoEgoMasksPerCameraMount) {
         cv::imread((testing_data::data_dir() / "ycor/train" / spec.name / "labels.png").string());
     const cv::Mat vehicle = ycor_void_mask(labels);
     EXPECT_EQ(is_hood, ycor_mount(vehicle) == Mount::kHood) << spec.name;
-    if (is_hood)
+    if (is_hood) {
       EXPECT_GT(cv::countNonZero(vehicle & sequence.ego_mask), 0.8 * cv::countNonZero(vehicle))
           << spec.name;
+    }
   }
   EXPECT_GT(with_hood, 0);
   options.protocol = Protocol::kSway;
   EXPECT_THROW(open_dataset(ycor, options), std::invalid_argument);
   fs::remove_all(options.ego_mask_dir);
+}
+
+// --ego-mask auto without a folder: the masks go to a temporary folder of their own, which lasts
+// as long as any of the sequences opened with them and is removed after the last.
+TEST(EvalRealData, TemporaryEgoMasksGoWithTheLastSequence) {
+  TRAILSWARM_REQUIRE_DATA("ycor/train");
+  const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  ProtocolOptions options;
+  options.protocol = Protocol::kStatic;
+  options.sway.frames = 2;
+  options.ego_mask = "auto";
+  std::optional<SequenceSpec> kept;
+  fs::path folder;
+  {
+    const auto specs = open_dataset(ycor, options);
+    const auto other = open_dataset(ycor, options);  // a second call: a folder of its own
+    kept = specs.front();
+    folder = fs::path(kept->load().ego_mask_file).parent_path();
+    const fs::path other_folder = fs::path(other.front().load().ego_mask_file).parent_path();
+    ASSERT_FALSE(folder.empty());
+    EXPECT_NE(folder, other_folder);
+    EXPECT_TRUE(fs::exists(folder));
+  }
+  EXPECT_TRUE(fs::exists(folder)) << "removed while a sequence still needs it";
+  EXPECT_FALSE(kept->load().ego_mask.empty());
+  kept.reset();
+  EXPECT_FALSE(fs::exists(folder)) << "left behind: " << folder;
 }
 
 // The adaptive detector with the preset examples/configs/NAME.yaml, labelled NAME.
@@ -1298,7 +1326,9 @@ TEST(EvalRealData, RedtailSideCheckOnTheFiveStills) {
     EXPECT_DOUBLE_EQ(adaptive.reported_percent, 100.0 * reported / 20) << adaptive.sequence;
     ASSERT_EQ(adaptive.last.size(), 1u);
     EXPECT_EQ(adaptive.last[0], side_at(near_x)) << adaptive.sequence;
-    if (!std::isnan(near_x)) EXPECT_FLOAT_EQ(adaptive.last_near_x, near_x) << adaptive.sequence;
+    if (!std::isnan(near_x)) {
+      EXPECT_FLOAT_EQ(adaptive.last_near_x, near_x) << adaptive.sequence;
+    }
   }
   EXPECT_EQ(sides[1].stills_on_side, 2);
 }

@@ -1,12 +1,15 @@
 #include "tools/eval/dataset.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <system_error>
+#include <utility>
 
 #include <unistd.h>
 
@@ -169,14 +172,34 @@ void append_sway(const Still& still, const SwayOptions& sway, std::uint64_t key,
   }
 }
 
+// A folder removed with everything in it when this goes (errors ignored: it is temporary).
+struct RemovedFolder {
+  explicit RemovedFolder(fs::path folder) : path(std::move(folder)) {}
+  RemovedFolder(const RemovedFolder&) = delete;
+  RemovedFolder& operator=(const RemovedFolder&) = delete;
+  ~RemovedFolder() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+  fs::path path;
+};
+
 std::vector<SequenceSpec> open_ycor(const fs::path& dir, const ProtocolOptions& options) {
   const std::map<int, fs::path> stills = ycor_stills(dir);
   EgoMasks masks;
   if (options.ego_mask == "auto") {
-    masks = build_ycor_ego_masks(dir, !options.ego_mask_dir.empty()
-                                          ? options.ego_mask_dir
-                                          : fs::temp_directory_path() / ("trailswarm-ego-masks-" +
-                                                                         std::to_string(getpid())));
+    const bool temporary = options.ego_mask_dir.empty();
+    // (One folder per call: another call's sequences may outlive these.)
+    static std::atomic<int> calls{0};
+    const fs::path folder = temporary ? fs::temp_directory_path() /
+                                            ("trailswarm-ego-masks-" + std::to_string(getpid()) +
+                                             "-" + std::to_string(calls++))
+                                      : options.ego_mask_dir;
+    // (Owned before the masks are written, so that a failure removes it too.)
+    std::shared_ptr<const void> owner;
+    if (temporary) owner = std::make_shared<const RemovedFolder>(folder);
+    masks = build_ycor_ego_masks(dir, folder);
+    masks.temporary_folder = owner;
   }
   if (options.protocol == Protocol::kRuns) return ycor_runs(dir, stills, masks);
   std::map<int, double> fractions;

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -72,7 +73,8 @@ struct ProtocolOptions {
   // The ego vehicle (protocols static and runs only: the others' virtual camera moves it): ""
   // none; a file: that mask for every sequence; "auto" (ycor:): a mask per camera mount, from
   // the void labels of the tuning split's stills (build_ycor_ego_masks), written to ego_mask_dir
-  // (empty: a folder in the temporary directory named after the process).
+  // (empty: a folder in the temporary directory named after the process, removed with the last
+  // of the sequences opened).
   std::string ego_mask;
   std::filesystem::path ego_mask_dir;
 };
@@ -91,6 +93,9 @@ Mount ycor_mount(const cv::Mat& void_mask);
 // tuning stills gets none) and says on stderr what it built.
 struct EgoMasks {
   std::filesystem::path files[2];  // by Mount; empty: none
+  // With ProtocolOptions::ego_mask_dir empty, the temporary folder of the files: removed when
+  // the last copy of these masks (the sequences' loaders hold one each) is gone.
+  std::shared_ptr<const void> temporary_folder;
 };
 EgoMasks build_ycor_ego_masks(const std::filesystem::path& ycor_dir,
                               const std::filesystem::path& dir);
