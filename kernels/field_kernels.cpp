@@ -175,8 +175,7 @@ struct Box {
   int x0, x1, y0, y1;
 };
 Box nonzero_box(MapView in) {
-  Box box{in.width, 0, 0, 0};
-  bool any_row = false;
+  Box box{in.width, 0, 0, 0};  // y1 stays 0 until a row with such a pixel
   auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
   for (int y = 0; y < in.height; ++y) {
     const float* row = in.row(y);
@@ -188,12 +187,10 @@ Box nonzero_box(MapView in) {
     while (bits(row[end - 1]) == 0) --end;
     box.x0 = std::min(box.x0, first);
     box.x1 = std::max(box.x1, end);
-    if (!any_row) box.y0 = y;
+    if (box.y1 == 0) box.y0 = y;
     box.y1 = y + 1;
-    any_row = true;
   }
-  if (!any_row) box = {0, 0, 0, 0};
-  return box;
+  return box.y1 == 0 ? Box{0, 0, 0, 0} : box;
 }
 
 void fill_zero(float* p, int n) {
