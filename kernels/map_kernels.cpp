@@ -59,13 +59,15 @@ void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* int
     hn::VFromD<decltype(d8)> b8, g8, r8;
     hn::LoadInterleaved3(d8, bgr + 3 * i, b8, g8, r8);
     // In 8-bit levels, where every sum and half below is exact: R, G, B and Y of r, g, b
-    // normalised by I are those of the levels times 3 / (r + g + b), so two divisions a pixel
-    // (I and that scale) instead of one per channel and one for I.
+    // normalised by I are those of the levels times 3 / (r + g + b), so one division a pixel
+    // (that scale) instead of one per channel and one for I.
     const auto b = hn::ConvertTo(d, hn::PromoteTo(di, b8));
     const auto g = hn::ConvertTo(d, hn::PromoteTo(di, g8));
     const auto r = hn::ConvertTo(d, hn::PromoteTo(di, r8));
     const auto sum = hn::Add(hn::Add(r, g), b);
-    const auto I = hn::Div(sum, hn::Set(d, 765.0f));
+    // sum * fl(1/765) rounds to sum / 765 for every sum 0..765 (checked by every one in the
+    // tests), at the cost of a product instead of a division.
+    const auto I = hn::Mul(sum, hn::Set(d, 1.0f / 765.0f));
     hn::StoreU(I, d, intensity + i);
     // Where I > floor, normalise by I; elsewhere the chromatic channels are 0.
     const auto coloured = hn::Gt(I, hn::Set(d, colour_floor));

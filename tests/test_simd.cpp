@@ -100,6 +100,27 @@ TEST(Simd, FieldKernelsAreBitIdenticalAcrossTargets) {
   });
 }
 
+// Itti's intensity, (b + g + r) / 765: bit for bit the quotient for every channel sum 0..765 on
+// every target (the kernel multiplies by the reciprocal instead of dividing).
+TEST(Simd, IttiIntensityIsTheQuotientOfEveryChannelSumOnEveryTarget) {
+  std::vector<std::uint8_t> bgr;
+  for (int sum = 0; sum <= 765; ++sum) {
+    const int b = std::min(sum, 255), g = std::min(sum - b, 255);
+    bgr.insert(bgr.end(), {static_cast<std::uint8_t>(b), static_cast<std::uint8_t>(g),
+                           static_cast<std::uint8_t>(sum - b - g)});
+  }
+  const int n = static_cast<int>(bgr.size() / 3);
+  expect_same_on_every_target([&] {
+    cv::Mat intensity(1, n, CV_32F), rg(1, n, CV_32F), by(1, n, CV_32F);
+    kernels::itti_channels(bgr.data(), n, 0.05f, intensity.ptr<float>(), rg.ptr<float>(),
+                           by.ptr<float>());
+    for (int sum = 0; sum < n; ++sum)
+      EXPECT_EQ(intensity.at<float>(sum), static_cast<float>(sum) / 765.0f)
+          << "sum " << sum << ", " << simd::active_target().name;
+    return std::vector<cv::Mat>{intensity, rg, by};
+  });
+}
+
 // The creation window's max (the swarm's hot loop): equal to a plain scan on every target, for
 // widths below, at and above each vector width.
 TEST(Simd, RectangleMaxEqualsAPlainScanOnEveryTarget) {
