@@ -535,6 +535,27 @@ const std::vector<Row>& rows() {
                               "presence: share of the log-odds carried to the next frame"));
     t.push_back(number<float>("trail.presence_threshold", TS_FIELD(trail.presence_threshold), 0.0f,
                               1.0f, kEngine, "the trail is present at this probability or above"));
+    t.push_back(number<float>("trail.answer_bias", TS_FIELD(trail.answer_bias), -100.0f, 100.0f,
+                              kEngine,
+                              "confidence: the constant of the log-odds that the blob lies on "
+                              "the trail when one is in view"));
+    t.push_back(number<float>("trail.answer_contrast", TS_FIELD(trail.answer_contrast), -100.0f,
+                              100.0f, kEngine,
+                              "confidence: weight of E's contrast between interior and flanks"));
+    t.push_back(number<float>("trail.answer_pheromone", TS_FIELD(trail.answer_pheromone), -100.0f,
+                              100.0f, kEngine,
+                              "confidence: weight of the share of S inside the shape"));
+    t.push_back(number<float>(
+        "trail.answer_bottom", TS_FIELD(trail.answer_bottom), -100.0f, 100.0f, kEngine,
+        "confidence: weight of the share of the bottom row the shape covers"));
+    t.push_back(number<float>("trail.answer_similarity", TS_FIELD(trail.answer_similarity), -100.0f,
+                              100.0f, kEngine,
+                              "confidence: weight of the interior's colour similarity to its "
+                              "flanks (Bhattacharyya)"));
+    t.push_back(number<float>("trail.answer_vegetation", TS_FIELD(trail.answer_vegetation), -100.0f,
+                              100.0f, kEngine,
+                              "confidence: weight of the interior's share of green vegetation "
+                              "colours"));
     t.push_back(number<int>("trail.confirm_frames", TS_FIELD(trail.confirm_frames), 1, 1000,
                             kEngine,
                             "the first appearance is learned once a trail has been present this "

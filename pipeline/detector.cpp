@@ -308,13 +308,14 @@ void Detector::Stages::trail_outputs(const TrailEstimate& trail, cv::Size input,
   TrailOutline& out = r.trail;
   out.present = trail.present;
   out.probability = trail.presence;
+  out.answer_probability = trail.answer;
   out.centre.clear();
   out.left.clear();
   out.right.clear();
   out.median_left.clear();
   out.median_right.clear();
   out.curvature = 0;
-  r.confidence = trail.presence;
+  r.confidence = out.probability * out.answer_probability;
   creation_band_ = {0, 0};
   if (!trail.present) {
     region_mask_.create(map_size_, CV_8U);

@@ -652,6 +652,11 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
   presence_log_odds_ = std::clamp(log_odds, -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
+  const auto& c = e.cues;
+  const TrailConfig& p = params_;
+  e.answer =
+      sigmoid(p.answer_bias + p.answer_contrast * c[0] + p.answer_pheromone * c[2] +
+              p.answer_bottom * c[4] + p.answer_similarity * c[8] + p.answer_vegetation * c[9]);
   // A model learned from what is no longer in view (or was never a trail) is forgotten after a
   // while, so that the next trail is looked for afresh.
   absent_frames_ = e.present ? 0 : absent_frames_ + 1;

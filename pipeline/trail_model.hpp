@@ -74,6 +74,8 @@ struct TrailEstimate {
   std::vector<float> median_left, median_right;
   float presence = 0;  // probability that a trail is in view
   bool present = false;
+  // Probability that the paper's blob lies on the trail, given a trail is in view (trail.answer_*).
+  float answer = 0;
   PresenceCues cues{};  // the frame's presence cues (kPresenceCues, docs/model.md "Presence")
 };
 

@@ -64,6 +64,7 @@ py::array_t<float> to_numpy(const std::vector<cv::Point2f>& points) {
 struct Trail {
   bool present;
   float probability;
+  float answer_probability;
   double curvature;
   py::array_t<float> centre, left, right;        // (n, 2): (x, y), bottom row first
   py::array_t<float> median_left, median_right;  // (m, 2), m = n or 0: a two-track's median
@@ -107,9 +108,9 @@ Result make_result(const FrameResult& r, const DebugMaps& m) {
              r.region_area_input_px,
              r.heading_deg ? py::object(py::float_(*r.heading_deg)) : py::object(py::none()),
              r.confidence,
-             {r.trail.present, r.trail.probability, r.trail.curvature, to_numpy(r.trail.centre),
-              to_numpy(r.trail.left), to_numpy(r.trail.right), to_numpy(r.trail.median_left),
-              to_numpy(r.trail.median_right)},
+             {r.trail.present, r.trail.probability, r.trail.answer_probability, r.trail.curvature,
+              to_numpy(r.trail.centre), to_numpy(r.trail.left), to_numpy(r.trail.right),
+              to_numpy(r.trail.median_left), to_numpy(r.trail.median_right)},
              to_numpy<double>(cv::Mat(r.homography)),
              {},
              {}};
@@ -285,7 +286,8 @@ PYBIND11_MODULE(trailswarm, m) {
                     "shape) over the lower two thirds of the rows: 0 straight up the image, "
                     "positive leaning right; None without 5 region rows there")
       .def_readonly("confidence", &Result::confidence,
-                    "in [0, 1]: the probability that a trail is in view (trail.probability); "
+                    "in [0, 1]: the probability that the answer is right, that a trail is in view "
+                    "and the blob lies on it (trail.probability * trail.answer_probability); "
                     "trail.enabled: false: the trail evidence, 0 without a blob or a learned "
                     "colour model")
       .def_readonly("trail", &Result::trail, "the trail model's shape and presence")
@@ -310,6 +312,9 @@ PYBIND11_MODULE(trailswarm, m) {
       .def_readonly("present", &Trail::present, "a trail is judged to be in view")
       .def_readonly("probability", &Trail::probability,
                     "the probability that a trail is in view, in [0, 1]")
+      .def_readonly("answer_probability", &Trail::answer_probability,
+                    "the probability that the paper's blob lies on the trail, given a trail is "
+                    "in view, in [0, 1]")
       .def_readonly("curvature", &Trail::curvature,
                     "the centreline's curvature at the bottom of the frame, 1 / input pixel: "
                     "positive when the trail bends right as it goes up; 0 for none")

@@ -625,7 +625,7 @@ void expect_rows_match(const FrameResult& r) {
   auto c = columns(csv_row(r));
   EXPECT_EQ(c["trail_present"], t.present ? "1" : "0");
   EXPECT_NEAR(std::stod(c["trail_probability"]), t.probability, 5e-5);
-  EXPECT_EQ(c["confidence"], c["trail_probability"]);  // confidence is the presence probability
+  EXPECT_NEAR(std::stod(c["confidence"]), t.probability * t.answer_probability, 5e-5);
   EXPECT_NEAR(std::stod(c["curvature"]), t.curvature, 1e-5 * std::fabs(t.curvature));
   EXPECT_NEAR(std::stod(c["ms_trail"]), r.times.trail, kThreeDecimals);
   const std::vector<cv::Point2f>* outline[] = {&t.centre, &t.left, &t.right};
@@ -666,6 +666,7 @@ void expect_rows_match(const FrameResult& r) {
   const nlohmann::json& trail = object.at("trail");
   EXPECT_EQ(trail.at("present").get<bool>(), t.present);
   EXPECT_EQ(trail.at("probability").get<double>(), std::stod(c["trail_probability"]));
+  EXPECT_NEAR(trail.at("answer_probability").get<double>(), t.answer_probability, 5e-5);
   EXPECT_EQ(trail.at("curvature").get<double>(), std::stod(c["curvature"]));
   EXPECT_EQ(object.at("ms").at("trail").get<double>(), std::stod(c["ms_trail"]));
   const std::vector<cv::Point2f>* lists[] = {&t.centre, &t.left, &t.right, &t.median_left,

@@ -176,10 +176,10 @@ TEST(Detector, ResultIsCompleteAndConsistent) {
   EXPECT_LT(cv::norm(s_expected, maps.saliency, cv::NORM_INF), 1e-6);
   // The trail is present; its region is the span between its edges on each of its rows (4 input
   // pixels per map pixel, pixel centres at x + 0.5), bottom row first; the heading is the
-  // region's, the confidence the presence probability.
+  // region's, the confidence the presence probability times the answer's.
   const TrailOutline& trail = r->trail;
   ASSERT_TRUE(trail.present);
-  EXPECT_EQ(r->confidence, trail.probability);
+  EXPECT_EQ(r->confidence, trail.probability * trail.answer_probability);
   EXPECT_GE(trail.probability, Config{}.trail.presence_threshold);
   ASSERT_FALSE(trail.centre.empty());
   ASSERT_EQ(trail.left.size(), trail.centre.size());
@@ -583,12 +583,12 @@ namespace {
 const cv::Size kFrameSize{640, 480}, kMapSize{160, 120};
 constexpr testing_maps::Trapezoid kLeaningTrail{340, 150, 170, 230, 24};
 
-// A view without a trail: found false, no blob, no region, no outline, a low probability as the
-// confidence, and nothing learned by either appearance model.
+// A view without a trail: found false, no blob, no region, no outline, a low probability and so a
+// low confidence, and nothing learned by either appearance model.
 void expect_no_trail(Detector& detector, const FrameResult& r, const std::string& at) {
   EXPECT_FALSE(r.trail.present) << at;
   EXPECT_LT(r.trail.probability, 0.01f) << at;
-  EXPECT_EQ(r.confidence, r.trail.probability) << at;
+  EXPECT_EQ(r.confidence, r.trail.probability * r.trail.answer_probability) << at;
   EXPECT_FALSE(r.found) << at;
   EXPECT_EQ(r.area_map_px, 0) << at;
   EXPECT_EQ(cv::countNonZero(r.mask_map), 0) << at;
@@ -604,7 +604,7 @@ void expect_no_trail(Detector& detector, const FrameResult& r, const std::string
 }
 
 // A clear trail: present from the first frame, its region the trapezoid, its heading the
-// trapezoid's lean, the confidence its probability, and the blob on it.
+// trapezoid's lean, a high confidence, and the blob on it.
 TEST(TrailPresence, AClearTrailIsPresentAndOutlined) {
   const cv::Mat frame = testing_maps::grass_scene(kFrameSize, 1, &kLeaningTrail);
   const cv::Mat truth = kLeaningTrail.map_mask(kMapSize, 4);
@@ -616,7 +616,8 @@ TEST(TrailPresence, AClearTrailIsPresentAndOutlined) {
     const std::string at = "frame " + std::to_string(i);
     ASSERT_TRUE(r.trail.present) << at;
     EXPECT_GT(r.trail.probability, 0.9f) << at;
-    EXPECT_EQ(r.confidence, r.trail.probability) << at;
+    EXPECT_GT(r.trail.answer_probability, 0.9f) << at;
+    EXPECT_EQ(r.confidence, r.trail.probability * r.trail.answer_probability) << at;
     EXPECT_GT(testing_maps::iou(r.region_map, truth), 0.95) << at;
     ASSERT_TRUE(r.heading_deg) << at;
     EXPECT_NEAR(*r.heading_deg, true_heading, 1.0) << at;

@@ -498,6 +498,28 @@ TEST(TrailModel, VegetationCuesAreTheGreenSharesOfTheInteriorAndItsFlanks) {
   }
 }
 
+// The answer (that the blob lies on the trail) is the logistic model of its cues with the
+// trail.answer_* weights: high on a clear trail, and 0.5 with every weight 0.
+TEST(TrailModel, TheAnswerIsTheLogisticModelOfTheShapesCues) {
+  const cv::Mat trail = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  const TrailConfig p = Config{}.trail;
+  ModelRun run;
+  for (int i = 0; i < 3; ++i) {
+    const TrailEstimate& e = run.update(trail);
+    const auto& c = e.cues;
+    const double z = p.answer_bias + p.answer_contrast * c[0] + p.answer_pheromone * c[2] +
+                     p.answer_bottom * c[4] + p.answer_similarity * c[8] +
+                     p.answer_vegetation * c[9];
+    EXPECT_NEAR(e.answer, 1 / (1 + std::exp(-z)), 1e-5) << describe(e);
+    EXPECT_GT(e.answer, 0.9f) << describe(e);
+  }
+  Config flat;
+  flat.trail.answer_bias = flat.trail.answer_contrast = flat.trail.answer_pheromone = 0;
+  flat.trail.answer_bottom = flat.trail.answer_similarity = flat.trail.answer_vegetation = 0;
+  ModelRun flat_run(flat);
+  EXPECT_EQ(flat_run.update(trail).answer, 0.5f);
+}
+
 // The first appearance is learned on the confirm_frames-th frame in a row with a trail, no
 // sooner.
 TEST(TrailModel, LearnsOnlyOnceATrailIsConfirmed) {

@@ -160,6 +160,7 @@ std::string json_row(const FrameResult& r) {
       {"trail",
        {{"present", r.trail.present},
         {"probability", written(r.trail.probability, "%.4f")},
+        {"answer_probability", written(r.trail.answer_probability, "%.4f")},
         {"curvature", written(r.trail.curvature, "%.6g")},
         {"centre", points(r.trail.centre)},
         {"left", points(r.trail.left)},

@@ -193,6 +193,12 @@ struct TrailConfig {
         presence_similarity = -0.64f, presence_vegetation = 0.0f, presence_greener_flanks = 0.0f;
   float presence_memory = 0.5f;
   float presence_threshold = 0.5f;
+  // The answer: the probability that the paper's blob lies on the trail when one is in view,
+  // sigmoid(bias + sum of weight * cue) over the frame's cues; FrameResult::confidence is the
+  // presence probability times it. A logistic fit of the blob's success on the YCOR tuning
+  // split's sway frames, rounded (docs/model.md, "Confidence").
+  float answer_bias = -9.58f, answer_contrast = 0.5f, answer_pheromone = 2.75f,
+        answer_bottom = 6.38f, answer_similarity = 2.49f, answer_vegetation = -1.69f;
   // The first appearance is learned once a trail has been present this many frames in a row; it
   // is forgotten after forget_after frames in a row without one.
   int confirm_frames = 3, forget_after = 40;

@@ -26,6 +26,9 @@ struct StageTimes {
 struct TrailOutline {
   bool present = false;   // a trail is judged to be in view
   float probability = 0;  // the probability that a trail is in view
+  // The probability that the paper's blob lies on the trail, given a trail is in view: a logistic
+  // model of the shape's cues (trail.answer_*). FrameResult::confidence is probability times it.
+  float answer_probability = 0;
   // One point per map row of the trail, from the bottom of the frame upwards: the centre and the
   // left and right edges of the row, clipped to the frame. Empty when no trail is present.
   std::vector<cv::Point2f> centre, left, right;
@@ -67,7 +70,8 @@ struct FrameResult {
   // robot steers by), in input-frame pixels: 0 = straight up the image, positive when the trail
   // leans right as it goes up (like orientation_deg). None without 5 region rows there.
   std::optional<double> heading_deg;
-  // How sure the detector is that a trail is in view, in [0, 1]: trail.probability. With
+  // How sure the detector is that its answer is right, in [0, 1]: that a trail is in view and the
+  // blob lies on it, trail.probability * trail.answer_probability. With
   // trail.enabled false: the frame's trail evidence (how much more trail-coloured the
   // pheromone's pixels are than the frame's pixels off the ego vehicle); 0 without a blob and
   // while no trail colours are learned (a sequence's first frame, the base model).

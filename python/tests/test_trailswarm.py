@@ -127,7 +127,8 @@ class DetectorTest(unittest.TestCase):
             self.assertEqual(points.dtype, np.float32)
             self.assertIn(points.shape, ((0, 2), (len(trail.centre), 2)))
         self.assertEqual(trail.median_left.shape, trail.median_right.shape)
-        self.assertEqual(result.confidence, trail.probability)
+        self.assertAlmostEqual(result.confidence, trail.probability * trail.answer_probability,
+                               places=6)
         if not trail.present:
             self.assertEqual(len(trail.centre), 0)
             self.assertEqual(trail.curvature, 0)
