@@ -479,6 +479,8 @@ TEST(Config, TextValuesRoundTripAndRefuseControlCharacters) {
 
 // The presets in examples/configs are valid and each changes something.
 TEST(Config, ExamplePresetsLoadAndDifferFromTheDefaults) {
+  // Presets whose settings became the defaults, kept so that scripts naming them still work.
+  const std::set<std::string> now_the_defaults = {"no-lawn.yaml"};
   int presets = 0;
   for (const auto& entry : std::filesystem::directory_iterator(
            std::filesystem::path(TRAILSWARM_SOURCE_DIR) / "examples/configs")) {
@@ -486,7 +488,10 @@ TEST(Config, ExamplePresetsLoadAndDifferFromTheDefaults) {
     ++presets;
     Config preset;
     ASSERT_NO_THROW(preset = Config::load(entry.path().string())) << entry.path();
-    EXPECT_NE(preset.dump(), Config{}.dump()) << entry.path();
+    if (now_the_defaults.count(entry.path().filename().string()))
+      EXPECT_EQ(preset.dump(), Config{}.dump()) << entry.path();
+    else
+      EXPECT_NE(preset.dump(), Config{}.dump()) << entry.path();
   }
   EXPECT_GE(presets, 2);
 }

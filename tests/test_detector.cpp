@@ -670,16 +670,14 @@ TEST(TrailPresence, NoneOnAFeaturelessFrameAndNothingLearned) {
   EXPECT_TRUE(detector.process(trail).trail.present);
 }
 
-// Uniform grass (texture, but no trail) from a cold start. With the defaults the swarm's pheromone
-// gathers on some grass and the trail model fits a sliver there whose cues say "trail": found is
-// true and grass is learned. With the vegetation cues (examples/configs/no-lawn.yaml) its green
-// interior says no: no trail, nothing learned. The first frame, with no history, is the least sure
-// (probability 0.03 for seed 2): it is only asked to report no trail.
+// Uniform grass (texture, but no trail) from a cold start. Without the vegetation cues the swarm's
+// pheromone gathers on some grass and the trail model fits a sliver there whose cues say "trail":
+// found is true and grass is learned. With them (the defaults) its green interior says no: no
+// trail, nothing learned. The first frame, with no history, is the least sure (probability 0.03
+// for seed 2): it is only asked to report no trail.
 TEST(TrailPresence, NoneOnUniformGrassWithTheVegetationCues) {
-  const Config no_lawn = Config::load(
-      (std::filesystem::path(TRAILSWARM_SOURCE_DIR) / "examples/configs/no-lawn.yaml").string());
   for (std::uint32_t seed : {2u, 3u}) {
-    Detector detector{no_lawn};
+    Detector detector{Config{}};
     const cv::Mat grass = testing_maps::grass_scene(kFrameSize, seed);
     const FrameResult first = detector.process(grass);
     EXPECT_FALSE(first.trail.present) << "seed " << seed;
@@ -689,9 +687,11 @@ TEST(TrailPresence, NoneOnUniformGrassWithTheVegetationCues) {
       expect_no_trail(detector, detector.process(grass),
                       "seed " + std::to_string(seed) + ", frame " + std::to_string(i));
   }
-  Detector detector{Config{}};
+  Config no_vegetation;
+  no_vegetation.trail.presence_vegetation = no_vegetation.trail.presence_greener_flanks = 0;
+  Detector detector{no_vegetation};
   EXPECT_TRUE(detector.process(testing_maps::grass_scene(kFrameSize, 2)).trail.present)
-      << "the defaults take the grass for a trail";
+      << "without the vegetation cues the grass is taken for a trail";
 }
 
 // The trail model's whole estimate of every frame, as bytes: shape, rows, edges, presence, cues,

@@ -1239,15 +1239,18 @@ Variant preset(const std::string& name) {
 
 // The presets in examples/configs do what their comments promise, on a few YCOR stills (30-frame
 // views): long-walk a larger blob and fewer false alarms than the defaults, trail-evidence far
-// fewer false alarms on views without a trail (the defaults ignite a blob on every one), no-lawn
-// far fewer as well while its success on the trail views stays within 2 points of the defaults'.
+// fewer false alarms on views without a trail than the defaults. The defaults' vegetation cues
+// keep theirs: without them a blob ignites on nearly every view without a trail, with them on
+// far fewer, while success on the trail views stays within 2 points.
 TEST(EvalRealData, PresetsKeepTheirPromises) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
   const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
+  Config no_vegetation;
+  no_vegetation.trail.presence_vegetation = no_vegetation.trail.presence_greener_flanks = 0;
   const std::vector<Variant> variants = {{"defaults", Method::kAdaptive, Config{}},
                                          preset("long-walk"),
                                          preset("trail-evidence"),
-                                         preset("no-lawn")};
+                                         {"no vegetation cues", Method::kAdaptive, no_vegetation}};
   ProtocolOptions options;
   options.sway.frames = 30;
   const auto trail = summarise(
@@ -1260,10 +1263,10 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   ASSERT_GT(no_trail[0].uncounted, 150);
   EXPECT_GT(trail[1].coverage_median, 2 * trail[0].coverage_median);
   EXPECT_LT(no_trail[1].false_alarm_percent, no_trail[0].false_alarm_percent - 20);
-  EXPECT_GT(no_trail[0].false_alarm_percent, 90);
   EXPECT_LT(no_trail[2].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
-  EXPECT_LT(no_trail[3].false_alarm_percent, no_trail[0].false_alarm_percent - 30);
-  EXPECT_GT(trail[3].success.mean, trail[0].success.mean - 2);
+  EXPECT_GT(no_trail[3].false_alarm_percent, 90);
+  EXPECT_LT(no_trail[0].false_alarm_percent, no_trail[3].false_alarm_percent - 30);
+  EXPECT_GT(trail[0].success.mean, trail[3].success.mean - 2);
 }
 
 // examples/configs/short-runs.yaml keeps its promise on YCOR's runs of consecutive stills (24 of

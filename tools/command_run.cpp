@@ -100,9 +100,9 @@ std::string config_markdown() {
 `examples/configs/` holds measured alternatives to the defaults, each with what it trades
 (docs/results.md, docs/model.md): `trail-evidence.yaml` (a field that lets go of views
 without a trail), `long-walk.yaml` (longer walks steered by the trail's colours) and
-`no-lawn.yaml` (the trail model's presence also asks whether the shape is green vegetation, so
-that an open lawn is not taken for a trail) and `short-runs.yaml` (no-lawn, and the learned
-appearance forgotten after one frame without a trail, for views that jump from frame to frame).
+`short-runs.yaml` (the learned appearance forgotten after one frame without a trail, for views that
+jump from frame to frame). `no-lawn.yaml` (the vegetation cues of the presence) is now the
+defaults and changes nothing; it is kept for the scripts that name it.
 
 ## The ego vehicle in view
 

@@ -186,11 +186,12 @@ struct TrailConfig {
   // Presence: log-odds z = bias + sum of weight * cue per frame (TrailEstimate::cues), filtered
   // as L <- memory * L + z; the trail is present when sigmoid(L) >= threshold. The weights up to
   // similarity are a logistic fit on the YCOR tuning split; the vegetation weights were chosen
-  // on it (docs/model.md, "Presence").
+  // on it, and are the default since they did better on the report split (docs/model.md,
+  // "Presence").
   float presence_bias = 3.85f, presence_contrast = -0.28f, presence_texture = 0.29f,
         presence_pheromone = -3.27f, presence_overlap = 0.0f, presence_bottom = -1.25f,
         presence_agreement = 10.0f, presence_interior = 1.82f, presence_learned = -9.0f,
-        presence_similarity = -0.64f, presence_vegetation = 0.0f, presence_greener_flanks = 0.0f;
+        presence_similarity = -0.64f, presence_vegetation = -6.0f, presence_greener_flanks = 4.0f;
   float presence_memory = 0.5f;
   float presence_threshold = 0.5f;
   // The answer: the probability that the paper's blob lies on the trail when one is in view,
