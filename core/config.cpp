@@ -465,8 +465,9 @@ const std::vector<Row>& rows() {
         "first appearance before one is learned: the bottom centre against what lies away from it "
         "(layout), or the pixels the p-ants marked against the others (pheromone)"));
     t.push_back(boolean("trail.cold_start_sides", TS_FIELD(trail.cold_start_sides), kEngine,
-                        "layout cold start: also sample the trail towards either side (0.25 w, "
-                        "0.75 w), for a camera turned away from it (docs/model.md, section 10)"));
+                        "layout cold start: while the centre's fit finds no trail, also sample it "
+                        "towards either side (0.25 w, 0.75 w), for a camera turned away from it "
+                        "(docs/model.md, section 10)"));
     t.push_back(number<float>("trail.side_margin", TS_FIELD(trail.side_margin), 0.0f, 100.0f,
                               kEngine,
                               "with trail.cold_start_sides: a side's fit is kept when its presence "

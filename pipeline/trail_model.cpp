@@ -629,16 +629,18 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     log_odds = judge(in, predicted);
   } else {
     // No model yet: the frame's own appearance, first sampled where trails usually are (the
-    // bottom centre), with trail.cold_start_sides then towards either side (a camera turned away
-    // from the trail); a side's fit is kept only when its presence log-odds beat the centre's by
-    // trail.side_margin.
+    // bottom centre), with trail.cold_start_sides then, while no trail is judged present, towards
+    // either side (a camera turned away from the trail); a side's fit is kept only when its
+    // presence log-odds beat the centre's by trail.side_margin.
     static constexpr std::array<float, 3> kCentres = {0.5f, 0.25f, 0.75f};
     const bool sides = params_.cold_start == TrailColdStart::kLayout && params_.cold_start_sides;
     const int samples = sides ? static_cast<int>(kCentres.size()) : 1;
-    int best = 0;
+    int best = 0, last = 0;
     float best_score = -INFINITY;  // the log-odds, a side's less the margin
     for (int k = 0; k < samples; ++k) {
+      if (k > 0 && sigmoid(log_odds) >= params_.presence_threshold) break;
       fit_own_appearance(in, kCentres[k]);
+      last = k;
       const float candidate = judge(in, predicted);
       const float score = candidate - (k > 0 ? params_.side_margin : 0.0f);
       if (score <= best_score) continue;
@@ -647,7 +649,7 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
       best = k;
       if (k + 1 < samples) keep_fit();
     }
-    if (best + 1 < samples) restore_fit();  // the last fit is not the one kept
+    if (best != last) restore_fit();  // the last fit is not the one kept
   }
   presence_log_odds_ = std::clamp(log_odds, -kMaxLogOdds, kMaxLogOdds);
   e.presence = sigmoid(presence_log_odds_);

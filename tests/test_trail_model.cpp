@@ -687,5 +687,34 @@ TEST(TrailModel, ColdStartWithTheSidesFindsATrailAtTheSideOfTheFrame) {
   }
 }
 
+// The sides are sampled only while the centre's fit judges no trail: on a trail in front of the
+// camera the cold start with the sides gives the centre's estimate bit for bit, even with a side
+// kept at any margin (side_margin 0).
+TEST(TrailModel, ColdStartSamplesTheSidesOnlyWhenTheCentreFindsNoTrail) {
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  Config centre_only, with_sides;
+  with_sides.trail.cold_start_sides = true;
+  with_sides.trail.side_margin = 0;
+  ModelRun a(centre_only), b(with_sides);
+  for (int i = 0; i < 3; ++i) {
+    const TrailEstimate& ea = a.update(frame);
+    const TrailEstimate& eb = b.update(frame);
+    ASSERT_TRUE(ea.present) << "frame " << i;
+    auto values = [](const TrailEstimate& e) {
+      const TrailShape& t = e.shape;
+      std::vector<float> v = {
+          t.bottom_x, t.bottom_half_width, t.apex_x, t.apex_y, t.apex_half_width,
+          t.bend,     e.presence,          e.answer};
+      v.insert(v.end(), e.cues.begin(), e.cues.end());
+      v.insert(v.end(), e.left.begin(), e.left.end());
+      v.insert(v.end(), e.right.begin(), e.right.end());
+      return v;
+    };
+    EXPECT_EQ(values(ea), values(eb)) << "frame " << i << ": " << describe(eb);
+    EXPECT_EQ(testing_maps::count_different_bits(a.model().region(), b.model().region()), 0)
+        << "frame " << i;
+  }
+}
+
 }  // namespace
 }  // namespace trailswarm

@@ -167,9 +167,10 @@ struct TrailConfig {
   int tracked = 4;             // shapes kept from frame to frame (and refined)
   bool tracking = true;        // false: the previous shapes do not seed the search
   TrailColdStart cold_start = TrailColdStart::kLayout;
-  // With the layout cold start, the sample is also taken towards either side (centred at
-  // 0.25 w and 0.75 w); a side's fit is kept when its presence log-odds exceed the centre's by
-  // side_margin. Off by default: it finds trails at the frame's side (redtail) but loses on YCOR.
+  // With the layout cold start, while the centre's fit judges no trail present, the sample is
+  // also taken towards either side (centred at 0.25 w and 0.75 w); a side's fit is kept when its
+  // presence log-odds exceed the centre's by side_margin. Off by default: it finds trails at the
+  // frame's side (redtail) but costs a little on YCOR (docs/results.md).
   bool cold_start_sides = false;
   float side_margin = 3.0f;
   int refine_passes = 3;  // pattern-search passes, each halving the steps
