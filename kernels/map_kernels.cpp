@@ -65,8 +65,8 @@ void IttiChannels(const std::uint8_t* bgr, int n, float colour_floor, float* int
     const auto g = hn::ConvertTo(d, hn::PromoteTo(di, g8));
     const auto r = hn::ConvertTo(d, hn::PromoteTo(di, r8));
     const auto sum = hn::Add(hn::Add(r, g), b);
-    // sum * fl(1/765) rounds to sum / 765 for every sum 0..765 (checked by every one in the
-    // tests), at the cost of a product instead of a division.
+    // sum * fl(1/765) is the float sum / 765 for every sum 0..765 (the tests check each one),
+    // and a product costs less than a division.
     const auto I = hn::Mul(sum, hn::Set(d, 1.0f / 765.0f));
     hn::StoreU(I, d, intensity + i);
     // Where I > floor, normalise by I; elsewhere the chromatic channels are 0.
