@@ -167,15 +167,8 @@ ConvolutionScratch::ConvolutionScratch(int width, int height, int max_radius)
       row(static_cast<std::size_t>(width + 2 * max_radius)),
       rows(static_cast<std::size_t>(height + 2 * max_radius) * width) {}
 
-namespace {
-
-// The half-open box [x0, x1) x [y0, y1) holding every pixel whose bits are not all zero (so -0
-// and NaN count); y0 == y1 when there is none.
-struct Box {
-  int x0, x1, y0, y1;
-};
-Box nonzero_box(MapView in) {
-  Box box{in.width, 0, 0, 0};  // y1 stays 0 until a row with such a pixel
+NonzeroBox nonzero_box(MapView in) {
+  NonzeroBox box{in.width, 0, 0, 0};  // y1 stays 0 until a row with such a pixel
   auto bits = [](float v) { return std::bit_cast<std::uint32_t>(v); };
   for (int y = 0; y < in.height; ++y) {
     const float* row = in.row(y);
@@ -190,8 +183,10 @@ Box nonzero_box(MapView in) {
     if (box.y1 == 0) box.y0 = y;
     box.y1 = y + 1;
   }
-  return box.y1 == 0 ? Box{0, 0, 0, 0} : box;
+  return box.y1 == 0 ? NonzeroBox{0, 0, 0, 0} : box;
 }
+
+namespace {
 
 void fill_zero(float* p, int n) {
   std::fill(p, p + n, 0.0f);
@@ -201,6 +196,11 @@ void fill_zero(float* p, int n) {
 
 void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
                         MapSpan out) {
+  separable_convolve(in, nonzero_box(in), taps, scratch, out);
+}
+
+void separable_convolve(MapView in, const NonzeroBox& box, const std::vector<float>& taps,
+                        ConvolutionScratch& scratch, MapSpan out) {
   const int radius = static_cast<int>(taps.size() / 2);
   const int w = in.width, h = in.height;
   if (w > scratch.width || h > scratch.height || radius > scratch.max_radius)
@@ -211,7 +211,6 @@ void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionS
   // With non-negative taps, an output whose window holds only +0 inputs is exactly +0, as the
   // full sums would make it: only the box of non-zero inputs grown by the radius is computed
   // (the field's F is zero on most of the map), with the same sums per pixel as everywhere.
-  const Box box = nonzero_box(in);
   int x0 = std::max(0, box.x0 - radius), x1 = std::min(w, box.x1 + radius);
   // Widened to a multiple of 16 columns (the widest x86 vector's lanes): a column left to the
   // kernel's single-lane tail costs as much as a whole vector.

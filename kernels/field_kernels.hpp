@@ -30,6 +30,16 @@ struct ConvolutionScratch {
 void separable_convolve(MapView in, const std::vector<float>& taps, ConvolutionScratch& scratch,
                         MapSpan out);
 
+// The half-open box [x0, x1) x [y0, y1) holding every pixel of a map whose bits are not all zero
+// (so -0 and NaN count); all 0 when there is none.
+struct NonzeroBox {
+  int x0, x1, y0, y1;
+};
+NonzeroBox nonzero_box(MapView in);
+// The same with in's nonzero_box(in) given, for several convolutions of one map.
+void separable_convolve(MapView in, const NonzeroBox& nonzero, const std::vector<float>& taps,
+                        ConvolutionScratch& scratch, MapSpan out);
+
 // The source coordinates (sx[x], sy[x]) = h (x, y) of map row y, x in [0, w), dehomogenised:
 // x' = (h00 x + h01 y + h02) / (h20 x + h21 y + h22), in double, summed left to right.
 void project_row(const cv::Matx33d& h, int y, int w, double* sx, double* sy);

@@ -63,8 +63,9 @@ void NeuralField::update(const cv::Mat& saliency, float evidence) {
                                      params_.input_gain,      params_.resting_level};
   for (int step = 0; step < params_.steps; ++step) {
     kernels::clamp01(view(u_), span(f_));
-    kernels::separable_convolve(view(f_), excitation_taps_, scratch_, span(excitation_));
-    kernels::separable_convolve(view(f_), inhibition_taps_, scratch_, span(inhibition_));
+    const kernels::NonzeroBox nonzero = kernels::nonzero_box(view(f_));
+    kernels::separable_convolve(view(f_), nonzero, excitation_taps_, scratch_, span(excitation_));
+    kernels::separable_convolve(view(f_), nonzero, inhibition_taps_, scratch_, span(inhibition_));
     kernels::euler_step(span(u_), view(excitation_), view(inhibition_), view(s), k);
   }
 }

@@ -622,6 +622,7 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
   if (params_.tracking)
     for (const TrailShape& s : tracked_) warped_.push_back(warp(s, in.homography));
   const TrailShape predicted = warp(previous_shape_, in.homography);
+  const auto clip = [](float log_odds) { return std::clamp(log_odds, -kMaxLogOdds, kMaxLogOdds); };
   float log_odds = -INFINITY;
   if (learned_) {
     build_evidence(in, trail_, background_);
@@ -638,7 +639,7 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     int best = 0, last = 0;
     float best_score = -INFINITY;  // the log-odds, a side's less the margin
     for (int k = 0; k < samples; ++k) {
-      if (k > 0 && sigmoid(log_odds) >= params_.presence_threshold) break;
+      if (k > 0 && sigmoid(clip(log_odds)) >= params_.presence_threshold) break;
       fit_own_appearance(in, kCentres[k]);
       last = k;
       const float candidate = judge(in, predicted);
@@ -651,7 +652,7 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     }
     if (best != last) restore_fit();  // the last fit is not the one kept
   }
-  presence_log_odds_ = std::clamp(log_odds, -kMaxLogOdds, kMaxLogOdds);
+  presence_log_odds_ = clip(log_odds);
   e.presence = sigmoid(presence_log_odds_);
   e.present = e.presence >= params_.presence_threshold;
   const auto& c = e.cues;
