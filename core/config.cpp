@@ -468,6 +468,11 @@ const std::vector<Row>& rows() {
                         "layout cold start: while the centre's fit finds no trail, also sample it "
                         "towards either side (0.25 w, 0.75 w), for a camera turned away from it "
                         "(docs/model.md, section 10)"));
+    t.push_back(number<float>(
+        "trail.cold_start_narrow", TS_FIELD(trail.cold_start_narrow), 0.0f, 0.25f, kEngine,
+        "layout cold start: while the first sample's fit finds no trail, also fit a centre "
+        "sample of this half-width at the bottom (a share of the width; the first's is 0.25), "
+        "for a narrow trail (0: none)"));
     t.push_back(number<float>("trail.side_margin", TS_FIELD(trail.side_margin), 0.0f, 100.0f,
                               kEngine,
                               "with trail.cold_start_sides: a side's fit is kept when its presence "
@@ -561,6 +566,10 @@ const std::vector<Row>& rows() {
                             kEngine,
                             "the first appearance is learned once a trail has been present this "
                             "many frames in a row"));
+    t.push_back(number<float>("trail.confirm_presence", TS_FIELD(trail.confirm_presence), 0.0f,
+                              1.0f, kEngine,
+                              "the presence probability a present frame needs to count towards "
+                              "trail.confirm_frames (0: any present frame counts)"));
     t.push_back(number<int>("trail.forget_after", TS_FIELD(trail.forget_after), 1, 1000000, kEngine,
                             "the learned appearance is forgotten after this many frames in a row "
                             "without a trail"));

@@ -104,6 +104,7 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   outside_.create(h_, w_, CV_8U);
   scratch_.create(h_, w_, CV_8U);
   initial_.resize(4 * static_cast<std::size_t>(h_));
+  samples_.reserve(4);  // the cold start's: the centre, the narrow one and two sides at most
   const int states = 2 * params_.edge_radius + 1;
   dp_value_.resize(static_cast<std::size_t>(h_) * states);
   dp_choice_.resize(static_cast<std::size_t>(h_) * states);
@@ -133,7 +134,7 @@ void TrailModel::forget() {
 
 void TrailModel::reset() {
   forget();
-  absent_frames_ = present_frames_ = 0;
+  absent_frames_ = confirming_frames_ = 0;
   has_previous_ = false;
   previous_shape_ = TrailShape{};
   presence_log_odds_ = 0;
@@ -500,7 +501,7 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   return inside_n;
 }
 
-void TrailModel::cold_start(const Inputs& in, float centre) {
+void TrailModel::cold_start(const Inputs& in, const LayoutSample& sample) {
   if (params_.cold_start == TrailColdStart::kPheromone) {
     // Where the p-ants laid pheromone against where they laid none.
     cv::Mat& inside = scratch_;
@@ -530,11 +531,11 @@ void TrailModel::cold_start(const Inputs& in, float centre) {
   const float fw = static_cast<float>(w_), fh = static_cast<float>(h_);
   for (int y = 0; y < h_; ++y) {
     const float t = (fh - (static_cast<float>(y) + 0.5f)) / (0.5f * fh);  // 0 bottom, 1 at h/2
-    const float half = lerp(0.25f, 0.08f, t) * fw;
+    const float half = lerp(sample.bottom_half_width, 0.08f, t) * fw;
     std::uint8_t* in = inside.ptr<std::uint8_t>(y);
     std::uint8_t* out = outside_.ptr<std::uint8_t>(y);
     for (int x = 0; x < w_; ++x) {
-      const float d = std::fabs(static_cast<float>(x) + 0.5f - centre * fw);
+      const float d = std::fabs(static_cast<float>(x) + 0.5f - sample.centre * fw);
       in[x] = t <= 1 && d < half ? 255 : 0;
       out[x] = t > 1.2f || d > half + 0.05f * fw ? 255 : 0;
     }
@@ -569,8 +570,8 @@ void TrailModel::surroundings(const EgoMask& vehicle) {
   vehicle.clear(outside_);
 }
 
-void TrailModel::fit_own_appearance(const Inputs& in, float centre) {
-  cold_start(in, centre);
+void TrailModel::fit_own_appearance(const Inputs& in, const LayoutSample& sample) {
+  cold_start(in, sample);
   build_evidence(in, frame_trail_, frame_background_);
   estimate_.shape = search(warped_);
   refine_edges();
@@ -630,20 +631,27 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     log_odds = judge(in, predicted);
   } else {
     // No model yet: the frame's own appearance, first sampled where trails usually are (the
-    // bottom centre), with trail.cold_start_sides then, while no trail is judged present, towards
-    // either side (a camera turned away from the trail); a side's fit is kept only when its
-    // presence log-odds beat the centre's by trail.side_margin.
-    static constexpr std::array<float, 3> kCentres = {0.5f, 0.25f, 0.75f};
-    const bool sides = params_.cold_start == TrailColdStart::kLayout && params_.cold_start_sides;
-    const int samples = sides ? static_cast<int>(kCentres.size()) : 1;
+    // bottom centre); while no trail is judged present, then from a narrower sample there
+    // (trail.cold_start_narrow: a narrow trail whose first sample took in the vegetation beside
+    // it), and with trail.cold_start_sides towards either side (a camera turned away from the
+    // trail). A later sample's fit is kept only when its presence log-odds beat the best so far
+    // by its margin (a side's: trail.side_margin).
+    const bool layout = params_.cold_start == TrailColdStart::kLayout;
+    samples_.assign(1, {0.5f, kLayoutHalfWidth, 0.0f});
+    if (layout && params_.cold_start_narrow > 0)
+      samples_.push_back({0.5f, params_.cold_start_narrow, 0.0f});
+    if (layout && params_.cold_start_sides)
+      for (const float centre : {0.25f, 0.75f})
+        samples_.push_back({centre, kLayoutHalfWidth, params_.side_margin});
+    const int samples = static_cast<int>(samples_.size());
     int best = 0, last = 0;
-    float best_score = -INFINITY;  // the log-odds, a side's less the margin
+    float best_score = -INFINITY;  // the log-odds less the sample's margin
     for (int k = 0; k < samples; ++k) {
       if (k > 0 && sigmoid(clip(log_odds)) >= params_.presence_threshold) break;
-      fit_own_appearance(in, kCentres[k]);
+      fit_own_appearance(in, samples_[k]);
       last = k;
       const float candidate = judge(in, predicted);
-      const float score = candidate - (k > 0 ? params_.side_margin : 0.0f);
+      const float score = candidate - samples_[k].margin;
       if (score <= best_score) continue;
       best_score = score;
       log_odds = candidate;
@@ -663,7 +671,8 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
   // A model learned from what is no longer in view (or was never a trail) is forgotten after a
   // while, so that the next trail is looked for afresh.
   absent_frames_ = e.present ? 0 : absent_frames_ + 1;
-  present_frames_ = e.present ? present_frames_ + 1 : 0;
+  confirming_frames_ =
+      e.present && e.presence >= params_.confirm_presence ? confirming_frames_ + 1 : 0;
   if (absent_frames_ >= params_.forget_after) forget();
   has_previous_ = true;
   previous_shape_ = e.shape;
@@ -687,7 +696,7 @@ void TrailModel::weigh_outside(const cv::Mat& map, float weight, cv::Mat& out) c
 void TrailModel::learn(const cv::Mat& cues, const EgoMask& vehicle) {
   // A first appearance is learned only from a trail seen for a few frames in a row, not from a
   // single frame that looked like one.
-  if (!learned_ && present_frames_ < params_.confirm_frames) return;
+  if (!learned_ && confirming_frames_ < params_.confirm_frames) return;
   surroundings(vehicle);
   // Nothing to learn from without both a trail and something beside it.
   if (count(cues, region_, frame_trail_) == 0 || count(cues, outside_, frame_background_) == 0)

@@ -143,12 +143,18 @@ class TrailModel {
   // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
   static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
   static void normalise(Histograms& h);
-  // This frame's first histograms without a learned appearance (trail.cold_start); the layout
-  // prior's sample is centred at centre * the map's width.
-  void cold_start(const Inputs& in, float centre);
+  // The layout prior's trail sample: centred at centre * the map's width, with a half-width of
+  // bottom_half_width * the width at the bottom row; margin: the presence log-odds by which its
+  // fit must beat the cold start's earlier ones to be kept.
+  struct LayoutSample {
+    float centre, bottom_half_width, margin;
+  };
+  static constexpr float kLayoutHalfWidth = 0.25f;
+  // This frame's first histograms without a learned appearance (trail.cold_start).
+  void cold_start(const Inputs& in, const LayoutSample& sample);
   // Fits the shape to the frame's own appearance: first from cold_start's histograms, then once
   // more from the interior and surroundings of the shape that these find.
-  void fit_own_appearance(const Inputs& in, float centre);
+  void fit_own_appearance(const Inputs& in, const LayoutSample& sample);
   // Refines the edges of estimate_.shape, fills the region, measures the cues; returns the
   // presence log-odds this frame would carry, before they are clipped (so that two fits whose
   // odds both reach the clip can still be told apart).
@@ -167,9 +173,12 @@ class TrailModel {
   std::vector<TrailShape> warped_;             // the same, moved to this frame
   std::vector<TrailShape> grid_;               // the coarse re-search grid
   std::vector<TrailShape> candidates_;
+  std::vector<LayoutSample> samples_;  // the cold start's, in the order tried
   std::vector<std::pair<float, int>> ranked_;
   float presence_log_odds_ = 0;
-  int absent_frames_ = 0, present_frames_ = 0;  // frames in a row without / with a trail
+  int absent_frames_ = 0;  // frames in a row without a trail
+  // Frames in a row with a trail present at trail.confirm_presence or above.
+  int confirming_frames_ = 0;
   bool has_previous_ = false;
   TrailShape previous_shape_;
   TrailEstimate estimate_;

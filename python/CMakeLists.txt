@@ -15,6 +15,11 @@ if(CMAKE_CROSSCOMPILING AND CMAKE_SYSROOT)
   set(Python3_ROOT_DIR ${CMAKE_SYSROOT}/usr)
 endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+# tools/fit needs only the interpreter and NumPy.
+if(TRAILSWARM_BUILD_TESTS AND Python3_NumPy_FOUND AND NOT CMAKE_CROSSCOMPILING)
+  add_test(NAME fit_presence_weights
+    COMMAND ${Python3_EXECUTABLE} -m unittest discover -v -s ${PROJECT_SOURCE_DIR}/tools/fit)
+endif()
 if(Python3_FOUND)
   if(CMAKE_CROSSCOMPILING)
     find_program(TRAILSWARM_PYTHON_CONFIG

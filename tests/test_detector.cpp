@@ -44,6 +44,25 @@ TEST(Detector, DemoSuccessAtLeast90PercentAfterWarmUp) {
   EXPECT_EQ(tally.counted, demo_sequence().size() - 20);
 }
 
+// examples/configs/empty-views.yaml on the demo: its refitted presence judges the first, wide
+// cold-start sample's fit absent (it takes in the grass beside the demo's trail), and its narrow
+// sample (trail.cold_start_narrow) finds the trail; without that sample the trail is found only
+// after about 80 frames.
+TEST(Detector, EmptyViewsPresetFindsTheDemosTrailThroughItsNarrowSample) {
+  const Config preset = Config::load(
+      (std::filesystem::path(TRAILSWARM_SOURCE_DIR) / "examples/configs/empty-views.yaml")
+          .string());
+  ASSERT_GT(preset.trail.cold_start_narrow, 0);
+  Config wide_only = preset;
+  wide_only.trail.cold_start_narrow = 0;
+  SuccessTally with_narrow, without;
+  run_rows(preset, demo_sequence().size(), &with_narrow);
+  run_rows(wide_only, demo_sequence().size(), &without);
+  EXPECT_GE(with_narrow.rate_percent(), 90.0)
+      << with_narrow.successes << "/" << with_narrow.counted;
+  EXPECT_LT(without.rate_percent(), 80.0) << without.successes << "/" << without.counted;
+}
+
 // The base model is a baseline (its success is reported by the trail bench, not asserted here):
 // it must run the same pipeline without learning anything.
 TEST(Detector, BaseModelNeverLearns) {

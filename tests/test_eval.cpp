@@ -1241,7 +1241,8 @@ Variant preset(const std::string& name) {
 // views): long-walk a larger blob and fewer false alarms than the defaults, trail-evidence far
 // fewer false alarms on views without a trail than the defaults. The defaults' vegetation cues
 // keep theirs: without them a blob ignites on nearly every view without a trail, with them on
-// far fewer, while success on the trail views stays within 2 points.
+// far fewer, while success on the trail views stays within 2 points. empty-views, far fewer false
+// alarms than the defaults at the same success.
 TEST(EvalRealData, PresetsKeepTheirPromises) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
   const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
@@ -1250,7 +1251,8 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   const std::vector<Variant> variants = {{"defaults", Method::kAdaptive, Config{}},
                                          preset("long-walk"),
                                          preset("trail-evidence"),
-                                         {"no vegetation cues", Method::kAdaptive, no_vegetation}};
+                                         {"no vegetation cues", Method::kAdaptive, no_vegetation},
+                                         preset("empty-views")};
   ProtocolOptions options;
   options.sway.frames = 30;
   const auto trail = summarise(
@@ -1267,16 +1269,18 @@ TEST(EvalRealData, PresetsKeepTheirPromises) {
   EXPECT_GT(no_trail[3].false_alarm_percent, 90);
   EXPECT_LT(no_trail[0].false_alarm_percent, no_trail[3].false_alarm_percent - 30);
   EXPECT_GT(trail[0].success.mean, trail[3].success.mean - 2);
+  EXPECT_LT(no_trail[4].false_alarm_percent, no_trail[0].false_alarm_percent - 15);
+  EXPECT_GT(trail[4].success.mean, trail[0].success.mean - 2);
 }
 
-// examples/configs/short-runs.yaml keeps its promise on YCOR's runs of consecutive stills (24 of
-// them, without the ego mask): far more frames succeed than with the defaults, which keep the
-// first still's appearance and then judge the next stills absent.
+// examples/configs/short-runs.yaml and empty-views.yaml keep their promise on YCOR's runs of
+// consecutive stills (24 of them, without the ego mask): far more frames succeed than with the
+// defaults, which keep the first still's appearance and then judge the next stills absent.
 TEST(EvalRealData, ShortRunsPresetSucceedsOnRuns) {
   TRAILSWARM_REQUIRE_DATA("ycor/train");
   const std::string ycor = "ycor:" + (testing_data::data_dir() / "ycor").string();
-  const std::vector<Variant> variants = {{"defaults", Method::kAdaptive, Config{}},
-                                         preset("short-runs")};
+  const std::vector<Variant> variants = {
+      {"defaults", Method::kAdaptive, Config{}}, preset("short-runs"), preset("empty-views")};
   ProtocolOptions options;
   options.protocol = Protocol::kRuns;
   const auto runs = summarise(
@@ -1285,6 +1289,7 @@ TEST(EvalRealData, ShortRunsPresetSucceedsOnRuns) {
   ASSERT_GT(runs[0].frames, 150);
   EXPECT_GT(runs[1].success.mean, runs[0].success.mean + 10);
   EXPECT_GT(runs[1].iou.mean, runs[0].iou.mean + 0.1);
+  EXPECT_GT(runs[2].success.mean, runs[0].success.mean + 10);
 }
 
 // The redtail: check on the five real stills: the labels give right, centre, left, centre and

@@ -536,6 +536,27 @@ TEST(TrailModel, LearnsOnlyOnceATrailIsConfirmed) {
   }
 }
 
+// With trail.confirm_presence, only frames at that presence count towards confirm_frames: a
+// clear trail (presence above 0.9) is learned on the third frame at 0.9, and never at 1, which
+// no presence reaches, though it is present on every frame.
+TEST(TrailModel, LearnsOnlyFromFramesAtTheConfirmPresence) {
+  const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  for (const float confirm_presence : {0.9f, 1.0f}) {
+    Config config;
+    config.trail.confirm_presence = confirm_presence;
+    ModelRun run(config);
+    for (int i = 1; i <= 5; ++i) {
+      const std::string at =
+          "confirm_presence " + std::to_string(confirm_presence) + ", frame " + std::to_string(i);
+      const TrailEstimate& e = run.update(frame);
+      ASSERT_TRUE(e.present) << at;
+      ASSERT_GT(e.presence, 0.9f) << at;
+      EXPECT_EQ(run.model().learned(), confirm_presence < 1 && i >= config.trail.confirm_frames)
+          << at;
+    }
+  }
+}
+
 // The learned appearance is forgotten after forget_after frames in a row without a trail, not
 // one sooner, and a trail seen in between starts the count again; it is then learned afresh,
 // once confirmed again.
@@ -687,14 +708,15 @@ TEST(TrailModel, ColdStartWithTheSidesFindsATrailAtTheSideOfTheFrame) {
   }
 }
 
-// The sides are sampled only while the centre's fit judges no trail: on a trail in front of the
-// camera the cold start with the sides gives the centre's estimate bit for bit, even with a side
-// kept at any margin (side_margin 0).
+// The sides (and the narrow sample) are sampled only while the centre's fit judges no trail: on
+// a trail in front of the camera the cold start with them gives the centre's estimate bit for
+// bit, even with a side kept at any margin (side_margin 0).
 TEST(TrailModel, ColdStartSamplesTheSidesOnlyWhenTheCentreFindsNoTrail) {
   const cv::Mat frame = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
   Config centre_only, with_sides;
   with_sides.trail.cold_start_sides = true;
   with_sides.trail.side_margin = 0;
+  with_sides.trail.cold_start_narrow = 0.1f;  // nor the narrow sample
   ModelRun a(centre_only), b(with_sides);
   for (int i = 0; i < 3; ++i) {
     const TrailEstimate& ea = a.update(frame);

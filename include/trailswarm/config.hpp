@@ -172,6 +172,10 @@ struct TrailConfig {
   // presence log-odds exceed the centre's by side_margin. Off by default: it finds trails at the
   // frame's side (redtail) but costs a little on YCOR (docs/results.md).
   bool cold_start_sides = false;
+  // With the layout cold start, while the first sample's fit judges no trail present, a sample
+  // this narrow at the bottom (its half-width, a share of the width; the first's is 0.25) is
+  // tried at the centre too, for a trail narrower than the first sample (the demo's); 0: never.
+  float cold_start_narrow = 0.0f;
   float side_margin = 3.0f;
   int refine_passes = 3;  // pattern-search passes, each halving the steps
   int edge_radius = 6;    // row-by-row edge refinement: largest offset, map pixels
@@ -188,7 +192,7 @@ struct TrailConfig {
   // as L <- memory * L + z; the trail is present when sigmoid(L) >= threshold. The weights up to
   // similarity are a logistic fit on the YCOR tuning split; the vegetation weights were chosen
   // on it, and are the default since they did better on the report split (docs/model.md,
-  // "Presence").
+  // "Presence"; examples/configs/empty-views.yaml holds a refit on empty views).
   float presence_bias = 3.85f, presence_contrast = -0.28f, presence_texture = 0.29f,
         presence_pheromone = -3.27f, presence_overlap = 0.0f, presence_bottom = -1.25f,
         presence_agreement = 10.0f, presence_interior = 1.82f, presence_learned = -9.0f,
@@ -201,9 +205,12 @@ struct TrailConfig {
   // split's sway frames, rounded (docs/model.md, "Confidence").
   float answer_bias = -9.58f, answer_contrast = 0.5f, answer_pheromone = 2.75f,
         answer_bottom = 6.38f, answer_similarity = 2.49f, answer_vegetation = -1.69f;
-  // The first appearance is learned once a trail has been present this many frames in a row; it
-  // is forgotten after forget_after frames in a row without one.
+  // The first appearance is learned once a trail has been present this many frames in a row,
+  // each at a presence probability of at least confirm_presence (0: any present frame counts);
+  // a frame is reported from presence_threshold, but what is learned decides every later frame.
+  // It is forgotten after forget_after frames in a row without a trail.
   int confirm_frames = 3, forget_after = 40;
+  float confirm_presence = 0.0f;
 };
 
 struct Config {
