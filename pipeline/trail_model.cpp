@@ -104,7 +104,17 @@ TrailModel::TrailModel(const Config& config, int map_width, int map_height)
   outside_.create(h_, w_, CV_8U);
   scratch_.create(h_, w_, CV_8U);
   initial_.resize(4 * static_cast<std::size_t>(h_));
-  samples_.reserve(4);  // the cold start's: the centre, the narrow one and two sides at most
+  // The cold start's samples, in the order tried: the bottom centre; with the layout prior, a
+  // narrower one there (trail.cold_start_narrow: a narrow trail whose first sample took in the
+  // vegetation beside it) and either side (trail.cold_start_sides: a camera turned away from the
+  // trail), a side's fit kept only when it beats the others by trail.side_margin.
+  samples_.push_back({0.5f, kLayoutHalfWidth, 0.0f});
+  const bool layout = params_.cold_start == TrailColdStart::kLayout;
+  if (layout && params_.cold_start_narrow > 0)
+    samples_.push_back({0.5f, params_.cold_start_narrow, 0.0f});
+  if (layout && params_.cold_start_sides)
+    for (const float centre : {0.25f, 0.75f})
+      samples_.push_back({centre, kLayoutHalfWidth, params_.side_margin});
   const int states = 2 * params_.edge_radius + 1;
   dp_value_.resize(static_cast<std::size_t>(h_) * states);
   dp_choice_.resize(static_cast<std::size_t>(h_) * states);
@@ -630,19 +640,9 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     e.shape = search(warped_);
     log_odds = judge(in, predicted);
   } else {
-    // No model yet: the frame's own appearance, first sampled where trails usually are (the
-    // bottom centre); while no trail is judged present, then from a narrower sample there
-    // (trail.cold_start_narrow: a narrow trail whose first sample took in the vegetation beside
-    // it), and with trail.cold_start_sides towards either side (a camera turned away from the
-    // trail). A later sample's fit is kept only when its presence log-odds beat the best so far
-    // by its margin (a side's: trail.side_margin).
-    const bool layout = params_.cold_start == TrailColdStart::kLayout;
-    samples_.assign(1, {0.5f, kLayoutHalfWidth, 0.0f});
-    if (layout && params_.cold_start_narrow > 0)
-      samples_.push_back({0.5f, params_.cold_start_narrow, 0.0f});
-    if (layout && params_.cold_start_sides)
-      for (const float centre : {0.25f, 0.75f})
-        samples_.push_back({centre, kLayoutHalfWidth, params_.side_margin});
+    // No model yet: the frame's own appearance, from the cold start's samples in turn while no
+    // trail is judged present; a later sample's fit is kept only when its presence log-odds beat
+    // the best so far by its margin.
     const int samples = static_cast<int>(samples_.size());
     int best = 0, last = 0;
     float best_score = -INFINITY;  // the log-odds less the sample's margin

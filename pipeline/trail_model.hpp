@@ -173,7 +173,7 @@ class TrailModel {
   std::vector<TrailShape> warped_;             // the same, moved to this frame
   std::vector<TrailShape> grid_;               // the coarse re-search grid
   std::vector<TrailShape> candidates_;
-  std::vector<LayoutSample> samples_;  // the cold start's, in the order tried
+  std::vector<LayoutSample> samples_;  // the cold start's, in the order tried (fixed)
   std::vector<std::pair<float, int>> ranked_;
   float presence_log_odds_ = 0;
   int absent_frames_ = 0;  // frames in a row without a trail

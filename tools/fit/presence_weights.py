@@ -93,8 +93,8 @@ def fit(groups):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("sway"), parser.add_argument("runs")
-    parser.add_argument("empty"), parser.add_argument("cut")
+    for name in ("sway", "runs", "empty", "cut"):
+        parser.add_argument(name, help=f"the {name} command's --frames-csv (the header)")
     parser.add_argument("--not-empty", default="500,501", help="iids left out of the empty views")
     parser.add_argument("--bias-shift", type=float, default=0.0)
     args = parser.parse_args()
