@@ -377,8 +377,9 @@ BENCHMARK(BM_ResampleFloat<false>)->Name("BM_ResampleFloat/down4")->Apply(map_si
 BENCHMARK(BM_ResampleFloat<true>)->Name("BM_ResampleFloat/up4")->Apply(map_sizes);
 
 // The input frame (BGR) to the 640x480 processing frame, from the inputs bench/README.md
-// measures (a 640x480 input is copied, not resampled), and the processing frame to map sizes
-// (w, h: the input; items: output pixels).
+// measures (a 640x480 input is copied, not resampled), from YCOR's stills (1024x544) and eval's
+// sway views of them (576x432), whose widths are no integer multiple of 640; and the processing
+// frame to map sizes (w, h: the input; items: output pixels).
 void BM_ResampleBytes(benchmark::State& state) {
   const cv::Size from = size_of(state), to(state.range(2), state.range(3));
   const cv::Mat in = bgr_at(from);
@@ -394,6 +395,8 @@ BENCHMARK(BM_ResampleBytes)
     ->Args({320, 240, 640, 480})
     ->Args({1280, 720, 640, 480})
     ->Args({1920, 1080, 640, 480})
+    ->Args({1024, 544, 640, 480})
+    ->Args({576, 432, 640, 480})
     ->Args({640, 480, 80, 60})
     ->Args({640, 480, 160, 120})
     ->Args({640, 480, 320, 240});

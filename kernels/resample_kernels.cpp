@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <type_traits>
 #include <utility>
 
@@ -198,17 +199,60 @@ HWY_INLINE void DoublePlane(const float* in, const float* weight, T* out, int n)
   });
 }
 
+// GatherRow's sum for `planes` planes (1 to 3, of in_px and out_px floats, one after the
+// other) through their Window: each block's source pixels are one vector per plane, and each
+// tap's values a lane permutation of it, with the tap's lane indices and weights shared.
+HWY_INLINE void WindowPlanes(const float* in, int in_px, const ResampleAxis::Window& w, int taps,
+                             int planes, float* out) {
+  const hn::ScalableTag<float> d;
+  using V = hn::VFromD<decltype(d)>;
+  const int lanes = static_cast<int>(hn::Lanes(d)), out_px = w.first_output.back();
+  const float* weight = w.weight.data();
+  const std::int32_t* offset = w.offset.data();
+  for (std::size_t b = 0; b + 1 < w.first_output.size(); ++b) {
+    V source[3], acc[3];
+    for (int p = 0; p < planes; ++p) {
+      source[p] = hn::LoadU(d, in + p * in_px + w.first_source[b]);
+      acc[p] = hn::Zero(d);
+    }
+    for (int k = 0; k < taps; ++k, weight += lanes, offset += lanes) {
+      const auto tap_weight = hn::LoadU(d, weight);
+      const auto lane = hn::SetTableIndices(d, offset);
+      for (int p = 0; p < planes; ++p)
+        acc[p] = hn::Add(acc[p], hn::Mul(tap_weight, hn::TableLookupLanes(source[p], lane)));
+    }
+    // A block's lanes past its outputs are overwritten by the next block's, or not stored.
+    const int first = w.first_output[b];
+    for (int p = 0; p < planes; ++p) {
+      float* plane = out + p * out_px;
+      if (first + lanes <= out_px) {
+        hn::StoreU(acc[p], d, plane + first);
+      } else {
+        float last[HWY_MAX_BYTES / sizeof(float)];
+        hn::StoreU(acc[p], d, last);
+        std::copy(last, last + (out_px - first), plane + first);
+      }
+    }
+  }
+}
+
 // The x pass of one row (in: a.in_size floats). Rows of one or three channels shrunk by an
-// integer factor up to 4, or doubled, avoid the gathers, which cost most of a large frame's
-// resampling; three channels go through planes (a.row_scratch() floats).
+// integer factor up to 4, or doubled, or with a Window for this target's vectors (float output
+// for one channel) avoid the gathers, which cost most of a large frame's resampling (YCOR's
+// 1024x544 stills to 640x480: 1.67 -> 0.60 ms); three channels go through planes
+// (a.row_scratch() floats).
 template <typename T>
 HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* planes, T* out) {
-  if (a.factor == 0 && !a.doubles) return GatherRow(in, a, out, 0, a.out_size);
+  const ResampleAxis::Window* window =
+      a.channels == 3 || std::is_same_v<T, float>
+          ? a.window(static_cast<int>(hn::Lanes(hn::ScalableTag<float>())))
+          : nullptr;
+  if (a.factor == 0 && !a.doubles && !window) return GatherRow(in, a, out, 0, a.out_size);
   const int c = a.channels, n = a.out_size;
   float weight[4];  // the taps' weights shared by the outputs (make_axis checks)
   if (a.doubles)
     for (int k = 0; k < 4; ++k) weight[k] = a.weight[(k % 2) * n + (2 + k / 2) * c];
-  else
+  else if (a.factor > 0)
     for (int k = 0; k < a.taps; ++k) weight[k] = a.weight[k * n];
   auto plane_pass = [&](const float* plane, auto* result, int in_px) {
     if (a.doubles)
@@ -217,6 +261,8 @@ HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* plane
       ShrinkPlane(plane, a.factor, weight, result, in_px / a.factor);
   };
   if (c == 1) {
+    if constexpr (std::is_same_v<T, float>)
+      if (window) return WindowPlanes(in, a.in_size, *window, a.taps, 1, out);
     plane_pass(in, out, a.in_size);
   } else {
     const int in_px = a.in_size / 3, out_px = n / 3;
@@ -230,7 +276,10 @@ HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* plane
       hn::StoreU(g, d, source + in_px + q);
       hn::StoreU(r, d, source + 2 * in_px + q);
     });
-    for (int k = 0; k < 3; ++k) plane_pass(source + k * in_px, sums + k * out_px, in_px);
+    if (window)
+      WindowPlanes(source, in_px, *window, a.taps, 3, sums);
+    else
+      for (int k = 0; k < 3; ++k) plane_pass(source + k * in_px, sums + k * out_px, in_px);
     for_each_lane_block(0, out_px, [&](auto d, int p) {
       hn::StoreInterleaved3(hn::LoadU(d, sums + p), hn::LoadU(d, sums + out_px + p),
                             hn::LoadU(d, sums + 2 * out_px + p), d, interleaved + 3 * p);
@@ -381,6 +430,42 @@ Taps linear_taps(int i, int in, double scale) {
   return {{s, 1.0 - a}, {s + 1, a}};
 }
 
+// The blocks of ResampleAxis::Window for vectors of `lanes` floats, greedily: each block takes
+// output pixels while their taps lie within `lanes` source pixels from its first one (moved
+// back where the vector would pass the last source pixel). None when some output's taps span
+// more than that, or the axis is narrower than a vector.
+std::optional<ResampleAxis::Window> make_window(const ResampleAxis& a, int lanes) {
+  const int c = a.channels, in = a.in_size / c, out = a.out_size / c, n = a.out_size;
+  if (in < lanes) return std::nullopt;
+  auto source = [&](int k, int i) { return a.index[k * n + i * c] / c; };
+  auto last_source = [&](int i) {
+    int last = 0;
+    for (int k = 0; k < a.taps; ++k) last = std::max(last, source(k, i));
+    return last;
+  };
+  ResampleAxis::Window w;
+  w.lanes = lanes;
+  for (int i = 0; i < out;) {
+    const int first = std::min(source(0, i), in - lanes);
+    int end = i;
+    while (end < out && end - i < lanes && source(0, end) >= first &&
+           last_source(end) - first < lanes)
+      ++end;
+    if (end == i) return std::nullopt;
+    w.first_output.push_back(i);
+    w.first_source.push_back(first);
+    for (int k = 0; k < a.taps; ++k)
+      for (int l = 0; l < lanes; ++l) {
+        const bool used = i + l < end;
+        w.offset.push_back(used ? source(k, i + l) - first : 0);
+        w.weight.push_back(used ? a.weight[k * n + (i + l) * c] : 0.0f);
+      }
+    i = end;
+  }
+  w.first_output.push_back(out);
+  return w;
+}
+
 ResampleAxis make_axis(int in, int out, int channels) {
   std::vector<Taps> taps(out);
   const double scale = static_cast<double>(in) / out;
@@ -388,7 +473,10 @@ ResampleAxis make_axis(int in, int out, int channels) {
     taps[i] = in == out  ? Taps{{i, 1.0}}
               : in > out ? area_taps(i, in, scale)
                          : linear_taps(i, in, scale);
-  ResampleAxis axis{in * channels, out * channels, 0, {}, {}, channels, 0, false};
+  ResampleAxis axis;
+  axis.in_size = in * channels;
+  axis.out_size = out * channels;
+  axis.channels = channels;
   for (const Taps& t : taps) axis.taps = std::max(axis.taps, static_cast<int>(t.size()));
   const int n = axis.out_size;
   axis.index.resize(static_cast<std::size_t>(axis.taps) * n);
@@ -424,6 +512,9 @@ ResampleAxis make_axis(int in, int out, int channels) {
         }
     axis.doubles = shared;
   }
+  if (axis.factor == 0 && !axis.doubles)
+    for (int lanes = 4; lanes <= 64; lanes *= 2)
+      if (auto w = make_window(axis, lanes)) axis.windows.push_back(std::move(*w));
   return axis;
 }
 

@@ -35,9 +35,26 @@ struct ResampleAxis {
   // for the identity), otherwise 0; `doubles` where the axis grows to twice its size.
   int factor = 0;
   bool doubles = false;
+  // Other axes of 1 or 3 channels the x pass resamples a block of output pixels at a time from
+  // one vector of consecutive source pixels, each tap a lane permutation of it, where every
+  // output's taps lie within a vector's width: one Window per vector length (lanes 4 to 64) the
+  // axis fits; a target whose length has none keeps the gathers. Pixels here, not elements.
+  struct Window {
+    int lanes = 0;
+    std::vector<std::int32_t> first_output;  // per block, then the axis's output pixels
+    std::vector<std::int32_t> first_source;  // per block: the vector's first source pixel
+    std::vector<std::int32_t> offset;        // per block, tap and lane: source pixel - first
+    std::vector<float> weight;               // per block, tap and lane (0 past the block)
+  };
+  std::vector<Window> windows;
+  const Window* window(int lanes) const {
+    for (const Window& w : windows)
+      if (w.lanes == lanes) return &w;
+    return nullptr;
+  }
 
-  // The x pass's gather-free path deinterleaves 3 channels into planes first.
-  bool uses_planes() const { return (factor > 0 || doubles) && channels == 3; }
+  // The x pass's gather-free paths deinterleave 3 channels into planes first.
+  bool uses_planes() const { return (factor > 0 || doubles || !windows.empty()) && channels == 3; }
   // Floats of scratch the x pass needs besides its input row.
   std::size_t row_scratch() const {
     return uses_planes() ? static_cast<std::size_t>(in_size) + 2 * out_size : 0;

@@ -194,6 +194,39 @@ TEST(Resample, GatherFreeRowsGiveTheGatherPathsBits) {
     }
 }
 
+// Other factors (YCOR's 1024 pixels wide to 640, eval's 576-pixel sway views to 640, odd
+// sizes, up to 5 taps) take the x pass a window of source pixels at a time, with lane
+// permutations instead of gathers: on every target, the gather path's bits.
+TEST(Resample, WindowedRowsGiveTheGatherPathsBits) {
+  const cv::Mat plane = testing_maps::noise(1024, 9, 5);
+  const cv::Mat image = testing_maps::textured_bgr(1024, 9, 6);
+  const std::array<int, 2> widths[] = {{1024, 640}, {576, 640}, {173, 100}, {41, 37},
+                                       {333, 160},  {640, 200}, {17, 40},   {23, 5}};
+  for (const simd::Target& target : simd::available_targets()) {
+    simd::force_target(target.bits);
+    for (const cv::Mat* src : {&plane, &image})
+      for (const auto [width, to_width] : widths)
+        for (int height : {4, 9, 13}) {
+          kernels::Resampling r =
+              kernels::make_resampling(width, src->rows, to_width, height, src->channels());
+          ASSERT_FALSE(r.x.windows.empty()) << width << " to " << to_width;
+          const cv::Mat cropped = (*src)(cv::Rect(0, 0, width, src->rows));
+          const cv::Mat windowed = resample(cropped, r);
+          r.x.windows.clear();
+          EXPECT_EQ(testing_maps::count_different_bits(windowed, resample(cropped, r)), 0)
+              << target.name << ": " << width << " to " << to_width << ", height " << height << ", "
+              << src->channels() << " channels";
+        }
+  }
+  simd::force_target(0);
+  // A window holds every tap of each of its outputs: none where the taps span more lanes.
+  const kernels::ResampleAxis wide = kernels::make_resampling(640, 1, 100, 1, 1).x;
+  ASSERT_EQ(wide.taps, 8);
+  EXPECT_EQ(wide.window(4), nullptr);
+  ASSERT_NE(wide.window(16), nullptr);
+  EXPECT_EQ(kernels::make_resampling(10, 1, 7, 1, 1).x.window(16), nullptr);  // under a vector
+}
+
 // The motion stage's grey row: bit for bit the plain loop over each output's taps, with the grey
 // level of each tap's pixel, for an integer factor (no gathers) and another factor (gathers).
 TEST(Resample, GreyRowsEqualThePlainLoop) {
@@ -242,8 +275,8 @@ TEST(Resample, ByteRowsEqualThePlainLoopOnEveryTarget) {
   }
 }
 
-// Other factors keep the gathers.
-TEST(Resample, OtherFactorsKeepTheGathers) {
+// Other factors take neither whole-pixel path (but a window, above).
+TEST(Resample, OtherFactorsTakeNeitherWholePixelPath) {
   for (const kernels::Resampling& r :
        {kernels::make_resampling(100, 10, 40, 10, 3), kernels::make_resampling(40, 10, 100, 10, 1),
         kernels::make_resampling(640, 10, 128, 10, 1), kernels::make_resampling(40, 10, 120, 10, 3),
