@@ -573,6 +573,11 @@ const std::vector<Row>& rows() {
     t.push_back(number<int>("trail.forget_after", TS_FIELD(trail.forget_after), 1, 1000000, kEngine,
                             "the learned appearance is forgotten after this many frames in a row "
                             "without a trail"));
+    t.push_back(number<float>("trail.research_presence", TS_FIELD(trail.research_presence), 0.0f,
+                              1.0f, kEngine,
+                              "a frame the learned appearance finds no trail on is fitted from its "
+                              "own appearance too; a trail present there at this probability "
+                              "replaces the learned one, which is forgotten (0: never)"));
     return t;
   }();
   return table;

@@ -639,6 +639,21 @@ const TrailEstimate& TrailModel::update(const Inputs& in) {
     build_evidence(in, trail_, background_);
     e.shape = search(warped_);
     log_odds = judge(in, predicted);
+    if (params_.research_presence > 0 && sigmoid(clip(log_odds)) < params_.presence_threshold) {
+      // Judged as a cold start would judge it (no learned colours to agree with).
+      keep_fit();
+      learned_ = false;
+      fit_own_appearance(in, samples_[0]);
+      const float own = judge(in, predicted);
+      learned_ = true;
+      if (sigmoid(clip(own)) >= params_.research_presence) {
+        log_odds = own;
+        forget();  // and learn the new appearance once confirmed, as a first one
+        confirming_frames_ = 0;
+      } else {
+        restore_fit();
+      }
+    }
   } else {
     // No model yet: the frame's own appearance, from the cold start's samples in turn while no
     // trail is judged present; a later sample's fit is kept only when its presence log-odds beat

@@ -586,6 +586,38 @@ TEST(TrailModel, ForgetsTheAppearanceAfterForgetAfterAbsentFramesInARow) {
   }
 }
 
+// trail.research_presence. A learned appearance that judges the trail absent (here every
+// learned frame is: trail.presence_learned is -100) is checked against the frame's own
+// appearance, judged as a cold start judges it. Off (0), the frame shows no trail and the
+// appearance is kept; at 0.8 the frame's own appearance shows the trail, and the learned one is
+// forgotten, to be learned afresh once confirmed. On uniform grass the frame's own appearance
+// shows no trail either, and the learned appearance is kept.
+TEST(TrailModel, ResearchReplacesALearnedAppearanceThatMissesTheTrail) {
+  const cv::Mat trail = testing_maps::grass_scene(kFrame, 1, &kLeaningTrail);
+  const cv::Mat grass = testing_maps::grass_scene(kFrame, 2);
+  for (const float research : {0.0f, 0.8f}) {
+    Config config;
+    config.trail.presence_learned = -100;
+    config.trail.research_presence = research;
+    ModelRun run(config);
+    const std::string at = "research_presence " + std::to_string(research);
+    for (int i = 0; i < config.trail.confirm_frames; ++i) ASSERT_TRUE(run.update(trail).present);
+    ASSERT_TRUE(run.model().learned()) << at;
+    const TrailEstimate& e = run.update(trail);
+    EXPECT_EQ(e.present, research > 0) << at << ": " << describe(e);
+    EXPECT_EQ(run.model().learned(), research == 0) << at;
+    if (research == 0) continue;
+    for (int i = 1; i < config.trail.confirm_frames; ++i)
+      ASSERT_TRUE(run.update(trail).present) << at << ", frame " << i + 1;
+    ASSERT_TRUE(run.model().learned()) << at;
+    for (int i = 0; i < 3; ++i) {
+      const TrailEstimate& g = run.update(grass);
+      EXPECT_FALSE(g.present) << at << ", grass frame " << i << ": " << describe(g);
+      EXPECT_TRUE(run.model().learned()) << at << ", grass frame " << i;
+    }
+  }
+}
+
 // A still view of a still trail (the identity homography, nothing learned, so each frame's
 // evidence is the same): the tracked shape, moved by the identity, stays where it is.
 TEST(TrailModel, AStillTrailKeepsItsShape) {

@@ -100,8 +100,8 @@ std::string config_markdown() {
 `examples/configs/` holds measured alternatives to the defaults, each with what it trades
 (docs/results.md, docs/model.md): `trail-evidence.yaml` (a field that lets go of views
 without a trail), `long-walk.yaml` (longer walks steered by the trail's colours),
-`short-runs.yaml` (the learned appearance forgotten after one frame without a trail, for views that
-jump from frame to frame) and `empty-views.yaml` (the presence refitted on views without a trail:
+`short-runs.yaml` (the learned appearance checked against each frame's own where it finds no
+trail, for views that jump from frame to frame) and `empty-views.yaml` (the presence refitted on views without a trail:
 fewer false alarms there, more of the trail on views seconds apart; not for a vehicle mask a
 fifth of the frame high). `no-lawn.yaml` (the vegetation cues of the presence) is now the
 defaults and changes nothing; it is kept for the scripts that name it.

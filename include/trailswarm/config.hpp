@@ -211,6 +211,10 @@ struct TrailConfig {
   // It is forgotten after forget_after frames in a row without a trail.
   int confirm_frames = 3, forget_after = 40;
   float confirm_presence = 0.0f;
+  // A learned appearance that finds no trail on a frame is checked against the frame's own (the
+  // cold start's first sample): where that judges a trail present at research_presence or above
+  // (0: never checked), the scene has changed, and the learned appearance is forgotten.
+  float research_presence = 0.0f;
 };
 
 struct Config {
