@@ -1,10 +1,74 @@
-#include "kernels/trail_kernels.hpp"
+// Highway kernels of the trail model; see map_kernels.cpp for the dispatch pattern. The plain
+// loops (prefix sums, edge refinement) are compiled once, after the targets.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "kernels/trail_kernels.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+
+#include <hwy/highway.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
 
+#include "kernels/trail_kernels.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace trailswarm::kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// shape_sum a vector of rows at a time: each lane computes its row's span and span_sum with the
+// scalar expressions' operations in their order; the rows' sums are then added in row order.
+float ShapeSum(const float* prefix, int w, int h, int top, const ShapeRows& s) {
+  const hn::ScalableTag<float> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  const float fh = static_cast<float>(h);
+  const auto height = hn::Set(d, fh - s.apex_y);
+  const auto centre_step = hn::Set(d, s.apex_x - s.bottom_x);
+  const auto half_step = hn::Set(d, s.apex_half_width - s.bottom_half_width);
+  const auto bend = hn::Set(d, 4 * s.bend), one = hn::Set(d, 1.0f);
+  const auto width = hn::Set(d, static_cast<float>(w));
+  float rows[HWY_MAX_BYTES / sizeof(float)];
+  float total = 0;
+  for (int first = top; first < h; first += lanes) {
+    const auto y = hn::Iota(di, first);
+    // Lanes past the last row read the last row's prefix, and are not added.
+    const auto base = hn::Mul(hn::Min(y, hn::Set(di, h - 1)), hn::Set(di, w + 1));
+    const auto t =
+        hn::Div(hn::Sub(hn::Set(d, fh), hn::Add(hn::ConvertTo(d, y), hn::Set(d, 0.5f))), height);
+    const auto centre = hn::Add(hn::Add(hn::Set(d, s.bottom_x), hn::Mul(centre_step, t)),
+                                hn::Mul(hn::Mul(bend, t), hn::Sub(one, t)));
+    const auto half = hn::Add(hn::Set(d, s.bottom_half_width), hn::Mul(half_step, t));
+    const auto l = hn::Sub(centre, half), r = hn::Add(centre, half);
+    // span_sum's look-up at u: prefix[0] at or below 0, which is 0, as the interpolation at
+    // u = 0 gives (0 + 0 (p[1] - p[0])); prefix[w] at or beyond w, the entry above pixel w - 1.
+    auto at = [&](auto u) {
+      u = hn::Max(u, hn::Zero(d));
+      const auto i = hn::Min(hn::ConvertTo(di, u), hn::Set(di, w - 1));
+      const auto below = hn::GatherIndex(d, prefix, hn::Add(base, i));
+      const auto above = hn::GatherIndex(d, prefix, hn::Add(base, hn::Add(i, hn::Set(di, 1))));
+      const auto v =
+          hn::Add(below, hn::Mul(hn::Sub(u, hn::ConvertTo(d, i)), hn::Sub(above, below)));
+      return hn::IfThenElse(hn::Ge(u, width), above, v);
+    };
+    hn::StoreU(hn::IfThenElse(hn::Gt(r, l), hn::Sub(at(r), at(l)), hn::Zero(d)), d, rows);
+    const int n = std::min(lanes, h - first);
+    for (int k = 0; k < n; ++k) total += rows[k];
+  }
+  return total;
+}
+
+}  // namespace trailswarm::kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
 namespace trailswarm::kernels {
+
+HWY_EXPORT(ShapeSum);
+
+float shape_sum(const float* prefix, int w, int h, int top, const ShapeRows& s) {
+  return HWY_DYNAMIC_DISPATCH(ShapeSum)(prefix, w, h, top, s);
+}
 
 void row_prefix_sums(MapView in, float* out) {
   const int w = in.width;
@@ -57,3 +121,4 @@ void refine_edge(const float* prefix, int w, int n, const float* initial, int ra
 }
 
 }  // namespace trailswarm::kernels
+#endif  // HWY_ONCE

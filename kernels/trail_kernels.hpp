@@ -1,6 +1,6 @@
 // Kernels of the trail model (pipeline/trail_model.hpp): the per-pixel cues of a frame, the row
 // prefix sums that make a shape's score a few look-ups per row, and the row-by-row edge
-// refinement. Plain loops, in a fixed order, so every build computes the same floats.
+// refinement. In a fixed order, so every build and target computes the same floats.
 #pragma once
 
 #include <cstdint>
@@ -35,6 +35,18 @@ inline float span_sum(const float* prefix, int w, float l, float r) {
   };
   return r > l ? at(r) - at(l) : 0.0f;
 }
+
+// A trail shape's rows (pipeline/trail_model.hpp, TrailShape): at row y, with
+// t = (h - (y + 0.5)) / (h - apex_y), the centre lerp(bottom_x, apex_x, t) + 4 bend t (1 - t)
+// and the half-width lerp(bottom_half_width, apex_half_width, t), lerp(a, b, t) = a + (b - a) t.
+struct ShapeRows {
+  float bottom_x, bottom_half_width, apex_x, apex_y, apex_half_width, bend;
+};
+// The shape's score: the sum over rows y in [top, h), in row order, of span_sum(prefix row y, w,
+// centre - half, centre + half), prefix as row_prefix_sums writes it (each row's entry 0 is 0).
+// Dispatched (a vector of rows at a time, two gathers per edge), bit for bit the plain loop on
+// every target.
+float shape_sum(const float* prefix, int w, int h, int top, const ShapeRows& s);
 
 // Row-by-row refinement of one edge of a trail (dynamic programming over rows): each of the n
 // rows (prefix rows `prefix` + k (w + 1), k < n) moves its edge initial[k] by an integer offset

@@ -169,13 +169,9 @@ TrailShape TrailModel::clamp(TrailShape s) const {
 }
 
 float TrailModel::score(const TrailShape& s) const {
-  float total = 0;
-  for (int y = top_row(s); y < h_; ++y) {
-    const RowSpan r = row_span(s, h_, y);
-    total += kernels::span_sum(prefix_.data() + static_cast<std::ptrdiff_t>(y) * (w_ + 1), w_,
-                               r.centre - r.half_width, r.centre + r.half_width);
-  }
-  return total;
+  return kernels::shape_sum(
+      prefix_.data(), w_, h_, top_row(s),
+      {s.bottom_x, s.bottom_half_width, s.apex_x, s.apex_y, s.apex_half_width, s.bend});
 }
 
 TrailShape TrailModel::refine(TrailShape s, float& best) const {

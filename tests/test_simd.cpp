@@ -178,6 +178,47 @@ TEST(Simd, MinEigenvalueRowEqualsPlainLoopsOnEveryTarget) {
 
 // The trail model's cue bytes of a row: on every target, bit for bit the plain loop it replaced
 // in TrailCues::compute, for rows of 1, 2 and more pixels (the edge pixels repeat).
+// The trail model's shape score: on every target, bit for bit the plain loop over the rows
+// (span_sum of each row's span, added in row order), for shapes inside the map, past either edge,
+// reversed (no span), with their apex above the map and bent either way, on prefix rows of
+// evidence of both signs.
+TEST(Simd, ShapeSumEqualsThePlainLoopOnEveryTarget) {
+  const int w = 37, h = 29;
+  const cv::Mat evidence = testing_maps::noise(w, h, 44) * 8.0f - 4.0f;
+  std::vector<float> prefix(static_cast<std::size_t>(w + 1) * h);
+  kernels::row_prefix_sums(view(evidence), prefix.data());
+  const kernels::ShapeRows shapes[] = {
+      {18.5f, 9.0f, 20.0f, 10.0f, 2.0f, 0.0f},    {5.0f, 14.0f, 30.0f, 3.5f, 1.0f, 4.0f},
+      {-6.0f, 10.0f, 44.0f, -20.0f, 6.0f, -9.0f}, {36.9f, 0.4f, 0.1f, 27.5f, 0.3f, 2.5f},
+      {18.0f, -3.0f, 18.0f, 12.0f, -1.0f, 0.0f},  {18.0f, 55.0f, 18.0f, 0.0f, 55.0f, 0.0f},
+      {0.0f, 0.0f, 37.0f, 14.25f, 37.0f, 1.0f}};
+  auto plain = [&](const kernels::ShapeRows& s, int top) {
+    float total = 0;
+    for (int y = top; y < h; ++y) {
+      const float t = (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) /
+                      (static_cast<float>(h) - s.apex_y);
+      const float centre = s.bottom_x + (s.apex_x - s.bottom_x) * t + 4 * s.bend * t * (1 - t);
+      const float half = s.bottom_half_width + (s.apex_half_width - s.bottom_half_width) * t;
+      total += kernels::span_sum(prefix.data() + static_cast<std::ptrdiff_t>(y) * (w + 1), w,
+                                 centre - half, centre + half);
+    }
+    return total;
+  };
+  expect_same_on_every_target([&] {
+    std::vector<cv::Mat> out;
+    for (const kernels::ShapeRows& s : shapes)
+      for (int top : {0, 1, 13, h - 1, h}) {
+        const float ours = kernels::shape_sum(prefix.data(), w, h, top, s);
+        const float expected = plain(s, top);
+        EXPECT_EQ(std::memcmp(&ours, &expected, sizeof ours), 0)
+            << ours << " against " << expected << ", top " << top << ", bottom_x " << s.bottom_x
+            << ", " << simd::active_target().name;
+        out.push_back(cv::Mat(1, 1, CV_32F, cv::Scalar(ours)));
+      }
+    return out;
+  });
+}
+
 TEST(Simd, TrailCueRowEqualsThePlainLoopOnEveryTarget) {
   const int w = 163;
   // Grey levels 0-255 and squares either side of grey^2, so that variances are at every level
