@@ -444,6 +444,25 @@ void BM_TrailCueRow(benchmark::State& state) {
 }
 BENCHMARK(BM_TrailCueRow)->Apply(map_sizes);
 
+// The trail model's shape score over the prefix rows of a map of both signs, for a shape like the
+// re-search grid's middle one (a third of the width at the bottom, its apex half way up): items
+// are the rows summed, bytes the four prefix entries each row reads.
+void BM_ShapeSum(benchmark::State& state) {
+  const cv::Size size = size_of(state);
+  const cv::Mat evidence = plane_at(size) * 2.0f - 1.0f;  // values of both signs
+  std::vector<float> prefix(static_cast<std::size_t>(size.width + 1) * size.height);
+  kernels::row_prefix_sums(view(evidence), prefix.data());
+  const float w = static_cast<float>(size.width), h = static_cast<float>(size.height);
+  const kernels::ShapeRows shape{0.5f * w, 0.15f * w, 0.5f * w, 0.5f * h, 0.015f * w, 0.0f};
+  const int top = size.height / 2;
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        kernels::shape_sum(prefix.data(), size.width, size.height, top, shape));
+  const double rows = size.height - top;
+  set_rates(state, rows * 4 * sizeof(float), rows);
+}
+BENCHMARK(BM_ShapeSum)->Apply(map_sizes);
+
 void BM_RowPrefixSums(benchmark::State& state) {
   const cv::Mat in = plane_at(size_of(state));
   std::vector<float> out(static_cast<std::size_t>(in.rows) * (in.cols + 1));
