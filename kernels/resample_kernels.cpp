@@ -199,39 +199,47 @@ HWY_INLINE void DoublePlane(const float* in, const float* weight, T* out, int n)
   });
 }
 
-// GatherRow's sum for `planes` planes (1 to 3, of in_px and out_px floats, one after the
-// other) through their Window: each block's source pixels are one vector per plane, and each
-// tap's values a lane permutation of it, with the tap's lane indices and weights shared.
+// GatherRow's sum for kPlanes planes (1 or 3, of in_px and out_px floats, one after the other)
+// through their Window: each block's source pixels are one vector per plane, and each tap's
+// values a lane permutation of it, with the tap's lane indices and weights shared. (Named
+// vectors, not arrays: SVE's vectors cannot be array elements.)
+template <int kPlanes>
 HWY_INLINE void WindowPlanes(const float* in, int in_px, const ResampleAxis::Window& w, int taps,
-                             int planes, float* out) {
+                             float* out) {
   const hn::ScalableTag<float> d;
-  using V = hn::VFromD<decltype(d)>;
   const int lanes = static_cast<int>(hn::Lanes(d)), out_px = w.first_output.back();
   const float* weight = w.weight.data();
   const std::int32_t* offset = w.offset.data();
   for (std::size_t b = 0; b + 1 < w.first_output.size(); ++b) {
-    V source[3], acc[3];
-    for (int p = 0; p < planes; ++p) {
-      source[p] = hn::LoadU(d, in + p * in_px + w.first_source[b]);
-      acc[p] = hn::Zero(d);
-    }
+    const float* source = in + w.first_source[b];
+    const auto s0 = hn::LoadU(d, source);
+    const auto s1 = kPlanes == 3 ? hn::LoadU(d, source + in_px) : s0;
+    const auto s2 = kPlanes == 3 ? hn::LoadU(d, source + 2 * in_px) : s0;
+    auto a0 = hn::Zero(d), a1 = a0, a2 = a0;
     for (int k = 0; k < taps; ++k, weight += lanes, offset += lanes) {
       const auto tap_weight = hn::LoadU(d, weight);
       const auto lane = hn::SetTableIndices(d, offset);
-      for (int p = 0; p < planes; ++p)
-        acc[p] = hn::Add(acc[p], hn::Mul(tap_weight, hn::TableLookupLanes(source[p], lane)));
+      a0 = hn::Add(a0, hn::Mul(tap_weight, hn::TableLookupLanes(s0, lane)));
+      if constexpr (kPlanes == 3) {
+        a1 = hn::Add(a1, hn::Mul(tap_weight, hn::TableLookupLanes(s1, lane)));
+        a2 = hn::Add(a2, hn::Mul(tap_weight, hn::TableLookupLanes(s2, lane)));
+      }
     }
     // A block's lanes past its outputs are overwritten by the next block's, or not stored.
     const int first = w.first_output[b];
-    for (int p = 0; p < planes; ++p) {
-      float* plane = out + p * out_px;
+    auto store = [&](auto sums, float* plane) {
       if (first + lanes <= out_px) {
-        hn::StoreU(acc[p], d, plane + first);
+        hn::StoreU(sums, d, plane + first);
       } else {
         float last[HWY_MAX_BYTES / sizeof(float)];
-        hn::StoreU(acc[p], d, last);
+        hn::StoreU(sums, d, last);
         std::copy(last, last + (out_px - first), plane + first);
       }
+    };
+    store(a0, out);
+    if constexpr (kPlanes == 3) {
+      store(a1, out + out_px);
+      store(a2, out + 2 * out_px);
     }
   }
 }
@@ -262,7 +270,7 @@ HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* plane
   };
   if (c == 1) {
     if constexpr (std::is_same_v<T, float>)
-      if (window) return WindowPlanes(in, a.in_size, *window, a.taps, 1, out);
+      if (window) return WindowPlanes<1>(in, a.in_size, *window, a.taps, out);
     plane_pass(in, out, a.in_size);
   } else {
     const int in_px = a.in_size / 3, out_px = n / 3;
@@ -277,7 +285,7 @@ HWY_INLINE void ResampleRow(const float* in, const ResampleAxis& a, float* plane
       hn::StoreU(r, d, source + 2 * in_px + q);
     });
     if (window)
-      WindowPlanes(source, in_px, *window, a.taps, 3, sums);
+      WindowPlanes<3>(source, in_px, *window, a.taps, sums);
     else
       for (int k = 0; k < 3; ++k) plane_pass(source + k * in_px, sums + k * out_px, in_px);
     for_each_lane_block(0, out_px, [&](auto d, int p) {
