@@ -453,7 +453,7 @@ void BM_ShapeSum(benchmark::State& state) {
   std::vector<float> prefix(static_cast<std::size_t>(size.width + 1) * size.height);
   kernels::row_prefix_sums(view(evidence), prefix.data());
   const float w = static_cast<float>(size.width), h = static_cast<float>(size.height);
-  const kernels::ShapeRows shape{0.5f * w, 0.15f * w, 0.5f * w, 0.5f * h, 0.015f * w, 0.0f};
+  const kernels::TrailShape shape{0.5f * w, 0.15f * w, 0.5f * w, 0.5f * h, 0.015f * w, 0.0f};
   const int top = size.height / 2;
   for (auto _ : state)
     benchmark::DoNotOptimize(

@@ -16,9 +16,10 @@ HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// shape_sum a vector of rows at a time: each lane computes its row's span and span_sum with the
-// scalar expressions' operations in their order; the rows' sums are then added in row order.
-float ShapeSum(const float* prefix, int w, int h, int top, const ShapeRows& s) {
+// shape_sum a vector of rows at a time: each lane computes its row's span (row_span) and
+// span_sum with the scalar expressions' operations in their order; the rows' sums are then added
+// in row order.
+float ShapeSum(const float* prefix, int w, int h, int top, const TrailShape& s) {
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   const int lanes = static_cast<int>(hn::Lanes(d));
@@ -66,7 +67,7 @@ namespace trailswarm::kernels {
 
 HWY_EXPORT(ShapeSum);
 
-float shape_sum(const float* prefix, int w, int h, int top, const ShapeRows& s) {
+float shape_sum(const float* prefix, int w, int h, int top, const TrailShape& s) {
   return HWY_DYNAMIC_DISPATCH(ShapeSum)(prefix, w, h, top, s);
 }
 

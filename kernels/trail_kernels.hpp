@@ -36,17 +36,30 @@ inline float span_sum(const float* prefix, int w, float l, float r) {
   return r > l ? at(r) - at(l) : 0.0f;
 }
 
-// A trail shape's rows (pipeline/trail_model.hpp, TrailShape): at row y, with
-// t = (h - (y + 0.5)) / (h - apex_y), the centre lerp(bottom_x, apex_x, t) + 4 bend t (1 - t)
-// and the half-width lerp(bottom_half_width, apex_half_width, t), lerp(a, b, t) = a + (b - a) t.
-struct ShapeRows {
-  float bottom_x, bottom_half_width, apex_x, apex_y, apex_half_width, bend;
+// A trail hypothesis in map coordinates (pixel x covers [x, x + 1); the map's bottom edge is
+// y = h). At height t in [0, 1] (0 at the bottom edge, 1 at the apex row apex_y) its centre is
+// lerp(bottom_x, apex_x, t) + 4 bend t (1 - t) and its half-width lerp(bottom_half_width,
+// apex_half_width, t), lerp(a, b, t) = a + (b - a) t.
+struct TrailShape {
+  float bottom_x = 0, bottom_half_width = 0, apex_x = 0, apex_y = 0, apex_half_width = 0, bend = 0;
 };
+
+// The shape's centre and half-width at row y of a map h rows high (the row's centre is y + 0.5).
+struct RowSpan {
+  float centre, half_width;
+};
+inline RowSpan row_span(const TrailShape& s, int h, int y) {
+  const float t =
+      (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) / (static_cast<float>(h) - s.apex_y);
+  return {s.bottom_x + (s.apex_x - s.bottom_x) * t + 4 * s.bend * t * (1 - t),
+          s.bottom_half_width + (s.apex_half_width - s.bottom_half_width) * t};
+}
+
 // The shape's score: the sum over rows y in [top, h), in row order, of span_sum(prefix row y, w,
-// centre - half, centre + half), prefix as row_prefix_sums writes it (each row's entry 0 is 0).
-// Dispatched (a vector of rows at a time, two gathers per edge), bit for bit the plain loop on
-// every target.
-float shape_sum(const float* prefix, int w, int h, int top, const ShapeRows& s);
+// centre - half, centre + half) with row_span's centre and half, prefix as row_prefix_sums
+// writes it (each row's entry 0 is 0). Dispatched (a vector of rows at a time, two gathers per
+// edge), bit for bit the plain loop on every target.
+float shape_sum(const float* prefix, int w, int h, int top, const TrailShape& s);
 
 // Row-by-row refinement of one edge of a trail (dynamic programming over rows): each of the n
 // rows (prefix rows `prefix` + k (w + 1), k < n) moves its edge initial[k] by an integer offset

@@ -18,16 +18,6 @@ float lerp(float a, float b, float t) {
   return a + (b - a) * t;
 }
 
-// The shape's centre and half-width at row y (the row's centre is y + 0.5).
-struct RowSpan {
-  float centre, half_width;
-};
-RowSpan row_span(const TrailShape& s, int h, int y) {
-  const float t =
-      (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) / (static_cast<float>(h) - s.apex_y);
-  return {lerp(s.bottom_x, s.apex_x, t) + 4 * s.bend * t * (1 - t),
-          lerp(s.bottom_half_width, s.apex_half_width, t)};
-}
 int top_row(const TrailShape& s) {
   return std::max(0, static_cast<int>(std::ceil(s.apex_y - 0.5f)));
 }
@@ -169,9 +159,7 @@ TrailShape TrailModel::clamp(TrailShape s) const {
 }
 
 float TrailModel::score(const TrailShape& s) const {
-  return kernels::shape_sum(
-      prefix_.data(), w_, h_, top_row(s),
-      {s.bottom_x, s.bottom_half_width, s.apex_x, s.apex_y, s.apex_half_width, s.bend});
+  return kernels::shape_sum(prefix_.data(), w_, h_, top_row(s), s);
 }
 
 TrailShape TrailModel::refine(TrailShape s, float& best) const {
@@ -334,7 +322,7 @@ void TrailModel::refine_edges() {
   float* left = initial_.data();
   float* right = initial_.data() + h_;
   for (int k = 0; k < n; ++k) {
-    const RowSpan r = row_span(e.shape, h_, e.top_row + k);
+    const kernels::RowSpan r = kernels::row_span(e.shape, h_, e.top_row + k);
     left[k] = r.centre - r.half_width;
     right[k] = r.centre + r.half_width;
   }
@@ -440,7 +428,7 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
     double shared = 0, joint = 0;
     void add(Columns in, int h, int w, int y) {
       if (y < top_row(shape)) return;
-      const RowSpan p = row_span(shape, h, y);
+      const kernels::RowSpan p = kernels::row_span(shape, h, y);
       const Columns q = columns(p.centre - p.half_width, p.centre + p.half_width, w);
       shared += std::max(0, std::min(in.end, q.end) - std::max(in.first, q.first));
       joint += std::max(in.end, q.end) - std::min(in.first, q.first);

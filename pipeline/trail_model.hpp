@@ -20,6 +20,7 @@
 #include "core/aligned.hpp"
 #include "core/map.hpp"
 #include "kernels/resample_kernels.hpp"
+#include "kernels/trail_kernels.hpp"
 #include "pipeline/ego_mask.hpp"
 
 namespace trailswarm {
@@ -43,13 +44,9 @@ class TrailCues {
   cv::Mat grey_, square_, grey_mean_, square_mean_;  // processing size, then map size
 };
 
-// A trail hypothesis in map coordinates (pixel x covers [x, x + 1); the map's bottom edge is
-// y = h). At height t in [0, 1] (0 at the bottom edge, 1 at the apex row apex_y) its centre is
-// lerp(bottom_x, apex_x, t) + 4 bend t (1 - t) and its half-width lerp(bottom_half_width,
-// apex_half_width, t).
-struct TrailShape {
-  float bottom_x = 0, bottom_half_width = 0, apex_x = 0, apex_y = 0, apex_half_width = 0, bend = 0;
-};
+// A trail hypothesis in map coordinates, as the score's kernel takes it
+// (kernels/trail_kernels.hpp).
+using TrailShape = kernels::TrailShape;
 
 // The presence cues, in TrailEstimate::cues order: the evidence's mean contrast between the
 // interior and the flanks; the flanks' fine texture level minus the interior's; the share of S

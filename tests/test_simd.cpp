@@ -187,12 +187,12 @@ TEST(Simd, ShapeSumEqualsThePlainLoopOnEveryTarget) {
   const cv::Mat evidence = testing_maps::noise(w, h, 44) * 8.0f - 4.0f;
   std::vector<float> prefix(static_cast<std::size_t>(w + 1) * h);
   kernels::row_prefix_sums(view(evidence), prefix.data());
-  const kernels::ShapeRows shapes[] = {
+  const kernels::TrailShape shapes[] = {
       {18.5f, 9.0f, 20.0f, 10.0f, 2.0f, 0.0f},    {5.0f, 14.0f, 30.0f, 3.5f, 1.0f, 4.0f},
       {-6.0f, 10.0f, 44.0f, -20.0f, 6.0f, -9.0f}, {36.9f, 0.4f, 0.1f, 27.5f, 0.3f, 2.5f},
       {18.0f, -3.0f, 18.0f, 12.0f, -1.0f, 0.0f},  {18.0f, 55.0f, 18.0f, 0.0f, 55.0f, 0.0f},
       {0.0f, 0.0f, 37.0f, 14.25f, 37.0f, 1.0f}};
-  auto plain = [&](const kernels::ShapeRows& s, int top) {
+  auto plain = [&](const kernels::TrailShape& s, int top) {
     float total = 0;
     for (int y = top; y < h; ++y) {
       const float t = (static_cast<float>(h) - (static_cast<float>(y) + 0.5f)) /
@@ -206,7 +206,7 @@ TEST(Simd, ShapeSumEqualsThePlainLoopOnEveryTarget) {
   };
   expect_same_on_every_target([&] {
     std::vector<cv::Mat> out;
-    for (const kernels::ShapeRows& s : shapes)
+    for (const kernels::TrailShape& s : shapes)
       for (int top : {0, 1, 13, h - 1, h}) {
         const float ours = kernels::shape_sum(prefix.data(), w, h, top, s);
         const float expected = plain(s, top);
