@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "kernels/map_kernels.hpp"
 #include "kernels/trail_kernels.hpp"
@@ -170,22 +171,33 @@ TrailShape TrailModel::refine(TrailShape s, float& best) const {
                   &t.apex_y,   &t.apex_half_width,   &t.bend};
     return *p[i];
   };
+  // A sweep tries the 12 moves (parameter i, down then up) in turn and takes each that raises the
+  // score. Two kinds of trial are known to fail without scoring them, so skipping them keeps the
+  // result: the shape just left (the move back after a move down); and, in a sweep without a move
+  // so far, every move after the previous sweep's last one, as it was tried from this very shape.
+  const auto same = [](const TrailShape& a, const TrailShape& b) {
+    return std::memcmp(&a, &b, sizeof(TrailShape)) == 0;
+  };
   for (int pass = 0; pass < params_.refine_passes; ++pass) {
+    int last_move = 12;  // the previous sweep's last move; none yet this pass
     for (int sweep = 0; sweep < 3; ++sweep) {
-      bool improved = false;
-      for (int i = 0; i < 6; ++i)
-        for (float direction : {-1.0f, 1.0f}) {
-          TrailShape trial = s;
-          parameter(trial, i) += direction * step[i];
-          trial = clamp(trial);
-          const float v = score(trial);
-          if (v > best) {
-            best = v;
-            s = trial;
-            improved = true;
-          }
+      int move = -1;  // this sweep's last move
+      TrailShape left = s;
+      for (int k = 0; k < 12 && (move >= 0 || k <= last_move); ++k) {
+        TrailShape trial = s;
+        parameter(trial, k / 2) += (k % 2 ? 1.0f : -1.0f) * step[k / 2];
+        trial = clamp(trial);
+        if (move >= 0 && same(trial, left)) continue;
+        const float v = score(trial);
+        if (v > best) {
+          best = v;
+          left = s;
+          s = trial;
+          move = k;
         }
-      if (!improved) break;
+      }
+      if (move < 0) break;
+      last_move = move;
     }
     for (float& st : step) st *= 0.5f;
   }
