@@ -235,28 +235,39 @@ TrailShape TrailModel::warp(const TrailShape& s, const cv::Matx33d& h) const {
   return clamp(out);
 }
 
-int TrailModel::count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h) {
-  // Integer counts, exact as the float histogram's own are (below 2^24), in two copies taking
-  // alternate pixels: a run of pixels in one bin then does not wait on each increment in turn.
-  std::array<std::array<std::uint32_t, kAllBins>, 2> counts{};
-  int pixels = 0;
+std::array<int, 2> TrailModel::count(const cv::Mat& cues, const cv::Mat& inside_mask,
+                                     Histograms& inside, const cv::Mat& outside_mask,
+                                     Histograms& outside) {
+  // Integer counts, exact as the float histograms' own are (below 2^24), without a branch on the
+  // masks: every pixel adds to one of three tallies (inside, outside, neither), each in two copies
+  // taking alternate columns, so a run of pixels in one bin does not wait on each increment.
+  std::array<std::array<std::uint32_t, kAllBins>, 6> counts{};
   for (int y = 0; y < cues.rows; ++y) {
     const std::uint8_t* c = cues.ptr<std::uint8_t>(y);
-    const std::uint8_t* m = mask.ptr<std::uint8_t>(y);
+    const std::uint8_t* in = inside_mask.ptr<std::uint8_t>(y);
+    const std::uint8_t* out = outside_mask.ptr<std::uint8_t>(y);
     for (int x = 0; x < cues.cols; ++x) {
-      if (!m[x]) continue;
-      auto& copy = counts[pixels & 1];
-      ++pixels;
+      const int tally = in[x] ? 0 : out[x] ? 2 : 4;
+      auto& copy = counts[tally + (x & 1)];
       for (int b : all_bins(c + 4 * x)) ++copy[b];
     }
   }
-  int first = 0;
-  for (auto& bins : h) {
-    for (std::size_t b = 0; b < bins.size(); ++b)
-      bins[b] = static_cast<float>(counts[0][first + b] + counts[1][first + b]);
-    first += static_cast<int>(bins.size());
+  std::array<int, 2> pixels{};
+  for (int which = 0; which < 2; ++which) {
+    Histograms& h = which == 0 ? inside : outside;
+    const auto& even = counts[2 * which];
+    const auto& odd = counts[2 * which + 1];
+    int first = 0;
+    for (auto& bins : h) {
+      for (std::size_t b = 0; b < bins.size(); ++b)
+        bins[b] = static_cast<float>(even[first + b] + odd[first + b]);
+      first += static_cast<int>(bins.size());
+    }
+    // Each pixel is in one bin of the first histogram.
+    for (std::size_t b = 0; b < h[0].size(); ++b)
+      pixels[which] += static_cast<int>(even[b] + odd[b]);
+    normalise(h);
   }
-  normalise(h);
   return pixels;
 }
 
@@ -448,7 +459,10 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
     float iou() const { return joint > 0 ? static_cast<float>(shared / joint) : 0.0f; }
   } moved{predicted};
   int inside_n = 0, flank_n = 0;
-  std::array<float, TrailCues::kColourBins> colours{}, flank_colours{};
+  // Colour counts in two copies taking alternate columns (as count's), summed when read.
+  using ColourCounts = std::array<std::array<std::uint32_t, TrailCues::kColourBins>, 2>;
+  ColourCounts colours{}, flank_colours{};
+  auto counted = [](const ColourCounts& h, int b) { return static_cast<float>(h[0][b] + h[1][b]); };
   for (int y = 0; y < h_; ++y) {
     const float* s = saliency.ptr<float>(y);
     for (int x = 0; x < w_; ++x) total += s[x];
@@ -464,7 +478,7 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
       for (int x = span.first; x < span.end; ++x) {
         sum += ev[x];
         texture += c[4 * x + 2];
-        histogram[c[4 * x]] += 1;
+        ++histogram[x & 1][c[4 * x]];
       }
       n += span.end - span.first;
     };
@@ -480,8 +494,9 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
       e.left.empty() ? Columns{0, 0} : columns(e.left.back(), e.right.back(), w_);
   float agreement = 0, similarity = 0, vegetation = 0, flank_vegetation = 0;
   for (int b = 0; b < TrailCues::kColourBins && inside_n > 0; ++b) {
-    const float share = colours[b] / static_cast<float>(inside_n);
-    const float flank_share = flank_n > 0 ? flank_colours[b] / static_cast<float>(flank_n) : 0.0f;
+    const float share = counted(colours, b) / static_cast<float>(inside_n);
+    const float flank_share =
+        flank_n > 0 ? counted(flank_colours, b) / static_cast<float>(flank_n) : 0.0f;
     if (learned_) {
       float learned = 0;  // the learned trail's share of colour b, at any brightness
       for (int l = 0; l < TrailCues::kLevels; ++l) learned += trail_[0][b * TrailCues::kLevels + l];
@@ -522,8 +537,7 @@ void TrailModel::cold_start(const Inputs& in, const LayoutSample& sample) {
     }
     in.vehicle.clear(inside);
     in.vehicle.clear(outside_);
-    count(in.cues, inside, frame_trail_);
-    count(in.cues, outside_, frame_background_);
+    count(in.cues, inside, frame_trail_, outside_, frame_background_);
     return;
   }
   // Where a trail most often is (the bottom centre, or centre * w) against what lies beside and
@@ -548,8 +562,7 @@ void TrailModel::cold_start(const Inputs& in, const LayoutSample& sample) {
   }
   in.vehicle.clear(inside);
   in.vehicle.clear(outside_);
-  count(in.cues, inside, frame_trail_);
-  count(in.cues, outside_, frame_background_);
+  count(in.cues, inside, frame_trail_, outside_, frame_background_);
 }
 
 void TrailModel::surroundings(const EgoMask& vehicle) {
@@ -584,8 +597,7 @@ void TrailModel::fit_own_appearance(const Inputs& in, const LayoutSample& sample
   find_median();
   make_region(in.vehicle);
   surroundings(in.vehicle);
-  count(in.cues, region_, frame_trail_);
-  count(in.cues, outside_, frame_background_);
+  count(in.cues, region_, frame_trail_, outside_, frame_background_);
   build_evidence(in, frame_trail_, frame_background_);
   estimate_.shape = search(tracked_);  // (search copies its seeds before it replaces tracked_)
 }
@@ -710,8 +722,8 @@ void TrailModel::learn(const cv::Mat& cues, const EgoMask& vehicle) {
   if (!learned_ && confirming_frames_ < params_.confirm_frames) return;
   surroundings(vehicle);
   // Nothing to learn from without both a trail and something beside it.
-  if (count(cues, region_, frame_trail_) == 0 || count(cues, outside_, frame_background_) == 0)
-    return;
+  const std::array<int, 2> pixels = count(cues, region_, frame_trail_, outside_, frame_background_);
+  if (pixels[0] == 0 || pixels[1] == 0) return;
   const float rate = learned_ ? params_.learning_rate : 1.0f;
   for (std::size_t f = 0; f < trail_.size(); ++f)
     for (std::size_t b = 0; b < trail_[f].size(); ++b) {

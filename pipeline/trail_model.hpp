@@ -137,8 +137,11 @@ class TrailModel {
   void make_region(const EgoMask& vehicle);
   // predicted: the previous frame's shape moved with the camera. Returns the interior's pixels.
   int measure_cues(const cv::Mat& cues, const cv::Mat& saliency, const TrailShape& predicted);
-  // h = the normalised histograms of the cues under mask (CV_8U); returns the pixel count.
-  static int count(const cv::Mat& cues, const cv::Mat& mask, Histograms& h);
+  // The normalised histograms of the cues under two disjoint masks (CV_8U; a pixel under both
+  // counts as inside only); returns the pixel counts, inside's first.
+  static std::array<int, 2> count(const cv::Mat& cues, const cv::Mat& inside_mask,
+                                  Histograms& inside, const cv::Mat& outside_mask,
+                                  Histograms& outside);
   static void normalise(Histograms& h);
   // The layout prior's trail sample: centred at centre * the map's width, with a half-width of
   // bottom_half_width * the width at the bottom row; margin: the presence log-odds by which its
