@@ -73,12 +73,22 @@ float shape_sum(const float* prefix, int w, int h, int top, const TrailShape& s)
 
 void row_prefix_sums(MapView in, float* out) {
   const int w = in.width;
-  for (int y = 0; y < in.height; ++y) {
-    const float* row = in.row(y);
-    float* prefix = out + static_cast<std::ptrdiff_t>(y) * (w + 1);
-    float sum = 0;
-    prefix[0] = 0;
-    for (int x = 0; x < w; ++x) prefix[x + 1] = sum += row[x];
+  // Four rows side by side: each row's sums are one chain of dependent adds, and four chains
+  // keep the adder busy where one waits on each add's latency.
+  constexpr int kRows = 4;
+  for (int first = 0; first < in.height; first += kRows) {
+    const int rows = std::min(kRows, in.height - first);
+    const float* row[kRows];
+    float* prefix[kRows];
+    float sum[kRows] = {};
+    for (int k = 0; k < kRows; ++k) {
+      const int y = first + std::min(k, rows - 1);  // past the last row: the last row again
+      row[k] = in.row(y);
+      prefix[k] = out + static_cast<std::ptrdiff_t>(y) * (w + 1);
+      prefix[k][0] = 0;
+    }
+    for (int x = 0; x < w; ++x)
+      for (int k = 0; k < kRows; ++k) prefix[k][x + 1] = sum[k] += row[k][x];
   }
 }
 
