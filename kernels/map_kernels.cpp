@@ -30,15 +30,25 @@ hn::VFromD<hn::Rebind<std::int32_t, D>> ChannelSum(D, const std::uint8_t* bgr) {
   return hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
 }
 
-// Lane-wise over the row, then across the lanes once.
+// Lane-wise over the row, then across the lanes once; in 16-bit lanes (a sum is at most 765), so
+// a vector holds twice the pixels of 32-bit ones. Full vectors, then vectors of 8 lanes (a short
+// row's tail), then single pixels.
 int MaxChannelSum(const std::uint8_t* bgr, int n) {
-  const hn::ScalableTag<float> d;
-  const hn::Rebind<std::int32_t, decltype(d)> di;
-  const int lanes = static_cast<int>(hn::Lanes(d));
-  auto best = hn::Zero(di);
-  int i = 0;
-  for (; i + lanes <= n; i += lanes) best = hn::Max(best, ChannelSum(d, bgr + 3 * i));
-  int result = static_cast<int>(hn::GetLane(hn::MaxOfLanes(di, best)));
+  int i = 0, result = 0;
+  auto vectors = [&](auto d) {
+    const hn::Rebind<std::uint8_t, decltype(d)> d8;
+    const int lanes = static_cast<int>(hn::Lanes(d));
+    auto best = hn::Zero(d);
+    for (; i + lanes <= n; i += lanes) {
+      hn::VFromD<decltype(d8)> b, g, r;
+      hn::LoadInterleaved3(d8, bgr + 3 * i, b, g, r);
+      best = hn::Max(
+          best, hn::Add(hn::Add(hn::PromoteTo(d, b), hn::PromoteTo(d, g)), hn::PromoteTo(d, r)));
+    }
+    result = std::max(result, static_cast<int>(hn::GetLane(hn::MaxOfLanes(d, best))));
+  };
+  vectors(hn::ScalableTag<std::uint16_t>());
+  vectors(hn::CappedTag<std::uint16_t, 8>());
   for (; i < n; ++i) result = std::max(result, bgr[3 * i] + bgr[3 * i + 1] + bgr[3 * i + 2]);
   return result;
 }
