@@ -463,9 +463,19 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   using ColourCounts = std::array<std::array<std::uint32_t, TrailCues::kColourBins>, 2>;
   ColourCounts colours{}, flank_colours{};
   auto counted = [](const ColourCounts& h, int b) { return static_cast<float>(h[0][b] + h[1][b]); };
-  for (int y = 0; y < h_; ++y) {
-    const float* s = saliency.ptr<float>(y);
-    for (int x = 0; x < w_; ++x) total += s[x];
+  {
+    // S's total as four running sums, over the pixels x mod 4, added at the end: one running sum
+    // waits on each add in turn, four overlap. (Another order than one sum's, so the total's
+    // last bits can differ from it; on the tuning split no frame's output did.)
+    double part[4] = {};
+    for (int y = 0; y < h_; ++y) {
+      const float* s = saliency.ptr<float>(y);
+      int x = 0;
+      for (; x + 4 <= w_; x += 4)
+        for (int k = 0; k < 4; ++k) part[k] += s[x + k];
+      for (; x < w_; ++x) part[x % 4] += s[x];
+    }
+    total = (part[0] + part[1]) + (part[2] + part[3]);
   }
   for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
     const int y = e.top_row + k;
