@@ -225,18 +225,21 @@ void AverageRow(const float* a, const float* b, float* dst, int n) {
   });
 }
 
-// local_maxima_row (map_kernels.hpp).
+// local_maxima_row (map_kernels.hpp). A row's tail (n not a multiple of the lanes) is one more
+// full vector, ending at n, with the lanes done already masked off: one lane at a time, a 158-
+// pixel row's 14-pixel tail cost more than its 9 vectors.
 int LocalMaximaRow(const float* above, const float* row, const float* below, int n, float threshold,
                    bool strict_before, std::int32_t* found) {
   int count = 0;
-  for_each_lane_block(0, n, [&](auto d, int i) {
+  // The maxima among the lanes `fresh` of the vector from i, appended in lane order.
+  auto block = [&](auto d, int i, auto fresh) {
     const hn::RebindToSigned<decltype(d)> di;
     const auto v = hn::LoadU(d, row + i);
     // Above the neighbours before it in raster order (strictly, or at least equal to them) ...
     auto before = [&](auto neighbour) {
       return strict_before ? hn::Gt(v, neighbour) : hn::Ge(v, neighbour);
     };
-    auto is_max = hn::Gt(v, hn::Set(d, threshold));
+    auto is_max = hn::And(fresh, hn::Gt(v, hn::Set(d, threshold)));
     for (int dx = -1; dx <= 1; ++dx) {
       is_max = hn::And(is_max, before(hn::LoadU(d, above + i + dx)));
       is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, below + i + dx)));  // ... and after it
@@ -244,11 +247,22 @@ int LocalMaximaRow(const float* above, const float* row, const float* below, int
     is_max = hn::And(is_max, before(hn::LoadU(d, row + i - 1)));
     is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, row + i + 1)));
     if (hn::AllFalse(d, is_max)) return;  // most vectors: maxima are few
-    // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores)
+    // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores;
+    // Iota from 0 plus i, as Iota from a variable is built lane by lane through memory.)
     const auto mask = hn::RebindMask(di, is_max);
-    hn::StoreU(hn::Compress(hn::Iota(di, i), mask), di, found + count);
+    hn::StoreU(hn::Compress(hn::Add(hn::Iota(di, 0), hn::Set(di, i)), mask), di, found + count);
     count += static_cast<int>(hn::CountTrue(di, mask));
-  });
+  };
+  const hn::ScalableTag<float> d;
+  const int lanes = static_cast<int>(hn::Lanes(d));
+  if (n < lanes) {
+    const hn::CappedTag<float, 1> d1;
+    for (int i = 0; i < n; ++i) block(d1, i, hn::FirstN(d1, 1));
+    return count;
+  }
+  int i = 0;
+  for (; i + lanes <= n; i += lanes) block(d, i, hn::FirstN(d, lanes));
+  if (i < n) block(d, n - lanes, hn::Not(hn::FirstN(d, i - (n - lanes))));
   return count;
 }
 

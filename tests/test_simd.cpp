@@ -336,33 +336,35 @@ TEST(Simd, PartialDotsEqualTheirDefinitionOnEveryTarget) {
 
 // The local maxima of a row, both kinds (Itti's, strict before; the corners', at least equal to
 // every neighbour): on every target, the plain definitions' positions, on values with plateaus.
+// Rows shorter than every vector, of whole vectors, and with tails of every length.
 TEST(Simd, LocalMaximaRowFindsThePlainDefinitionsMaximaOnEveryTarget) {
   const int w = 157;
   cv::Mat map = testing_maps::noise(w, 3, 71) * 4.0f;
   for (float& v : cv::Mat_<float>(map)) v = std::floor(v) / 4;  // plateaus and ties
   const float *above = map.ptr<float>(0), *row = map.ptr<float>(1), *below = map.ptr<float>(2);
-  const int n = w - 2;
-  for (const bool strict_before : {true, false}) {
-    std::vector<std::int32_t> plain;
-    for (int i = 1; i <= n; ++i) {
-      const float v = row[i];
-      bool maximum = v > 0.25f;
-      for (int dx = -1; dx <= 1; ++dx)
-        maximum = maximum && (strict_before ? v > above[i + dx] : v >= above[i + dx]) &&
-                  v >= below[i + dx];
-      maximum = maximum && (strict_before ? v > row[i - 1] : v >= row[i - 1]) && v >= row[i + 1];
-      if (maximum) plain.push_back(i - 1);
+  for (const int n : {1, 3, 8, 15, 16, 17, 31, 64, 65, 79, 128, 155})
+    for (const bool strict_before : {true, false}) {
+      std::vector<std::int32_t> plain;
+      for (int i = 1; i <= n; ++i) {
+        const float v = row[i];
+        bool maximum = v > 0.25f;
+        for (int dx = -1; dx <= 1; ++dx)
+          maximum = maximum && (strict_before ? v > above[i + dx] : v >= above[i + dx]) &&
+                    v >= below[i + dx];
+        maximum = maximum && (strict_before ? v > row[i - 1] : v >= row[i - 1]) && v >= row[i + 1];
+        if (maximum) plain.push_back(i - 1);
+      }
+      if (n > 100) ASSERT_GT(plain.size(), 3u);  // (the data have maxima to find)
+      for (const simd::Target& target : simd::available_targets()) {
+        simd::force_target(target.bits);
+        std::vector<std::int32_t> found(n + kernels::kMaximaSlack);
+        const int count = kernels::local_maxima_row(above + 1, row + 1, below + 1, n, 0.25f,
+                                                    strict_before, found.data());
+        found.resize(count);
+        EXPECT_EQ(found, plain) << target.name << ", n " << n
+                                << (strict_before ? ", strict before" : "");
+      }
     }
-    ASSERT_GT(plain.size(), 3u);
-    for (const simd::Target& target : simd::available_targets()) {
-      simd::force_target(target.bits);
-      std::vector<std::int32_t> found(n + kernels::kMaximaSlack);
-      const int count = kernels::local_maxima_row(above + 1, row + 1, below + 1, n, 0.25f,
-                                                  strict_before, found.data());
-      found.resize(count);
-      EXPECT_EQ(found, plain) << target.name << (strict_before ? ", strict before" : "");
-    }
-  }
   simd::force_target(0);
 }
 
