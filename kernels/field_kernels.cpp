@@ -69,7 +69,7 @@ void ProjectRow(const double* h, int y, int w, double* sx, double* sy) {
   const hn::CappedTag<double, 1> d1;
   const double fy = y;
   auto block = [&](auto d, int x) {
-    const auto xs = hn::Iota(d, static_cast<double>(x));
+    const auto xs = IotaFrom(d, x);
     auto affine = [&](int row) {
       return hn::Add(hn::Add(hn::Mul(hn::Set(d, h[3 * row]), xs), hn::Set(d, h[3 * row + 1] * fy)),
                      hn::Set(d, h[3 * row + 2]));

@@ -247,10 +247,9 @@ int LocalMaximaRow(const float* above, const float* row, const float* below, int
     is_max = hn::And(is_max, before(hn::LoadU(d, row + i - 1)));
     is_max = hn::And(is_max, hn::Ge(v, hn::LoadU(d, row + i + 1)));
     if (hn::AllFalse(d, is_max)) return;  // most vectors: maxima are few
-    // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores;
-    // Iota from 0 plus i, as Iota from a variable is built lane by lane through memory.)
+    // (Compress and a store, not CompressStore: its masked store is slow on some x86 cores)
     const auto mask = hn::RebindMask(di, is_max);
-    hn::StoreU(hn::Compress(hn::Add(hn::Iota(di, 0), hn::Set(di, i)), mask), di, found + count);
+    hn::StoreU(hn::Compress(IotaFrom(di, i), mask), di, found + count);
     count += static_cast<int>(hn::CountTrue(di, mask));
   };
   const hn::ScalableTag<float> d;
@@ -350,7 +349,7 @@ void BilinearWindow(const float* top_left, std::ptrdiff_t stride, int side, cons
       const auto sample = hn::Add(
           hn::Add(hn::Mul(w00, hn::LoadU(d, a + v)), hn::Mul(w10, hn::LoadU(d, a + v + 1))),
           hn::Add(hn::Mul(w01, hn::LoadU(d, b + v)), hn::Mul(w11, hn::LoadU(d, b + v + 1))));
-      const auto in_window = hn::RebindMask(d, hn::Lt(hn::Iota(di, v), hn::Set(di, side)));
+      const auto in_window = hn::RebindMask(d, hn::Lt(IotaFrom(di, v), hn::Set(di, side)));
       hn::Store(hn::IfThenElseZero(in_window, sample), d, out + j * kPartialSums + v);
     }
   }

@@ -6,6 +6,8 @@
 
 #include <hwy/highway.h>
 
+#include "kernels/lanes-inl.h"
+
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
@@ -32,7 +34,7 @@ float ShapeSum(const float* prefix, int w, int h, int top, const TrailShape& s) 
   float rows[HWY_MAX_BYTES / sizeof(float)];
   float total = 0;
   for (int first = top; first < h; first += lanes) {
-    const auto y = hn::Iota(di, first);
+    const auto y = IotaFrom(di, first);
     // Lanes past the last row read the last row's prefix, and are not added.
     const auto base = hn::Mul(hn::Min(y, hn::Set(di, h - 1)), hn::Set(di, w + 1));
     const auto t =

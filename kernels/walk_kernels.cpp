@@ -8,6 +8,8 @@
 
 #include <hwy/highway.h>
 
+#include "kernels/lanes-inl.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -62,7 +64,7 @@ HWY_INLINE void for_action_lanes(const Body& body) {
 template <class D>
 HWY_INLINE hn::Vec<D> action_vector(D d, int i, const float (&per_action)[kActions]) {
   const hn::RebindToSigned<D> di;
-  const auto lane = hn::Iota(di, i);
+  const auto lane = IotaFrom(di, i);
   auto v = hn::Set(d, per_action[0]);
   for (int a = 1; a < kActions; ++a)
     v = hn::IfThenElse(hn::RebindMask(d, hn::Eq(lane, hn::Set(di, a))), hn::Set(d, per_action[a]),
@@ -181,7 +183,7 @@ HWY_INLINE void walk(const WalkParams& params, const WalkMaps& maps, AntState& a
                                        hn::Set(d, static_cast<float>(to_left + to_right + 1)))),
                   hn::Zero(d)),
           one);
-      const auto turn = hn::ConvertTo(d, hn::Abs(hn::Sub(hn::Iota(di, i), hn::Set(di, prev))));
+      const auto turn = hn::ConvertTo(d, hn::Abs(hn::Sub(IotaFrom(di, i), hn::Set(di, prev))));
       const auto commit = hn::Sub(one, hn::Mul(turn, hn::Set(d, 0.25f)));  // x / 4, exactly
       auto sum = hn::Mul(hn::Set(d, params.alpha_greedy), greedy);
       sum = hn::Add(sum, hn::Mul(hn::Set(d, params.alpha_track), track));
