@@ -465,8 +465,8 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   auto counted = [](const ColourCounts& h, int b) { return static_cast<float>(h[0][b] + h[1][b]); };
   {
     // S's total as four running sums, over the pixels x mod 4, added at the end: one running sum
-    // waits on each add in turn, four overlap. (Another order than one sum's, so the total's
-    // last bits can differ from it; on the tuning split no frame's output did.)
+    // waits on each add in turn, four overlap. (Not one sum's order, so the total's last bits
+    // can differ from a single sum's; the same on every target and thread count.)
     double part[4] = {};
     for (int y = 0; y < h_; ++y) {
       const float* s = saliency.ptr<float>(y);
