@@ -179,48 +179,54 @@ void BM_IttiWeight(benchmark::State& state) {
 }
 BENCHMARK(BM_IttiWeight)->Apply(map_sizes);
 
-// Shi-Tomasi's response of every interior pixel of a plane's Sobel derivatives (the motion
-// stage's corners at 160x120): two planes read, one written.
-void BM_MinEigenvalueRow(benchmark::State& state) {
-  const cv::Mat grey = plane_at(size_of(state));
-  cv::Mat dx, dy, score(grey.size(), CV_32F);
-  cv::Sobel(grey, dx, CV_32F, 1, 0);
-  cv::Sobel(grey, dy, CV_32F, 0, 1);
-  const int n = grey.cols - 2;
-  for (auto _ : state)
-    for (int y = 1; y < grey.rows - 1; ++y) {
+// Shi-Tomasi's response of the interior pixels of a plane, from its Sobel derivatives (what the
+// motion stage computes before its corners); returns the largest.
+struct CornerResponse {
+  cv::Mat dx, dy, score;
+  explicit CornerResponse(const cv::Mat& grey) : score(grey.size(), CV_32F, cv::Scalar(0)) {
+    cv::Sobel(grey, dx, CV_32F, 1, 0);
+    cv::Sobel(grey, dy, CV_32F, 0, 1);
+  }
+  float compute() {
+    float best = 0;
+    for (int y = 1; y < score.rows - 1; ++y) {
       const float* gx[3] = {dx.ptr<float>(y - 1) + 1, dx.ptr<float>(y) + 1,
                             dx.ptr<float>(y + 1) + 1};
       const float* gy[3] = {dy.ptr<float>(y - 1) + 1, dy.ptr<float>(y) + 1,
                             dy.ptr<float>(y + 1) + 1};
-      benchmark::DoNotOptimize(kernels::min_eigenvalue_row(gx, gy, n, score.ptr<float>(y) + 1));
+      best = std::max(best,
+                      kernels::min_eigenvalue_row(gx, gy, score.cols - 2, score.ptr<float>(y) + 1));
     }
+    return best;
+  }
+};
+
+// The response of every interior pixel (the motion stage's corners at 160x120): two planes read,
+// one written.
+void BM_MinEigenvalueRow(benchmark::State& state) {
+  const cv::Mat grey = plane_at(size_of(state));
+  CornerResponse response(grey);
+  for (auto _ : state) benchmark::DoNotOptimize(response.compute());
   set_rates(state, 3.0 * 4 * grey.total(), grey.total());
 }
 BENCHMARK(BM_MinEigenvalueRow)->Apply(map_sizes);
 
-// The corners' candidates: the 3x3 local maxima above 1% of the best Shi-Tomasi response of a
-// textured plane's interior rows (the motion stage at 160x120); three rows read a pixel, the
-// maxima written.
+// The corners' candidates: the 3x3 local maxima above 1% of the best response of a textured
+// plane's interior rows (the motion stage at 160x120); three rows read a pixel, the maxima
+// written.
 void BM_LocalMaximaRow(benchmark::State& state) {
   const cv::Mat grey = plane_at(size_of(state));
-  cv::Mat dx, dy, score(grey.size(), CV_32F, cv::Scalar(0));
-  cv::Sobel(grey, dx, CV_32F, 1, 0);
-  cv::Sobel(grey, dy, CV_32F, 0, 1);
-  const int n = grey.cols - 2;
-  float best = 0;
-  for (int y = 1; y < grey.rows - 1; ++y) {
-    const float* gx[3] = {dx.ptr<float>(y - 1) + 1, dx.ptr<float>(y) + 1, dx.ptr<float>(y + 1) + 1};
-    const float* gy[3] = {dy.ptr<float>(y - 1) + 1, dy.ptr<float>(y) + 1, dy.ptr<float>(y + 1) + 1};
-    best = std::max(best, kernels::min_eigenvalue_row(gx, gy, n, score.ptr<float>(y) + 1));
-  }
+  CornerResponse response(grey);
+  const float threshold = 0.01f * response.compute();
+  const cv::Mat& score = response.score;
+  const int n = grey.cols - 4;
   std::vector<std::int32_t> found(n + kernels::kMaximaSlack);
   std::int64_t maxima = 0;
   for (auto _ : state)
     for (int y = 2; y < grey.rows - 2; ++y)
-      maxima += kernels::local_maxima_row(score.ptr<float>(y - 1) + 2, score.ptr<float>(y) + 2,
-                                          score.ptr<float>(y + 1) + 2, n - 2, 0.01f * best, false,
-                                          found.data());
+      maxima +=
+          kernels::local_maxima_row(score.ptr<float>(y - 1) + 2, score.ptr<float>(y) + 2,
+                                    score.ptr<float>(y + 1) + 2, n, threshold, false, found.data());
   benchmark::DoNotOptimize(maxima);
   state.counters["maxima_per_row"] = benchmark::Counter(
       static_cast<double>(maxima) / (grey.rows - 4), benchmark::Counter::kAvgIterations);

@@ -20,11 +20,10 @@ HWY_BEFORE_NAMESPACE();
 namespace trailswarm::kernels::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// b + g + r of the Lanes(d) BGR pixels at bgr, as int32 lanes.
-template <class D>
-hn::VFromD<hn::Rebind<std::int32_t, D>> ChannelSum(D, const std::uint8_t* bgr) {
-  const hn::Rebind<std::uint8_t, D> d8;
-  const hn::Rebind<std::int32_t, D> di;
+// b + g + r of the Lanes(di) BGR pixels at bgr, in di's integer lanes (16 bits or more).
+template <class DI>
+hn::VFromD<DI> ChannelSum(DI di, const std::uint8_t* bgr) {
+  const hn::Rebind<std::uint8_t, DI> d8;
   hn::VFromD<decltype(d8)> b, g, r;
   hn::LoadInterleaved3(d8, bgr, b, g, r);
   return hn::Add(hn::Add(hn::PromoteTo(di, b), hn::PromoteTo(di, g)), hn::PromoteTo(di, r));
@@ -36,15 +35,9 @@ hn::VFromD<hn::Rebind<std::int32_t, D>> ChannelSum(D, const std::uint8_t* bgr) {
 int MaxChannelSum(const std::uint8_t* bgr, int n) {
   int i = 0, result = 0;
   auto vectors = [&](auto d) {
-    const hn::Rebind<std::uint8_t, decltype(d)> d8;
     const int lanes = static_cast<int>(hn::Lanes(d));
     auto best = hn::Zero(d);
-    for (; i + lanes <= n; i += lanes) {
-      hn::VFromD<decltype(d8)> b, g, r;
-      hn::LoadInterleaved3(d8, bgr + 3 * i, b, g, r);
-      best = hn::Max(
-          best, hn::Add(hn::Add(hn::PromoteTo(d, b), hn::PromoteTo(d, g)), hn::PromoteTo(d, r)));
-    }
+    for (; i + lanes <= n; i += lanes) best = hn::Max(best, ChannelSum(d, bgr + 3 * i));
     result = std::max(result, static_cast<int>(hn::GetLane(hn::MaxOfLanes(d, best))));
   };
   vectors(hn::ScalableTag<std::uint16_t>());
@@ -55,7 +48,8 @@ int MaxChannelSum(const std::uint8_t* bgr, int n) {
 
 void GreyAndSquare(const std::uint8_t* bgr, int n, float* grey, float* square) {
   for_each_lane_block(0, n, [&](auto d, int i) {
-    const auto v = hn::Div(hn::ConvertTo(d, ChannelSum(d, bgr + 3 * i)), hn::Set(d, 3.0f));
+    const hn::Rebind<std::int32_t, decltype(d)> di;
+    const auto v = hn::Div(hn::ConvertTo(d, ChannelSum(di, bgr + 3 * i)), hn::Set(d, 3.0f));
     hn::StoreU(v, d, grey + i);
     hn::StoreU(hn::Mul(v, v), d, square + i);
   });

@@ -280,6 +280,24 @@ void TrailModel::normalise(Histograms& h) {
   }
 }
 
+void TrailModel::summarise_saliency(const cv::Mat& saliency) {
+  double peak = 0;
+  cv::minMaxLoc(saliency, nullptr, &peak);
+  pheromone_scale_ = peak > 0 ? params_.pheromone_weight / static_cast<float>(peak) : 0;
+  // The total as four running sums, over the pixels x mod 4, added at the end: one running sum
+  // waits on each add in turn, four overlap. (Not one sum's order, so the total's last bits can
+  // differ from a single sum's; the same on every target and thread count.)
+  double part[4] = {};
+  for (int y = 0; y < h_; ++y) {
+    const float* s = saliency.ptr<float>(y);
+    int x = 0;
+    for (; x + 4 <= w_; x += 4)
+      for (int k = 0; k < 4; ++k) part[k] += s[x + k];
+    for (; x < w_; ++x) part[x % 4] += s[x];
+  }
+  saliency_total_ = (part[0] + part[1]) + (part[2] + part[3]);
+}
+
 void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
                                 const Histograms& background) {
   float* ratio = lut_.data();
@@ -288,9 +306,6 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
       *ratio++ = std::clamp(
           std::log((trail[f][b] + kHistogramFloor) / (background[f][b] + kHistogramFloor)),
           -kMaxCueRatio, kMaxCueRatio);
-  double peak = 0;
-  cv::minMaxLoc(in.saliency, nullptr, &peak);
-  const float pheromone = peak > 0 ? params_.pheromone_weight / static_cast<float>(peak) : 0;
   const float field = params_.field_weight;
   for (int y = 0; y < h_; ++y) {
     const std::uint8_t* c = in.cues.ptr<std::uint8_t>(y);
@@ -304,9 +319,9 @@ void TrailModel::build_evidence(const Inputs& in, const Histograms& trail,
       const float ratio = lut_[b[0]] + lut_[b[1]];
       // Under the vehicle the trail is taken to continue as it enters it: each masked pixel
       // repeats the evidence above it, so the shape's width there follows the visible rows.
-      e[x] = v && v[x]
-                 ? (above ? above[x] : 0.0f)
-                 : params_.cue_weight * ratio + pheromone * s[x] + field * f[x] + params_.bias;
+      e[x] = v && v[x] ? (above ? above[x] : 0.0f)
+                       : params_.cue_weight * ratio + pheromone_scale_ * s[x] + field * f[x] +
+                             params_.bias;
     }
   }
   kernels::row_prefix_sums(view(evidence_), prefix_.data());
@@ -444,7 +459,7 @@ void TrailModel::make_region(const EgoMask& vehicle) {
 int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
                              const TrailShape& predicted) {
   TrailEstimate& e = estimate_;
-  double inside = 0, flank = 0, inside_texture = 0, flank_texture = 0, on_trail = 0, total = 0;
+  double inside = 0, flank = 0, inside_texture = 0, flank_texture = 0, on_trail = 0;
   // Row spans shared with the previous shape moved with the camera.
   struct Overlap {
     const TrailShape& shape;
@@ -463,20 +478,6 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   using ColourCounts = std::array<std::array<std::uint32_t, TrailCues::kColourBins>, 2>;
   ColourCounts colours{}, flank_colours{};
   auto counted = [](const ColourCounts& h, int b) { return static_cast<float>(h[0][b] + h[1][b]); };
-  {
-    // S's total as four running sums, over the pixels x mod 4, added at the end: one running sum
-    // waits on each add in turn, four overlap. (Not one sum's order, so the total's last bits
-    // can differ from a single sum's; the same on every target and thread count.)
-    double part[4] = {};
-    for (int y = 0; y < h_; ++y) {
-      const float* s = saliency.ptr<float>(y);
-      int x = 0;
-      for (; x + 4 <= w_; x += 4)
-        for (int k = 0; k < 4; ++k) part[k] += s[x + k];
-      for (; x < w_; ++x) part[x % 4] += s[x];
-    }
-    total = (part[0] + part[1]) + (part[2] + part[3]);
-  }
   for (int k = 0; k < static_cast<int>(e.left.size()); ++k) {
     const int y = e.top_row + k;
     const float l = e.left[k], r = e.right[k];
@@ -520,7 +521,7 @@ int TrailModel::measure_cues(const cv::Mat& cues, const cv::Mat& saliency,
   }
   e.cues = {mean(inside, inside_n) - mean(flank, flank_n),
             mean(flank_texture, flank_n) - mean(inside_texture, inside_n),
-            total > 0 ? static_cast<float>(on_trail / total) : 0.0f,
+            saliency_total_ > 0 ? static_cast<float>(on_trail / saliency_total_) : 0.0f,
             moved.iou(),
             static_cast<float>(bottom.end - bottom.first) / static_cast<float>(w_),
             agreement,
@@ -646,6 +647,7 @@ float TrailModel::judge(const Inputs& in, const TrailShape& predicted) {
 
 const TrailEstimate& TrailModel::update(const Inputs& in) {
   TrailEstimate& e = estimate_;
+  summarise_saliency(in.saliency);
   // The previous frame's shapes, moved with the camera, seed the search.
   warped_.clear();
   if (params_.tracking)

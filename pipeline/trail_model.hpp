@@ -129,6 +129,9 @@ class TrailModel {
   TrailShape refine(TrailShape s, float& best) const;
   TrailShape warp(const TrailShape& s, const cv::Matx33d& h) const;
   TrailShape clamp(TrailShape s) const;
+  // pheromone_scale_ and saliency_total_ of this frame's S, once per update (every fit and
+  // judgement of the frame uses them).
+  void summarise_saliency(const cv::Mat& saliency);
   void build_evidence(const Inputs& in, const Histograms& trail, const Histograms& background);
   TrailShape search(const std::vector<TrailShape>& seeds);
   void refine_edges();
@@ -175,6 +178,8 @@ class TrailModel {
   std::vector<TrailShape> candidates_;
   std::vector<LayoutSample> samples_;  // the cold start's, in the order tried (fixed)
   std::vector<std::pair<float, int>> ranked_;
+  float pheromone_scale_ = 0;  // E's weight of S: trail.pheromone_weight / max S (0 without S)
+  double saliency_total_ = 0;  // the sum of S
   float presence_log_odds_ = 0;
   int absent_frames_ = 0;  // frames in a row without a trail
   // Frames in a row with a trail present at trail.confirm_presence or above.

@@ -354,7 +354,9 @@ TEST(Simd, LocalMaximaRowFindsThePlainDefinitionsMaximaOnEveryTarget) {
         maximum = maximum && (strict_before ? v > row[i - 1] : v >= row[i - 1]) && v >= row[i + 1];
         if (maximum) plain.push_back(i - 1);
       }
-      if (n > 100) ASSERT_GT(plain.size(), 3u);  // (the data have maxima to find)
+      if (n > 100) {
+        ASSERT_GT(plain.size(), 3u);  // (the data have maxima to find)
+      }
       for (const simd::Target& target : simd::available_targets()) {
         simd::force_target(target.bits);
         std::vector<std::int32_t> found(n + kernels::kMaximaSlack);
